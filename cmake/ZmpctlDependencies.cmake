@@ -1,0 +1,28 @@
+# Third-party dependencies, all from Debian 12 packages (scripts/install-deps.sh).
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)  # header-only parts: DLL, CRC
+find_package(CLI11 REQUIRED)
+
+# ODE: Debian ships only a pkg-config file (double precision build).
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode>=0.16)
+if(NOT TARGET ode::ode)
+  add_library(ode::ode ALIAS PkgConfig::ODE)
+endif()
+
+# valijson (JSON Schema validator) is header-only, in /usr/include/valijson.
+find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+add_library(zmpctl_valijson INTERFACE)
+target_include_directories(zmpctl_valijson SYSTEM INTERFACE ${VALIJSON_INCLUDE_DIR})
+target_compile_definitions(zmpctl_valijson INTERFACE VALIJSON_USE_EXCEPTIONS=1)
+
+if(ZMPCTL_BUILD_TESTS)
+  find_path(DOCTEST_INCLUDE_DIR doctest/doctest.h REQUIRED)
+  add_library(zmpctl_doctest INTERFACE)
+  target_include_directories(zmpctl_doctest SYSTEM INTERFACE ${DOCTEST_INCLUDE_DIR})
+endif()
+if(ZMPCTL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

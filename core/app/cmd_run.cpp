@@ -1,0 +1,72 @@
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "zmpctl/runner.hpp"
+
+namespace zmpctl::app {
+
+int report_setup_error(const std::exception& e) {
+  if (const auto* ce = dynamic_cast<const ConfigError*>(&e)) {
+    for (const auto& issue : ce->issues()) std::cerr << "error: " << issue.format() << '\n';
+    std::cerr << ce->issues().size() << " error" << (ce->issues().size() == 1 ? "" : "s") << '\n';
+  } else {
+    std::cerr << "error: " << e.what() << '\n';
+  }
+  return kExitBadInput;
+}
+
+namespace {
+Scenario load(const RunOptions& o) {
+  LoadOptions lo;
+  lo.set = o.set;
+  lo.backend = o.backend;
+  return load_scenario(o.config, lo);
+}
+}  // namespace
+
+int cmd_run(const RunOptions& options) {
+  std::unique_ptr<Scenario> scenario;
+  std::unique_ptr<PluginRegistry> registry;
+  std::unique_ptr<Runner> runner;
+  try {
+    scenario = std::make_unique<Scenario>(load(options));
+    registry = std::make_unique<PluginRegistry>();
+    runner = std::make_unique<Runner>(*scenario, *registry);
+  } catch (const std::exception& e) {
+    return report_setup_error(e);
+  }
+  const std::filesystem::path out =
+      options.out.empty() ? std::filesystem::path("out") / std::filesystem::path(options.config).stem() : std::filesystem::path(options.out);
+  try {
+    const RunResult r = runner->run(out);
+    std::cout << "zmpctl run: " << options.config << " on " << runner->backend_info().name << " ("
+              << runner->backend_info().engine << " " << runner->backend_info().engine_version << ")\n"
+              << "  t_end = " << r.t_end_s << " s, " << r.ticks << " ticks, wall " << r.wall_time_s << " s, steps "
+              << r.steps_completed << "\n"
+              << "  final: phi = " << runner->state().phi_rad << " rad, cop = " << runner->state().cop_m * 1e3
+              << " mm\n"
+              << "  outputs: " << (out / "log.csv").string() << ", " << (out / "summary.json").string() << ", "
+              << (out / "config.resolved.json").string() << '\n';
+    if (!r.message.empty()) std::cerr << "zmpctl run: " << r.message << '\n';
+    return r.exit_code;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitFell;
+  }
+}
+
+int cmd_validate(const RunOptions& options) {
+  try {
+    const Scenario scenario = load(options);
+    const PluginRegistry registry;
+    const Runner runner(scenario, registry);
+    std::cout << options.config << ": ok (backend " << scenario.backend_name << ", " << scenario.phases.size()
+              << " phase" << (scenario.phases.size() == 1 ? "" : "s") << ")\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    return report_setup_error(e);
+  }
+}
+
+}  // namespace zmpctl::app

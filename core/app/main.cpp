@@ -1,0 +1,46 @@
+// zmpctl: compose a ZMP-feedback controller from JSON plugins and run it on a backend.
+#include <CLI/CLI.hpp>
+
+#include <csignal>
+#include <iostream>
+
+#include "commands.hpp"
+#include "zmpctl/runner.hpp"
+
+namespace {
+extern "C" void on_signal(int) { zmpctl::Runner::stop_flag().store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"zmpctl — biped balance by ZMP (CoP) feedback, composed from JSON plugins"};
+  app.require_subcommand(1);
+  zmpctl::app::RunOptions run_opts, validate_opts;
+  bool plugins_json = false;
+
+  auto* run = app.add_subcommand("run", "run a scenario; writes log.csv, summary.json, config.resolved.json");
+  run->add_option("config", run_opts.config, "scenario file (configs/scenarios/*.json)")->required();
+  run->add_option("--backend", run_opts.backend, "pick another parameter block of backends.<name>");
+  run->add_option("--set", run_opts.set, "override a value: KEY=VALUE, e.g. environment.slope_rad=0.2")->take_all();
+  run->add_option("--out", run_opts.out, "output directory (default out/<scenario name>)");
+
+  auto* validate = app.add_subcommand("validate", "check a scenario and report every error at once");
+  validate->add_option("config", validate_opts.config, "scenario file")->required();
+  validate->add_option("--backend", validate_opts.backend, "check with this backend block");
+  validate->add_option("--set", validate_opts.set, "override a value: KEY=VALUE")->take_all();
+
+  auto* plugins = app.add_subcommand("plugins", "list every plugin found, with kind, version and parameters");
+  plugins->add_flag("--json", plugins_json, "print as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : zmpctl::kExitBadInput;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  if (*run) return zmpctl::app::cmd_run(run_opts);
+  if (*validate) return zmpctl::app::cmd_validate(validate_opts);
+  if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
+  return zmpctl::kExitBadInput;
+}

@@ -1,0 +1,71 @@
+#pragma once
+/// @file Backend: one interface for every physics engine and for the real robot.
+///
+/// Lifecycle: create (plugin, params validated by schema) → load(model, environment)
+/// (throws ConfigError / std::runtime_error) → reset(initial) → { read → write → advance }*.
+/// read/write/advance are the per-tick path: they return Status and never throw.
+#include <string>
+#include <vector>
+
+#include "zmpctl/command.hpp"
+#include "zmpctl/environment.hpp"
+#include "zmpctl/kinematics.hpp"
+#include "zmpctl/model.hpp"
+#include "zmpctl/sensors.hpp"
+#include "zmpctl/status.hpp"
+
+namespace zmpctl {
+
+/// Initial configuration: paper angles of every joint, and the pose of one base link
+/// (usually the stance foot resting on the ground in its reference placement).
+struct InitialState {
+  std::array<double, kMaxJoints> theta_rad{};
+  std::size_t base_link = 0;
+  Pose2 base_pose{};
+};
+
+/// How a backend built the model (reported, so that engines can be compared).
+struct BuiltLink {
+  std::string name;
+  double mass_kg = 0.0;
+  double inertia_kgm2 = 0.0;
+  Vec2 com_m;  ///< at the initial posture
+};
+
+struct BackendInfo {
+  std::string name;            ///< plugin name, e.g. "ode"
+  std::string engine;          ///< e.g. "ODE"
+  std::string engine_version;  ///< e.g. "0.16.2"
+  std::vector<std::string> capabilities;  ///< e.g. "unilateral", "welded", "ground_truth"
+  std::vector<std::string> honoured;      ///< environment keys it honours, e.g. "slope_rad"
+  std::vector<BuiltLink> links;           ///< as built, after reset
+  double physics_step_s = 0.0;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  /// Build the engine model. Throws ConfigError for an environment setting the backend
+  /// cannot honour, std::runtime_error for engine failures.
+  virtual void load(const RobotModel& model, const Environment& environment) = 0;
+  /// Place the robot at rest in @p initial. Throws on failure.
+  virtual void reset(const InitialState& initial) = 0;
+  /// The latest measurement. No allocation, no throw.
+  virtual Status read(SensorFrame& frame) noexcept = 0;
+  /// Torques to hold until the next write; weld requests (welded contact mode only).
+  virtual Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept = 0;
+  /// Advance the engine by @p dt_s (one physics step for simulators).
+  virtual Status advance(double dt_s) noexcept = 0;
+  /// Fixed physics step of a simulator (the control period must be an integer multiple).
+  virtual double physics_step_s() const noexcept = 0;
+  /// True for hardware: the runner then paces ticks on a steady clock.
+  virtual bool realtime() const noexcept { return false; }
+  /// Simulator truth for logs and tests: link poses in the ground frame. False if none.
+  virtual bool ground_truth(LinkPoses& poses) const noexcept {
+    (void)poses;
+    return false;
+  }
+  virtual BackendInfo describe() const = 0;
+};
+
+}  // namespace zmpctl

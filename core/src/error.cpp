@@ -1,0 +1,76 @@
+#include "zmpctl/error.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace zmpctl {
+
+std::string ConfigIssue::format() const {
+  std::string s = file.empty() ? std::string("<config>") : file;
+  s += ": ";
+  s += pointer.empty() ? std::string("/") : pointer;
+  s += ": " + message;
+  if (!expected.empty() || !found.empty()) {
+    s += "; expected " + (expected.empty() ? std::string("?") : expected);
+    s += ", found " + (found.empty() ? std::string("?") : found);
+  }
+  if (!hint.empty()) s += "; " + hint;
+  return s;
+}
+
+namespace {
+std::string join_issues(const std::vector<ConfigIssue>& issues) {
+  std::string s;
+  for (const auto& i : issues) {
+    if (!s.empty()) s += '\n';
+    s += i.format();
+  }
+  return s;
+}
+}  // namespace
+
+ConfigError::ConfigError(std::vector<ConfigIssue> issues)
+    : std::runtime_error(join_issues(issues)), issues_(std::move(issues)) {}
+
+ConfigError::ConfigError(ConfigIssue issue) : ConfigError(std::vector<ConfigIssue>{std::move(issue)}) {}
+
+void IssueList::throw_if_any() const {
+  if (!issues_.empty()) throw ConfigError(issues_);
+}
+
+namespace {
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  std::iota(prev.begin(), prev.end(), std::size_t{0});
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+}  // namespace
+
+std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_d = static_cast<std::size_t>(-1);
+  for (const auto& c : candidates) {
+    const std::size_t d = edit_distance(word, c);
+    if (d < best_d) {
+      best_d = d;
+      best = c;
+    }
+  }
+  // Close enough: at most a third of the word's length (at least 1, at most 3 edits), or
+  // one is a prefix of the other.
+  const std::size_t limit = std::clamp<std::size_t>(word.size() / 3, 1, 3);
+  if (best.empty()) return "";
+  if (best_d <= limit) return best;
+  if (best.rfind(word, 0) == 0 || word.rfind(best, 0) == 0) return best;
+  return "";
+}
+
+}  // namespace zmpctl

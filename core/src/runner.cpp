@@ -1,0 +1,349 @@
+#include "zmpctl/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+
+namespace zmpctl {
+
+namespace {
+
+constexpr std::size_t kColT = 0, kColPhase = 1, kColSupport = 2, kColCop = 3, kColCopRef = 4, kColPhi = 5,
+                      kColComX = 6, kColForce = 7, kColFirstJoint = 8;
+
+void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+}  // namespace
+
+std::atomic<bool>& Runner::stop_flag() noexcept {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
+    : scenario_(scenario),
+      ctx_{scenario.robot, scenario.environment, scenario.run.control_period_s, scenario.file, ""} {
+  IssueList issues;
+  const std::string& file = scenario.file;
+  const RobotModel& model = scenario.robot;
+
+  // Backend: parameters validated against its schema, then the model is built.
+  try {
+    backend_ = registry.create<Backend>(scenario.backend.plugin, scenario.backend.params, file, scenario.backend.pointer);
+    plugins_used_.push_back(registry.find("backend", scenario.backend.plugin, file, scenario.backend.pointer));
+    backend_->load(model, scenario.environment);
+    physics_dt_ = backend_->physics_step_s();
+    const double ratio = scenario.run.control_period_s / physics_dt_;
+    if (!backend_->realtime()) {
+      if (!(physics_dt_ > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) {
+        issues.add({file, "/run/control_period_s", "control period is not an integer multiple of the physics step",
+                    "a multiple of " + std::to_string(physics_dt_) + " s (backend \"" + scenario.backend.plugin + "\")",
+                    std::to_string(scenario.run.control_period_s) + " s",
+                    "change run.control_period_s or " + scenario.backend.pointer + "/physics_step_s"});
+      }
+      substeps_ = static_cast<std::size_t>(std::max(1.0, std::round(ratio)));
+    }
+  } catch (const ConfigError& e) {
+    issues.add_all(e.issues());
+  } catch (const std::exception& e) {
+    issues.add({file, scenario.backend.pointer, std::string("backend failed to load: ") + e.what(), "", "", ""});
+  }
+
+  try {
+    estimator_ = registry.create<StateEstimator>(scenario.estimator.plugin, scenario.estimator.params, file,
+                                                 scenario.estimator.pointer);
+    plugins_used_.push_back(registry.find("estimator", scenario.estimator.plugin, file, scenario.estimator.pointer));
+    SetupContext ectx = ctx_;
+    ectx.pointer = scenario.estimator.pointer;
+    estimator_->configure(ectx);
+  } catch (const ConfigError& e) {
+    issues.add_all(e.issues());
+  } catch (const std::exception& e) {
+    issues.add({file, scenario.estimator.pointer, e.what(), "", "", ""});
+  }
+
+  try {
+    phases_ = std::make_unique<PhaseMachine>(scenario, registry, ctx_);
+    for (const auto& p : scenario.phases)
+      for (const auto& l : p.laws) {
+        bool seen = false;
+        for (const auto& u : plugins_used_) seen = seen || u.name == l.plugin.plugin;
+        if (!seen) plugins_used_.push_back(registry.find("law", l.plugin.plugin, file, l.plugin.pointer));
+      }
+  } catch (const ConfigError& e) {
+    issues.add_all(e.issues());
+  } catch (const std::exception& e) {
+    issues.add({file, "/phases", e.what(), "", "", ""});
+  }
+  issues.throw_if_any();
+
+  actuator_ = ActuatorOutput(model, scenario.actuator, scenario.run.control_period_s);
+  cop_ref_channel_ = phases_->channel_id("cop");
+
+  // Log table, sized for the whole run so that recording never allocates.
+  std::vector<std::string> cols = {"t", "phase", "support", "cop", "cop_ref", "phi", "com_x", "force_total"};
+  for (const auto& j : model.joints()) cols.push_back("q." + j.name);
+  for (const auto& j : model.joints()) cols.push_back("qd." + j.name);
+  for (const auto& j : model.joints()) cols.push_back("tau." + j.name);
+  for (const auto& c : model.load_cells()) cols.push_back("f." + c.name);
+  max_ticks_ = static_cast<std::uint64_t>(std::llround(scenario.run.duration_s / scenario.run.control_period_s));
+  recorder_ = std::make_unique<Recorder>(cols, max_ticks_ / scenario.run.log_every + 2);
+  recorder_->set_labels(kColPhase, [&] {
+    auto names = phases_->phase_names();
+    names.push_back("end");
+    return names;
+  }());
+  recorder_->set_labels(kColSupport, {"none", "double", "left", "right", "single"});
+}
+
+Runner::~Runner() = default;
+
+void Runner::start() {
+  InitialState init;
+  const RobotModel& model = scenario_.robot;
+  for (std::size_t j = 0; j < model.joints().size(); ++j) {
+    auto it = scenario_.initial.joint_angles_rad.find(model.joints()[j].name);
+    init.theta_rad[j] = it == scenario_.initial.joint_angles_rad.end() ? 0.0 : it->second;
+  }
+  init.base_link = model.link_index(scenario_.initial.base_link);
+  if (init.base_link == RobotModel::npos) init.base_link = model.root_link();
+  backend_->reset(init);
+  info_ = backend_->describe();
+  tick_ = 0;
+  over_ = false;
+  result_ = RunResult{};
+  const Status rs = backend_->read(frame_);
+  if (rs != Status::ok) faults_.count(rs);
+  estimator_->reset(frame_);
+  (void)estimator_->update(frame_, state_);
+  phases_->start(state_);
+  last_support_ = state_.support;
+}
+
+void Runner::record() noexcept {
+  if (tick_ % scenario_.run.log_every != 0) return;
+  double* row = recorder_->next_row();
+  if (!row) return;
+  const std::size_t nj = scenario_.robot.joints().size();
+  row[kColT] = state_.t_s;
+  row[kColPhase] = phases_->ended() ? static_cast<double>(phases_->phase_names().size())
+                                    : static_cast<double>(phases_->current());
+  row[kColSupport] = static_cast<double>(static_cast<int>(state_.support));
+  row[kColCop] = state_.cop_valid ? state_.cop_m : NAN;
+  row[kColCopRef] = phases_->reference(cop_ref_channel_);
+  row[kColPhi] = state_.phi_rad;
+  row[kColComX] = state_.com_x_m;
+  row[kColForce] = state_.force_total_n;
+  std::size_t c = kColFirstJoint;
+  for (std::size_t j = 0; j < nj; ++j) row[c++] = state_.theta_rad[j];
+  for (std::size_t j = 0; j < nj; ++j) row[c++] = state_.theta_dot_radps[j];
+  for (std::size_t j = 0; j < nj; ++j) row[c++] = command_.tau_nm[j];
+  for (std::size_t k = 0; k < scenario_.robot.load_cells().size(); ++k) row[c++] = state_.cell_force_n[k];
+}
+
+bool Runner::tick() noexcept {
+  if (over_) return false;
+  const RobotModel& model = scenario_.robot;
+  const std::size_t nj = model.joints().size();
+
+  // Check the measurement (state_ was estimated from frame_ at the end of the last tick).
+  Status s = Status::ok;
+  for (std::size_t j = 0; j < nj; ++j) {
+    if (!std::isfinite(frame_.theta_rad[j]) || !std::isfinite(frame_.theta_dot_radps[j])) {
+      stop_status_ = Status::not_finite;
+      stop_signal_ = static_cast<int>(kColFirstJoint + (std::isfinite(frame_.theta_rad[j]) ? nj + j : j));
+      stop_value_ = std::isfinite(frame_.theta_rad[j]) ? frame_.theta_dot_radps[j] : frame_.theta_rad[j];
+    } else if (std::abs(frame_.theta_dot_radps[j]) > scenario_.fall.max_joint_speed_radps) {
+      stop_status_ = Status::runaway;
+      stop_signal_ = static_cast<int>(kColFirstJoint + nj + j);
+      stop_value_ = frame_.theta_dot_radps[j];
+    }
+  }
+  for (std::size_t k = 0; k < model.load_cells().size(); ++k)
+    if (!std::isfinite(frame_.cell_force_n[k])) {
+      stop_status_ = Status::not_finite;
+      stop_signal_ = static_cast<int>(kColFirstJoint + 3 * nj + k);
+      stop_value_ = frame_.cell_force_n[k];
+    }
+
+  // Controller.
+  if (stop_status_ == Status::ok) {
+    s = phases_->step(state_, previous_, torques_, contacts_);
+    if (s != Status::ok) faults_.count(s);
+    s = actuator_.apply(state_.t_s, torques_, command_);
+    if (s != Status::ok) faults_.count(s);
+  } else {
+    actuator_.safe(state_.t_s, state_, command_);
+  }
+  record();
+  ++tick_;
+
+  // Supports and steps (a step = a single-support phase ended by the swing foot landing).
+  if ((last_support_ == Support::left || last_support_ == Support::right) && state_.support == Support::double_support)
+    ++result_.steps_completed;
+  last_support_ = state_.support;
+
+  // Stop conditions, in order: fault, fall, end of the phase graph, duration, stop request.
+  if (stop_status_ != Status::ok) {
+    over_ = true;
+    result_.exit_code = kExitFell;
+    return false;
+  }
+  if (std::abs(state_.phi_rad) > scenario_.fall.max_abs_phi_rad) {
+    over_ = true;
+    result_.fell = true;
+    result_.exit_code = kExitFell;
+    stop_signal_ = static_cast<int>(kColPhi);
+    stop_value_ = state_.phi_rad;
+    return false;
+  }
+  if (state_.force_total_n < 1.0) {
+    if (unloaded_since_s_ < 0.0) unloaded_since_s_ = state_.t_s;
+    if (state_.t_s - unloaded_since_s_ > scenario_.fall.max_unloaded_s) {
+      over_ = true;
+      result_.fell = true;
+      result_.exit_code = kExitFell;
+      stop_signal_ = static_cast<int>(kColForce);
+      stop_value_ = state_.force_total_n;
+      return false;
+    }
+  } else {
+    unloaded_since_s_ = -1.0;
+  }
+  if (phases_->ended() || tick_ >= max_ticks_ || stop_flag().load(std::memory_order_relaxed)) {
+    over_ = true;
+    return false;
+  }
+
+  // Actuate and advance the physics by one control period.
+  previous_ = torques_;
+  for (std::size_t j = 0; j < nj; ++j) previous_.tau_nm[j] = command_.tau_nm[j];
+  s = backend_->write(command_, contacts_);
+  if (s != Status::ok) faults_.count(s);
+  for (std::size_t k = 0; k < substeps_; ++k) {
+    s = backend_->advance(physics_dt_);
+    if (s != Status::ok) {
+      faults_.count(s);
+      stop_status_ = s;
+      break;
+    }
+  }
+  s = backend_->read(frame_);
+  if (s != Status::ok) {
+    faults_.count(s);
+    if (s == Status::not_finite || s == Status::engine_error) stop_status_ = s;
+  }
+  s = estimator_->update(frame_, state_);
+  if (s != Status::ok) faults_.count(s);
+  if (stop_status_ != Status::ok && stop_signal_ < 0) {
+    over_ = true;
+    result_.exit_code = kExitFell;
+    return false;
+  }
+  return true;
+}
+
+void Runner::finish(int code, bool fell, std::string message) {
+  result_.exit_code = code;
+  result_.fell = fell;
+  result_.message = std::move(message);
+}
+
+RunResult Runner::run(const std::filesystem::path& out_dir) {
+  std::filesystem::create_directories(out_dir);
+  write_json(out_dir / "config.resolved.json", scenario_.resolved);
+  const auto wall0 = std::chrono::steady_clock::now();
+  start();
+  while (tick()) {
+  }
+  result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  result_.t_end_s = state_.t_s;
+  result_.ticks = tick_;
+  // Explain an early stop (formatting happens here, after the loop).
+  char buf[256];
+  const std::string signal = stop_signal_ >= 0 ? recorder_->names()[static_cast<std::size_t>(stop_signal_)] : "";
+  if (stop_status_ != Status::ok) {
+    if (stop_signal_ >= 0)
+      std::snprintf(buf, sizeof buf, "simulation blew up at t = %.4f s: %s = %g (%s)", state_.t_s, signal.c_str(),
+                    stop_value_, to_string(stop_status_));
+    else
+      std::snprintf(buf, sizeof buf, "run-time fault at t = %.4f s: backend reported %s", state_.t_s,
+                    to_string(stop_status_));
+    finish(kExitFell, false, buf);
+  } else if (result_.fell) {
+    std::snprintf(buf, sizeof buf, "the robot fell at t = %.4f s: %s = %g beyond the fall criterion", state_.t_s,
+                  signal.c_str(), stop_value_);
+    finish(kExitFell, true, buf);
+  } else if (stop_flag().load()) {
+    finish(kExitFell, false, "stopped by a signal (SIGINT/SIGTERM)");
+  }
+  recorder_->write_csv(out_dir / "log.csv");
+  write_json(out_dir / "summary.json", summary());
+  return result_;
+}
+
+nlohmann::json Runner::summary() const {
+  const RobotModel& model = scenario_.robot;
+  nlohmann::json s;
+  s["scenario"] = scenario_.file;
+  s["exit_code"] = result_.exit_code;
+  s["fell"] = result_.fell;
+  s["message"] = result_.message;
+  s["ran_to_end"] = result_.exit_code == kExitOk;
+  s["t_end_s"] = state_.t_s;
+  s["ticks"] = tick_;
+  s["control_period_s"] = scenario_.run.control_period_s;
+  s["physics_step_s"] = physics_dt_;
+  s["wall_time_s"] = result_.wall_time_s;
+  s["steps_completed"] = result_.steps_completed;
+  nlohmann::json phases = nlohmann::json::array();
+  for (std::size_t i = 0; i < phases_->history_size(); ++i) {
+    const auto& e = phases_->history(i);
+    phases.push_back({{"phase", phases_->phase_name(e.phase)}, {"t_s", e.t_s}});
+  }
+  s["phases"] = phases;
+  s["phase_history_dropped"] = phases_->history_dropped();
+  nlohmann::json fin;
+  fin["t_s"] = state_.t_s;
+  fin["cop_m"] = state_.cop_valid ? nlohmann::json(state_.cop_m) : nlohmann::json(nullptr);
+  fin["phi_rad"] = state_.phi_rad;
+  fin["com_x_m"] = state_.com_x_m;
+  fin["force_total_n"] = state_.force_total_n;
+  fin["support"] = to_string(state_.support);
+  for (std::size_t j = 0; j < model.joints().size(); ++j) {
+    fin["theta_rad"][model.joints()[j].name] = state_.theta_rad[j];
+    fin["tau_nm"][model.joints()[j].name] = command_.tau_nm[j];
+  }
+  for (std::size_t k = 0; k < model.load_cells().size(); ++k)
+    fin["cell_force_n"][model.load_cells()[k].name] = state_.cell_force_n[k];
+  s["final"] = fin;
+  nlohmann::json b;
+  b["name"] = info_.name;
+  b["engine"] = info_.engine;
+  b["engine_version"] = info_.engine_version;
+  b["capabilities"] = info_.capabilities;
+  b["honoured"] = info_.honoured;
+  s["backend"] = b;
+  nlohmann::json plugins = nlohmann::json::array();
+  for (const auto& p : plugins_used_)
+    plugins.push_back({{"name", p.name}, {"kind", p.kind}, {"version", p.version}, {"path", p.path.string()}});
+  s["plugins"] = plugins;
+  nlohmann::json faults = nlohmann::json::object();
+  for (std::size_t k = 1; k < static_cast<std::size_t>(Status::kCount); ++k) {
+    const auto st = static_cast<Status>(k);
+    if (faults_.get(st)) faults[to_string(st)] = faults_.get(st);
+  }
+  s["faults"] = faults;
+  s["log_rows"] = recorder_->rows();
+  s["log_rows_dropped"] = recorder_->dropped();
+  s["environment"] = {{"slope_rad", scenario_.environment.slope_rad},
+                      {"external_force_n", {scenario_.environment.external_force_n.x, scenario_.environment.external_force_n.y}},
+                      {"contact", to_string(scenario_.environment.contact)}};
+  return s;
+}
+
+}  // namespace zmpctl

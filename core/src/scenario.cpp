@@ -1,0 +1,464 @@
+#include "zmpctl/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "json_reader.hpp"
+
+namespace zmpctl {
+
+using detail::JsonReader;
+using detail::Range;
+namespace fs = std::filesystem;
+
+const PhaseSpec* Scenario::phase(const std::string& name) const {
+  for (const auto& p : phases)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError(ConfigIssue{"--set " + assignment, "", "malformed override", "KEY=VALUE, e.g. environment.slope_rad=0.2",
+                                  "\"" + assignment + "\"", ""});
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    value = text;  // a bare word is a string
+  }
+  nlohmann::json* node = &doc;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty())
+      throw ConfigError(ConfigIssue{file, "", "malformed override key", "dot-separated keys, e.g. run.duration_s",
+                                    "\"" + key + "\"", ""});
+    if (node->is_array()) {
+      std::size_t idx = 0;
+      try {
+        idx = std::stoul(part);
+      } catch (...) {
+        throw ConfigError(ConfigIssue{file, "", "override indexes an array with a non-number", "an index",
+                                      "\"" + part + "\" in " + key, ""});
+      }
+      if (idx >= node->size())
+        throw ConfigError(ConfigIssue{file, "", "override index out of range", "< " + std::to_string(node->size()),
+                                      part + " in " + key, ""});
+      node = &(*node)[idx];
+    } else {
+      if (!node->is_object()) *node = nlohmann::json::object();
+      node = &(*node)[part];
+    }
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  *node = value;
+}
+
+namespace {
+
+std::string pointer_from_dotted(const std::string& key) {
+  std::string p = "/";
+  for (char c : key) p += (c == '.') ? '/' : c;
+  return p;
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in)
+    throw ConfigError(ConfigIssue{path, "", "cannot open file", "a readable JSON file", "no such file or no permission",
+                                  "check the path"});
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    std::string what = e.what();
+    throw ConfigError(ConfigIssue{path, "", "invalid JSON", "a JSON document", what, "fix the syntax at the byte offset given"});
+  }
+}
+
+PluginSpec read_plugin(JsonReader& parent, const std::string& key, bool required,
+                       std::optional<std::string> default_plugin = std::nullopt) {
+  PluginSpec spec;
+  spec.pointer = parent.pointer_of(key);
+  auto r = parent.object(key, required);
+  if (!r) {
+    if (default_plugin) spec.plugin = *default_plugin;
+    return spec;
+  }
+  spec.plugin = r->string("plugin", default_plugin);
+  if (const auto* p = r->raw("params")) {
+    if (!p->is_object()) r->error("params", "wrong type", "an object", detail::describe_json(*p));
+    else spec.params = *p;
+  }
+  r->allow("description");
+  r->finish();
+  return spec;
+}
+
+GuardSpec read_guard(const nlohmann::json& j, const std::string& file, const std::string& pointer, IssueList& issues) {
+  GuardSpec g;
+  g.pointer = pointer;
+  JsonReader r(j, file, pointer, issues);
+  if (!r.ok()) return g;
+  static const std::vector<std::string> kinds = {"after_s", "signal", "touchdown", "liftoff", "reference_done", "all", "any"};
+  std::string kind;
+  for (const auto& k : kinds)
+    if (r.has(k)) {
+      if (!kind.empty() && !(kind == "signal")) {
+        r.error(k, "a guard has one kind", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, all, any",
+                "both \"" + kind + "\" and \"" + k + "\"", "combine guards with \"all\" or \"any\"");
+      }
+      if (kind.empty()) kind = k;
+    }
+  if (kind.empty()) {
+    r.error("", "empty guard", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, all, any",
+            detail::describe_json(j), "");
+    r.finish();
+    return g;
+  }
+  if (kind == "after_s") {
+    g.kind = GuardSpec::Kind::after;
+    g.value = r.number("after_s", std::nullopt, Range::non_negative(), "seconds since the phase was entered");
+  } else if (kind == "signal") {
+    g.signal = r.string("signal", std::nullopt);
+    const bool above = r.has("above"), below = r.has("below");
+    if (above == below)
+      r.error("", "a signal guard needs exactly one of \"above\" or \"below\"", "{\"signal\": ..., \"above\": x}",
+              detail::describe_json(j), "");
+    g.kind = above ? GuardSpec::Kind::above : GuardSpec::Kind::below;
+    g.value = r.number(above ? "above" : "below", 0.0);
+    r.allow(above ? "below" : "above");
+  } else if (kind == "touchdown" || kind == "liftoff") {
+    g.kind = kind == "touchdown" ? GuardSpec::Kind::touchdown : GuardSpec::Kind::liftoff;
+    g.signal = r.string(kind, std::nullopt);
+  } else if (kind == "reference_done") {
+    g.kind = GuardSpec::Kind::reference_done;
+    g.signal = r.string(kind, std::nullopt);
+  } else {
+    g.kind = kind == "all" ? GuardSpec::Kind::all : GuardSpec::Kind::any;
+    const auto* arr = r.raw(kind);
+    if (!arr->is_array() || arr->empty()) {
+      r.error(kind, "wrong type", "a non-empty array of guards", detail::describe_json(*arr));
+    } else {
+      for (std::size_t i = 0; i < arr->size(); ++i)
+        g.children.push_back(read_guard((*arr)[i], file, r.pointer_of(kind) + "/" + std::to_string(i), issues));
+    }
+  }
+  r.finish();
+  return g;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, const LoadOptions& options) {
+  return load_scenario_json(read_json_file(path), path, options);
+}
+
+Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const LoadOptions& options) {
+  Scenario s;
+  s.file = file;
+  s.overrides = options.set;
+  for (const auto& a : options.set) apply_override(doc, a, file);
+
+  IssueList issues;
+  JsonReader root(doc, file, "", issues);
+  if (!root.ok()) issues.throw_if_any();
+  s.description = root.string("description", "");
+
+  // Robot: a path (relative to the scenario) or an inline description.
+  nlohmann::json robot_doc;
+  std::string robot_file = file;
+  std::string robot_prefix = "/robot";
+  if (const auto* r = root.raw("robot")) {
+    if (r->is_string()) {
+      fs::path p = r->get<std::string>();
+      if (p.is_relative() && !file.empty()) p = fs::path(file).parent_path() / p;
+      try {
+        robot_doc = read_json_file(p.string());
+        robot_file = p.string();
+        robot_prefix = "";
+      } catch (const ConfigError& e) {
+        root.error("robot", "cannot read the robot description", "a path to configs/robots/*.json", "\"" + r->get<std::string>() + "\"",
+                   e.issues().front().found + "; paths are relative to the scenario file");
+      }
+    } else if (r->is_object()) {
+      robot_doc = *r;
+    } else {
+      root.error("robot", "wrong type", "a path (string) or an inline robot description (object)", detail::describe_json(*r));
+    }
+  } else {
+    root.error("robot", "missing required key", "a path to a robot description", "nothing", "e.g. \"../robots/single_link_l010.json\"");
+  }
+  bool robot_ok = false;
+  if (!robot_doc.is_null()) {
+    try {
+      s.robot = RobotModel::from_json(robot_doc, robot_file, robot_prefix);
+      robot_ok = true;
+    } catch (const ConfigError& e) {
+      issues.add_all(e.issues());
+    }
+  }
+
+  // Environment.
+  if (auto env = root.object("environment", false)) {
+    Environment& e = s.environment;
+    e.slope_rad = env->number("slope_rad", 0.0, Range::between(-0.6, 0.6), "ground slope in radians (tilted gravity)");
+    e.gravity_mps2 = env->number("gravity_mps2", 9.81, Range::non_negative());
+    e.external_force_n = env->vec2("external_force_n", Vec2{});
+    e.external_force_link = env->string("external_force_link", "body");
+    e.friction = env->number("friction", 1.0, Range::non_negative());
+    e.contact = env->string("contact", "unilateral", {"unilateral", "welded"}) == "welded" ? ContactMode::welded
+                                                                                         : ContactMode::unilateral;
+    if (robot_ok && s.robot.link_index(e.external_force_link) == RobotModel::npos &&
+        (e.external_force_n.x != 0.0 || e.external_force_n.y != 0.0)) {
+      const std::string near = did_you_mean(e.external_force_link, [&] {
+        std::vector<std::string> n;
+        for (const auto& l : s.robot.links()) n.push_back(l.name);
+        return n;
+      }());
+      env->error("external_force_link", "unknown link", "a link of robot \"" + s.robot.name() + "\"",
+                 "\"" + e.external_force_link + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?");
+    }
+    env->allow("description");
+    env->finish();
+  }
+
+  // Backend: one parameter block per backend; --backend picks another.
+  s.backend_name = options.backend.empty() ? root.string("backend", "ode") : options.backend;
+  root.allow("backend");
+  std::vector<std::string> backend_names;
+  if (auto b = root.object("backends", true)) {
+    for (auto it = doc["backends"].begin(); it != doc["backends"].end(); ++it) {
+      backend_names.push_back(it.key());
+      b->allow(it.key());
+      if (!it.value().is_object())
+        b->error(it.key(), "wrong type", "an object of backend parameters", detail::describe_json(it.value()));
+    }
+    if (doc["backends"].contains(s.backend_name) && doc["backends"][s.backend_name].is_object()) {
+      s.backend.plugin = s.backend_name;
+      s.backend.params = doc["backends"][s.backend_name];
+      s.backend.pointer = "/backends/" + detail::pointer_token(s.backend_name);
+    } else {
+      const std::string near = did_you_mean(s.backend_name, backend_names);
+      std::string list;
+      for (const auto& n : backend_names) list += (list.empty() ? "" : ", ") + n;
+      issues.add({file, "/backends/" + detail::pointer_token(s.backend_name),
+                  options.backend.empty() ? "no parameter block for the selected backend" : "no parameter block for --backend " + s.backend_name,
+                  "one of: " + list, "\"" + s.backend_name + "\"",
+                  near.empty() ? "add a \"backends\": {\"" + s.backend_name + "\": {...}} block" : "did you mean \"" + near + "\"?"});
+    }
+    b->finish();
+  }
+
+  // Run.
+  if (auto r = root.object("run", true)) {
+    s.run.duration_s = r->number("duration_s", std::nullopt, Range::positive(), "seconds of simulated (or wall) time");
+    s.run.control_period_s = r->number("control_period_s", 1e-3, Range{1e-6, 1.0, false}, "seconds, e.g. 0.001 for the paper's 1 ms loop");
+    const double every = r->number("log_every", 1.0, Range{1.0, 1e6, false}, "write every n-th tick");
+    if (every != std::floor(every)) r->error("log_every", "not an integer", "a positive integer", std::to_string(every));
+    s.run.log_every = static_cast<std::size_t>(every);
+    s.run.initial_phase = r->string("initial_phase", std::nullopt);
+    r->finish();
+    if (s.run.duration_s / s.run.control_period_s > 5e7)
+      r->error("duration_s", "too many ticks", "at most 5e7 ticks (duration_s / control_period_s)",
+               std::to_string(s.run.duration_s / s.run.control_period_s), "shorten the run or lengthen the period");
+  }
+
+  // Estimator.
+  s.estimator = read_plugin(root, "estimator", false, std::string("cop_estimator"));
+
+  // Actuator limits (names resolved against the robot).
+  for (std::size_t j = 0; j < kMaxJoints; ++j) {
+    s.actuator.torque_limit_nm[j] = INFINITY;
+    s.actuator.rate_limit_nmps[j] = INFINITY;
+  }
+  if (auto a = root.object("actuator", false)) {
+    auto per_joint = [&](const char* key, std::array<double, kMaxJoints>& out) {
+      auto o = a->object(key, false);
+      if (!o) return;
+      if (!robot_ok) return;
+      for (auto it = doc["actuator"][key].begin(); it != doc["actuator"][key].end(); ++it) {
+        const std::size_t j = s.robot.joint_index(it.key());
+        if (j == RobotModel::npos) continue;  // reported by finish() as unknown key
+        out[j] = o->number(it.key(), std::nullopt, Range::positive());
+      }
+      for (const auto& n : s.robot.joint_names()) o->allow(n);
+      o->finish();
+    };
+    per_joint("torque_limit_nm", s.actuator.torque_limit_nm);
+    per_joint("rate_limit_nmps", s.actuator.rate_limit_nmps);
+    s.actuator.safe_mode = a->string("safe_mode", "damping", {"damping", "zero_torque"}) == "damping" ? SafeMode::damping : SafeMode::zero_torque;
+    s.actuator.safe_damping_nms = a->number("safe_damping_nms", 0.5, Range::non_negative());
+    a->finish();
+  }
+
+  // Initial posture.
+  if (auto in = root.object("initial", false)) {
+    s.initial.pointer = in->pointer();
+    s.initial.base_link = in->string("base_link", robot_ok && !s.robot.feet().empty() ? s.robot.links()[s.robot.feet().front().link].name : std::string());
+    if (robot_ok && s.robot.link_index(s.initial.base_link) == RobotModel::npos)
+      in->error("base_link", "unknown link", "a link of the robot", "\"" + s.initial.base_link + "\"");
+    if (auto q = in->object("joint_angles_rad", false)) {
+      if (robot_ok) {
+        for (const auto& n : s.robot.joint_names())
+          if (q->has(n)) s.initial.joint_angles_rad[n] = q->number(n, 0.0, Range::between(-3.2, 3.2), "radians (paper angles, MODEL.md 2.2)");
+      }
+      q->finish();
+    }
+    in->finish();
+  } else if (robot_ok && !s.robot.feet().empty()) {
+    s.initial.base_link = s.robot.links()[s.robot.feet().front().link].name;
+  }
+
+  // Fall criteria.
+  if (auto f = root.object("fall", false)) {
+    s.fall.max_abs_phi_rad = f->number("max_abs_phi_rad", s.fall.max_abs_phi_rad, Range::positive());
+    s.fall.max_unloaded_s = f->number("max_unloaded_s", s.fall.max_unloaded_s, Range::positive());
+    s.fall.max_joint_speed_radps = f->number("max_joint_speed_radps", s.fall.max_joint_speed_radps, Range::positive());
+    f->finish();
+  }
+
+  // Phases.
+  if (auto ph = root.object("phases", true)) {
+    const nlohmann::json& phases = doc["phases"];
+    if (phases.is_object() && phases.empty()) ph->error("", "no phases", "at least one phase", "{}");
+    if (phases.is_object()) {
+      for (auto it = phases.begin(); it != phases.end(); ++it) {
+        ph->allow(it.key());
+        PhaseSpec p;
+        p.name = it.key();
+        JsonReader pr(it.value(), file, ph->pointer_of(it.key()), issues);
+        p.pointer = pr.pointer();
+        if (!pr.ok()) continue;
+        pr.allow("description");
+        if (auto laws = pr.object("laws", true)) {
+          for (auto lt = it.value()["laws"].begin(); lt != it.value()["laws"].end(); ++lt) {
+            laws->allow(lt.key());
+            JsonReader lr(lt.value(), file, laws->pointer_of(lt.key()), issues);
+            if (!lr.ok()) continue;
+            LawSpec law;
+            law.name = lt.key();
+            law.plugin.pointer = lr.pointer();
+            law.plugin.plugin = lr.string("plugin", std::nullopt);
+            if (const auto* params = lr.raw("params")) {
+              if (params->is_object()) law.plugin.params = *params;
+              else lr.error("params", "wrong type", "an object", detail::describe_json(*params));
+            }
+            law.joints = lr.string_list("joints", std::nullopt);
+            if (robot_ok)
+              for (std::size_t k = 0; k < law.joints.size(); ++k)
+                if (s.robot.joint_index(law.joints[k]) == RobotModel::npos) {
+                  const std::string near = did_you_mean(law.joints[k], s.robot.joint_names());
+                  issues.add({file, lr.pointer_of("joints") + "/" + std::to_string(k), "unknown joint",
+                              "a joint of robot \"" + s.robot.name() + "\"", "\"" + law.joints[k] + "\"",
+                              near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                }
+            if (auto refs = lr.object("references", false)) {
+              for (auto rt = lt.value()["references"].begin(); rt != lt.value()["references"].end(); ++rt) {
+                refs->allow(rt.key());
+                JsonReader rr(rt.value(), file, refs->pointer_of(rt.key()), issues);
+                if (!rr.ok()) continue;
+                ReferenceSpec ref;
+                ref.channel = rt.key();
+                ref.pointer = rr.pointer();
+                ref.from = rr.string("from", "");
+                if (rr.has("value")) ref.value = rr.number("value", 0.0);
+                if (rr.has("plugin")) {
+                  PluginSpec ip;
+                  ip.pointer = rr.pointer();
+                  ip.plugin = rr.string("plugin", std::nullopt);
+                  if (const auto* params = rr.raw("params")) {
+                    if (params->is_object()) ip.params = *params;
+                    else rr.error("params", "wrong type", "an object", detail::describe_json(*params));
+                  }
+                  ref.interpolator = ip;
+                } else {
+                  rr.allow("params");
+                }
+                rr.finish();
+                law.references.push_back(ref);
+              }
+              refs->finish();
+            }
+            lr.allow("description");
+            lr.finish();
+            p.laws.push_back(law);
+          }
+          laws->finish();
+        }
+        if (const auto* exits = pr.raw("exits")) {
+          if (!exits->is_array()) {
+            pr.error("exits", "wrong type", "an array of {\"to\": phase, \"when\": guard}", detail::describe_json(*exits));
+          } else {
+            for (std::size_t i = 0; i < exits->size(); ++i) {
+              JsonReader er((*exits)[i], file, pr.pointer_of("exits") + "/" + std::to_string(i), issues);
+              if (!er.ok()) continue;
+              ExitSpec e;
+              e.pointer = er.pointer();
+              e.to = er.string("to", std::nullopt);
+              if (const auto* w = er.raw("when")) e.when = read_guard(*w, file, er.pointer_of("when"), issues);
+              else er.error("when", "missing required key", "a guard, e.g. {\"after_s\": 5}", "nothing");
+              er.allow("description");
+              er.finish();
+              p.exits.push_back(e);
+            }
+          }
+        }
+        if (pr.has("weld")) {
+          p.weld_feet = pr.string_list("weld", std::nullopt);
+          p.weld_all_loaded = false;
+          if (robot_ok)
+            for (std::size_t k = 0; k < p.weld_feet.size(); ++k)
+              if (s.robot.foot_index(p.weld_feet[k]) == RobotModel::npos)
+                issues.add({file, pr.pointer_of("weld") + "/" + std::to_string(k), "unknown foot", "a foot of the robot",
+                            "\"" + p.weld_feet[k] + "\"", ""});
+        }
+        pr.finish();
+        s.phases.push_back(std::move(p));
+      }
+    } else if (!phases.is_null()) {
+      ph->error("", "wrong type", "an object of phases keyed by name", detail::describe_json(phases));
+    }
+    ph->finish();
+  }
+  root.finish();
+
+  // Phase graph: targets exist, the initial phase exists.
+  if (!s.run.initial_phase.empty() && !s.phases.empty() && !s.phase(s.run.initial_phase)) {
+    std::vector<std::string> names;
+    for (const auto& p : s.phases) names.push_back(p.name);
+    const std::string near = did_you_mean(s.run.initial_phase, names);
+    issues.add({file, "/run/initial_phase", "unknown phase", "the name of a phase under /phases",
+                "\"" + s.run.initial_phase + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
+  }
+  for (const auto& p : s.phases)
+    for (const auto& e : p.exits)
+      if (e.to != "end" && !s.phase(e.to)) {
+        std::vector<std::string> names{"end"};
+        for (const auto& q : s.phases) names.push_back(q.name);
+        const std::string near = did_you_mean(e.to, names);
+        issues.add({file, e.pointer + "/to", "unknown target phase", "a phase name or \"end\"", "\"" + e.to + "\"",
+                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
+      }
+
+  // Mark issues that come from --set so the user knows where to look.
+  for (const auto& a : options.set) {
+    const std::string ptr = pointer_from_dotted(a.substr(0, a.find('=')));
+    for (auto& i : issues.mutable_issues())
+      if (i.pointer.rfind(ptr, 0) == 0 && i.file == file) i.message += " (value from --set " + a + ")";
+  }
+  issues.throw_if_any();
+
+  s.resolved = doc;
+  s.resolved["robot"] = robot_doc;
+  s.resolved["backend"] = s.backend_name;
+  return s;
+}
+
+}  // namespace zmpctl
