@@ -58,9 +58,27 @@ int cmd_run(const RunOptions& options) {
 
 int cmd_validate(const RunOptions& options) {
   try {
-    const Scenario scenario = load(options);
-    const PluginRegistry registry;
-    const Runner runner(scenario, registry);
+    // Collect the scenario's own errors, then go on to build the plugins so that their
+    // parameter and configure errors are reported in the same list.
+    IssueList issues;
+    LoadOptions lo;
+    lo.set = options.set;
+    lo.backend = options.backend;
+    lo.collect = &issues;
+    const Scenario scenario = load_scenario(options.config, lo);
+    if (scenario.robot_loaded) {
+      const PluginRegistry registry;
+      try {
+        const Runner runner(scenario, registry);
+      } catch (const ConfigError& e) {
+        for (const auto& i : e.issues()) {
+          bool dup = false;
+          for (const auto& j : issues.issues()) dup = dup || (j.pointer == i.pointer && j.message == i.message);
+          if (!dup) issues.add(i);
+        }
+      }
+    }
+    issues.throw_if_any();
     std::cout << options.config << ": ok (backend " << scenario.backend_name << ", " << scenario.phases.size()
               << " phase" << (scenario.phases.size() == 1 ? "" : "s") << ")\n";
     return kExitOk;

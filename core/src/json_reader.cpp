@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace zmpctl::detail {
 
@@ -62,8 +63,9 @@ void JsonReader::error(const std::string& key, std::string message, std::string 
 namespace {
 std::string range_text(const Range& r) {
   auto num = [](double x) {
-    nlohmann::json j = x;
-    return j.dump();
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return std::string(buf);
   };
   const bool lo = std::isfinite(r.min), hi = std::isfinite(r.max);
   if (lo && hi) return "a number in [" + num(r.min) + ", " + num(r.max) + "]";

@@ -453,7 +453,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     for (auto& i : issues.mutable_issues())
       if (i.pointer.rfind(ptr, 0) == 0 && i.file == file) i.message += " (value from --set " + a + ")";
   }
-  issues.throw_if_any();
+  s.robot_loaded = robot_ok;
+  if (options.collect) options.collect->add_all(issues.issues());
+  else issues.throw_if_any();
 
   s.resolved = doc;
   s.resolved["robot"] = robot_doc;

@@ -24,14 +24,16 @@ struct PluginInfo {
   std::vector<std::string> capabilities;
 };
 
-/// Deleter that calls the plugin's destroy and then releases the library handle.
+/// Deleter that calls the plugin's destroy and then releases the library handle (so that
+/// `reset()` unloads the library, not only the PluginPtr's destructor).
 struct PluginDeleter {
   using DestroyFn = void (*)(void*);
   DestroyFn destroy = nullptr;
   std::shared_ptr<void> library;  ///< keeps the shared library mapped
   template <class T>
-  void operator()(T* p) const noexcept {
+  void operator()(T* p) noexcept {
     if (p && destroy) destroy(static_cast<void*>(p));
+    library.reset();
   }
 };
 template <class T>
@@ -46,8 +48,9 @@ class PluginRegistry {
   /// then <exe dir>/../lib/zmpctl, then <exe dir>.
   static std::vector<std::filesystem::path> default_search_path();
 
-  /// Scan @p dirs for files named *zmpctl_*.so; files that are not valid plugins are
-  /// recorded in problems() (not fatal, so one broken file cannot hide the others).
+  /// Scan @p dirs (not recursively) for regular files named zmpctl_*.so; files that are not
+  /// valid plugins are recorded in problems() as "<path>: <reason>" (not fatal, so one
+  /// broken file cannot hide the others). The first plugin of a name on the path wins.
   explicit PluginRegistry(std::vector<std::filesystem::path> dirs = default_search_path());
 
   /// Load one file and read its descriptor. Throws PluginError: file missing, not a shared

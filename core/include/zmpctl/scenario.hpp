@@ -16,6 +16,7 @@
 
 #include "zmpctl/actuator.hpp"
 #include "zmpctl/environment.hpp"
+#include "zmpctl/error.hpp"
 #include "zmpctl/model.hpp"
 
 namespace zmpctl {
@@ -101,6 +102,7 @@ struct Scenario {
   std::vector<PhaseSpec> phases;
   FallSpec fall;
   std::string description;
+  bool robot_loaded = false;  ///< false only when loaded with LoadOptions::collect and the robot had errors
 
   const PhaseSpec* phase(const std::string& name) const;
 };
@@ -108,6 +110,9 @@ struct Scenario {
 struct LoadOptions {
   std::vector<std::string> set;  ///< "a.b.c=VALUE" (VALUE parsed as JSON, else taken as a string)
   std::string backend;           ///< --backend NAME ("" = the file's "backend")
+  /// If set, issues are added here instead of thrown, and the (possibly incomplete)
+  /// scenario is returned, so that `validate` can go on to check the plugins too.
+  IssueList* collect = nullptr;
 };
 
 /// Read and check a scenario file. Throws ConfigError listing every issue found.

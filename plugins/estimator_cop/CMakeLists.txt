@@ -1,0 +1,1 @@
+zmpctl_add_plugin(cop_estimator SOURCES estimator_cop.cpp)

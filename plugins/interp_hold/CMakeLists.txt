@@ -1,0 +1,1 @@
+zmpctl_add_plugin(hold SOURCES interp_hold.cpp)

@@ -1,0 +1,1 @@
+zmpctl_add_plugin(linear SOURCES interp_linear.cpp)

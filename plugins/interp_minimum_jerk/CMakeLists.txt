@@ -1,0 +1,1 @@
+zmpctl_add_plugin(minimum_jerk SOURCES interp_minimum_jerk.cpp)

@@ -1,0 +1,1 @@
+zmpctl_add_plugin(raised_cosine SOURCES interp_raised_cosine.cpp)

@@ -1,0 +1,1 @@
+zmpctl_add_plugin(cop_balance SOURCES law_cop_balance.cpp)

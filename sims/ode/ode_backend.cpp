@@ -1,0 +1,489 @@
+#include "ode_backend.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "ode_runtime.hpp"
+#include "weld_split.hpp"
+#include "zmpctl/error.hpp"
+
+#ifndef ZMPCTL_ODE_VERSION
+#define ZMPCTL_ODE_VERSION "unknown"
+#endif
+
+namespace zmpctl::ode {
+
+namespace {
+
+// Plausibility bounds of a body state; beyond them the simulation has blown up.
+constexpr double kMaxSpeed_mps = 1e3;
+constexpr double kMaxAngularSpeed_radps = 1e5;
+constexpr double kMaxDistance_m = 1e4;
+
+bool finite3(const dReal* v) noexcept {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+double norm3(const dReal* v) noexcept { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+void set_planar_rotation(dBodyID body, double angle_rad) noexcept {
+  const dQuaternion q = {std::cos(0.5 * angle_rad), 0.0, 0.0, std::sin(0.5 * angle_rad)};
+  dBodySetQuaternion(body, q);
+}
+
+}  // namespace
+
+OdeBackend::OdeBackend(const nlohmann::json& params) : params_(parse_params(params)) {
+  ensure_ode_initialised();
+}
+
+OdeBackend::~OdeBackend() { destroy_world(); }
+
+void OdeBackend::load(const RobotModel& model, const Environment& environment) {
+  ensure_ode_thread_data();
+  const Vec2 g = environment.gravity_vector();
+  if (!std::isfinite(g.x) || !std::isfinite(g.y))
+    throw ConfigError(ConfigIssue{"", "/environment", "gravity is not finite",
+                                  "finite slope_rad and gravity_mps2", "", ""});
+  if (!(environment.friction >= 0.0))
+    throw ConfigError(ConfigIssue{"", "/environment/friction", "invalid friction", "a number >= 0",
+                                  std::to_string(environment.friction), ""});
+  if (!std::isfinite(environment.external_force_n.x) || !std::isfinite(environment.external_force_n.y))
+    throw ConfigError(ConfigIssue{"", "/environment/external_force_n", "external force is not finite",
+                                  "finite [x, y] in N", "", ""});
+  external_link_ = RobotModel::npos;
+  if (environment.external_force_n.x != 0.0 || environment.external_force_n.y != 0.0) {
+    external_link_ = model.link_index(environment.external_force_link);
+    if (external_link_ == RobotModel::npos) {
+      std::vector<std::string> names;
+      for (const Link& l : model.links()) names.push_back(l.name);
+      const std::string near = did_you_mean(environment.external_force_link, names);
+      throw ConfigError(ConfigIssue{"", "/environment/external_force_link", "unknown link",
+                                    "a link of robot \"" + model.name() + "\"",
+                                    "\"" + environment.external_force_link + "\"",
+                                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
+    }
+  }
+  model_.emplace(model);
+  environment_ = environment;
+
+  // Spring-damper contact (k, c) as ODE's soft constraint for step h: ERP = hk/(hk + c),
+  // CFM = 1/(hk + c) (ODE manual, "How do I make my constraints springy").
+  const double hk = params_.physics_step_s * params_.contact_stiffness_n_per_m;
+  contact_erp_ = hk / (hk + params_.contact_damping_ns_per_m);
+  contact_cfm_ = 1.0 / (hk + params_.contact_damping_ns_per_m);
+
+  ready_ = false;
+  destroy_world();
+  try {
+    build_world();
+  } catch (const EngineError& e) {
+    destroy_world();
+    throw std::runtime_error(std::string("ode: building the model failed: ") + e.what());
+  }
+}
+
+void OdeBackend::build_world() {
+  const RobotModel& m = *model_;
+  world_ = dWorldCreate();
+  const Vec2 g = environment_.gravity_vector();
+  dWorldSetGravity(world_, g.x, g.y, 0.0);
+  dWorldSetERP(world_, params_.erp);
+  dWorldSetCFM(world_, params_.cfm);
+  contact_group_ = dJointGroupCreate(0);
+  ground_ = dCreatePlane(nullptr, 0.0, 1.0, 0.0, 0.0);  // y = 0, normal +y
+
+  // Bodies in the reference pose: link frames coincide with the ground frame, so an ODE
+  // body (origin at the CoM) sits at link.com_m with zero rotation.
+  const auto& links = m.links();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    dBodyID b = dBodyCreate(world_);
+    dMass mass;
+    dMassSetZero(&mass);
+    // Only I_zz matters in the plane; the other axes are constrained, any positive value works.
+    const double inertia = links[i].inertia_kgm2;
+    dMassSetParameters(&mass, links[i].mass_kg, 0.0, 0.0, 0.0, inertia, inertia, inertia, 0.0, 0.0, 0.0);
+    dBodySetMass(b, &mass);
+    dBodySetPosition(b, links[i].com_m.x, links[i].com_m.y, 0.0);
+    bodies_[i] = b;
+  }
+
+  // Hinges, attached now so that ODE's angle is zero in the reference pose (q = 0 there).
+  // body1 = child, body2 = parent: dJointAddHingeTorque(+u) then turns the child by +u and the
+  // parent by −u about +z, and the angle/rate is child minus parent, as model.hpp defines q.
+  const auto& joints = m.joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) {
+    dJointID h = dJointCreateHinge(world_, nullptr);
+    dJointAttach(h, bodies_[joints[j].child], bodies_[joints[j].parent]);
+    dJointSetHingeAnchor(h, joints[j].anchor_m.x, joints[j].anchor_m.y, 0.0);
+    dJointSetHingeAxis(h, 0.0, 0.0, 1.0);
+    hinges_[j] = h;
+  }
+
+  // Planar motion: a Plane2D joint on each root link; the z-axis hinges carry the plane to
+  // every other link (a Plane2D on every body would duplicate those constraint rows).
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (m.parent_joint_of(i) != RobotModel::npos) continue;
+    dJointID p = dJointCreatePlane2D(world_, nullptr);
+    dJointAttach(p, bodies_[i], nullptr);
+    planes_[i] = p;
+  }
+
+  // One sphere per load cell, centred r above the cell in the link frame so that it touches
+  // y = 0 exactly at the cell in the reference pose (offsets are relative to the CoM).
+  const double r = params_.contact_sphere_radius_m;
+  const auto& cells = m.load_cells();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    dGeomID s = dCreateSphere(nullptr, r);
+    dGeomSetBody(s, bodies_[cells[c].link]);
+    const Vec2 off = cells[c].position_m + Vec2{0.0, r} - links[cells[c].link].com_m;
+    dGeomSetOffsetPosition(s, off.x, off.y, 0.0);
+    spheres_[c] = s;
+  }
+
+  // A weld per foot, created now and enabled per ContactRequest (welded mode only).
+  const auto& feet = m.feet();
+  for (std::size_t f = 0; f < feet.size(); ++f) {
+    dJointID w = dJointCreateFixed(world_, nullptr);
+    dJointAttach(w, bodies_[feet[f].link], nullptr);
+    dJointSetFeedback(w, &weld_feedback_[f]);
+    dJointDisable(w);
+    welds_[f] = w;
+    welded_[f] = false;
+  }
+}
+
+void OdeBackend::destroy_world() noexcept {
+  for (auto& s : spheres_) {
+    if (s) dGeomDestroy(s);
+    s = nullptr;
+  }
+  if (ground_) dGeomDestroy(ground_);
+  ground_ = nullptr;
+  if (contact_group_) dJointGroupDestroy(contact_group_);
+  contact_group_ = nullptr;
+  if (world_) dWorldDestroy(world_);  // also destroys bodies and the other joints
+  world_ = nullptr;
+  bodies_.fill(nullptr);
+  planes_.fill(nullptr);
+  hinges_.fill(nullptr);
+  welds_.fill(nullptr);
+  welded_.fill(false);
+}
+
+void OdeBackend::reset(const InitialState& initial) {
+  if (!model_) throw std::logic_error("ode: reset() called before load()");
+  const RobotModel& m = *model_;
+  if (initial.base_link >= m.links().size())
+    throw std::invalid_argument("ode: reset(): base_link " + std::to_string(initial.base_link) +
+                                " out of range (the robot has " + std::to_string(m.links().size()) +
+                                " links)");
+  for (std::size_t j = 0; j < m.joints().size(); ++j)
+    if (!std::isfinite(initial.theta_rad[j]))
+      throw std::invalid_argument("ode: reset(): initial angle of joint \"" + m.joints()[j].name +
+                                  "\" is not finite");
+  ensure_ode_thread_data();
+  ready_ = false;
+  // A fresh world every reset: identical runs start from identical engine state, and a world
+  // left behind by an engine error is never stepped again.
+  destroy_world();
+  try {
+    build_world();
+    place(initial);
+  } catch (const EngineError& e) {
+    destroy_world();
+    throw std::runtime_error(std::string("ode: reset failed: ") + e.what());
+  }
+  t_s_ = 0.0;
+  sequence_ = 0;
+  hinge_torque_nm_.fill(0.0);
+  in_contact_.fill(false);
+  cell_force_n_.fill(0.0);
+  contact_feedback_ = {};
+  weld_feedback_ = {};
+  fault_ = Status::ok;
+  ready_ = true;
+}
+
+void OdeBackend::place(const InitialState& initial) {
+  const RobotModel& m = *model_;
+  LinkPoses poses{};
+  forward_kinematics(m, initial.base_link, initial.base_pose,
+                     std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses);
+  const auto& links = m.links();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const Vec2 c = poses[i].apply(links[i].com_m);
+    initial_com_m_[i] = c;
+    dBodySetPosition(bodies_[i], c.x, c.y, 0.0);
+    set_planar_rotation(bodies_[i], poses[i].angle_rad);
+    dBodySetLinearVel(bodies_[i], 0.0, 0.0, 0.0);
+    dBodySetAngularVel(bodies_[i], 0.0, 0.0, 0.0);
+  }
+  // The hinge anchors were fixed in each body in the reference pose; if the posture is
+  // consistent both bodies now put the anchor at the same point.
+  for (std::size_t j = 0; j < m.joints().size(); ++j) {
+    dVector3 a1, a2;
+    dJointGetHingeAnchor(hinges_[j], a1);
+    dJointGetHingeAnchor2(hinges_[j], a2);
+    const double gap = std::hypot(a1[0] - a2[0], a1[1] - a2[1]);
+    if (!(gap < 1e-9))
+      throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " +
+                               std::to_string(gap) + " m apart (inconsistent forward kinematics)");
+  }
+  for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment_.contact == ContactMode::welded);
+}
+
+void OdeBackend::set_weld(std::size_t foot, bool on) {
+  if (on) {
+    dJointSetFixed(welds_[foot]);  // fix the foot where it is now
+    dJointEnable(welds_[foot]);
+  } else {
+    dJointDisable(welds_[foot]);
+    weld_feedback_[foot] = {};
+  }
+  welded_[foot] = on;
+  // A welded foot pins the whole tree to the plane; the Plane2D rows would then duplicate
+  // the weld's out-of-plane rows, so they are switched off while any foot is welded.
+  bool any = false;
+  for (std::size_t f = 0; f < model_->feet().size(); ++f) any = any || welded_[f];
+  for (dJointID p : planes_) {
+    if (!p) continue;
+    if (any)
+      dJointDisable(p);
+    else
+      dJointEnable(p);
+  }
+}
+
+bool OdeBackend::foot_welded(std::size_t link) const noexcept {
+  const auto& feet = model_->feet();
+  for (std::size_t f = 0; f < feet.size(); ++f)
+    if (feet[f].link == link && welded_[f]) return true;
+  return false;
+}
+
+void OdeBackend::step_once(double h) {
+  const RobotModel& m = *model_;
+  dJointGroupEmpty(contact_group_);
+  const auto& cells = m.load_cells();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    in_contact_[c] = false;
+    if (foot_welded(cells[c].link)) continue;
+    dContact contact{};
+    if (dCollide(spheres_[c], ground_, 1, &contact.geom, sizeof(dContact)) < 1) continue;
+    // Normal as a spring-damper; one friction direction along x (a second one, along z,
+    // would only duplicate the plane constraint); Coulomb box scaled by the normal force.
+    contact.surface.mode =
+        dContactSoftERP | dContactSoftCFM | dContactMu2 | dContactFDir1 | dContactApprox1_1;
+    contact.surface.mu = std::isinf(environment_.friction) ? dInfinity : environment_.friction;
+    contact.surface.mu2 = 0.0;
+    contact.surface.soft_erp = contact_erp_;
+    contact.surface.soft_cfm = contact_cfm_;
+    contact.fdir1[0] = 1.0;
+    dJointID j = dJointCreateContact(world_, contact_group_, &contact);
+    dJointAttach(j, bodies_[cells[c].link], nullptr);
+    dJointSetFeedback(j, &contact_feedback_[c]);
+    in_contact_[c] = true;
+  }
+  for (std::size_t j = 0; j < m.joints().size(); ++j)
+    if (hinge_torque_nm_[j] != 0.0) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
+  if (external_link_ != RobotModel::npos)
+    dBodyAddForce(bodies_[external_link_], environment_.external_force_n.x, environment_.external_force_n.y,
+                  0.0);
+
+  if (dWorldStep(world_, h) == 0) throw EngineError("ODE dWorldStep failed (out of step memory)");
+  project_planar();
+  update_cell_forces();
+}
+
+void OdeBackend::project_planar() noexcept {
+  // Remove round-off drift out of the plane (ODE's Plane2D does not correct orientation).
+  for (std::size_t i = 0; i < model_->links().size(); ++i) {
+    dBodyID b = bodies_[i];
+    const dReal* p = dBodyGetPosition(b);
+    if (p[2] != 0.0) dBodySetPosition(b, p[0], p[1], 0.0);
+    const dReal* q = dBodyGetQuaternion(b);
+    if (q[1] != 0.0 || q[2] != 0.0) {
+      const double n = std::hypot(q[0], q[3]);
+      if (n > 0.0) {
+        const dQuaternion qp = {q[0] / n, 0.0, 0.0, q[3] / n};
+        dBodySetQuaternion(b, qp);
+      }
+    }
+    const dReal* v = dBodyGetLinearVel(b);
+    if (v[2] != 0.0) dBodySetLinearVel(b, v[0], v[1], 0.0);
+    const dReal* w = dBodyGetAngularVel(b);
+    if (w[0] != 0.0 || w[1] != 0.0) dBodySetAngularVel(b, 0.0, 0.0, w[2]);
+  }
+}
+
+void OdeBackend::update_cell_forces() noexcept {
+  const RobotModel& m = *model_;
+  const auto& cells = m.load_cells();
+  for (std::size_t c = 0; c < cells.size(); ++c)
+    cell_force_n_[c] = in_contact_[c] ? contact_feedback_[c].f1[1] : 0.0;  // ground on foot, +y
+  // Welded feet: split the weld reaction (force at the CoM, torque about the CoM) into the
+  // vertical forces at the two cells (MODEL.md §2.5 with foot mass).
+  const auto& feet = m.feet();
+  for (std::size_t f = 0; f < feet.size(); ++f) {
+    if (!welded_[f]) continue;
+    const dJointFeedback& fb = weld_feedback_[f];
+    const Pose2 pose = body_pose(feet[f].link);
+    const dReal* com = dBodyGetPosition(bodies_[feet[f].link]);
+    const Vec2 a = pose.apply(cells[feet[f].inner_cell].position_m);
+    const Vec2 b = pose.apply(cells[feet[f].outer_cell].position_m);
+    const CellPair split = split_vertical_load({fb.f1[0], fb.f1[1]}, fb.t1[2], {com[0], com[1]}, a, b);
+    cell_force_n_[feet[f].inner_cell] = split.a;
+    cell_force_n_[feet[f].outer_cell] = split.b;
+  }
+}
+
+Status OdeBackend::check_state() const noexcept {
+  Status s = Status::ok;
+  for (std::size_t i = 0; i < model_->links().size(); ++i) {
+    const dReal* p = dBodyGetPosition(bodies_[i]);
+    const dReal* q = dBodyGetQuaternion(bodies_[i]);
+    const dReal* v = dBodyGetLinearVel(bodies_[i]);
+    const dReal* w = dBodyGetAngularVel(bodies_[i]);
+    if (!finite3(p) || !finite3(v) || !finite3(w) || !std::isfinite(q[0]) || !std::isfinite(q[3]))
+      return Status::not_finite;
+    if (norm3(p) > kMaxDistance_m || norm3(v) > kMaxSpeed_mps || norm3(w) > kMaxAngularSpeed_radps)
+      s = Status::runaway;
+  }
+  for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
+    if (!std::isfinite(cell_force_n_[c])) return Status::not_finite;
+  return s;
+}
+
+Pose2 OdeBackend::body_pose(std::size_t link) const noexcept {
+  const dReal* p = dBodyGetPosition(bodies_[link]);
+  const dReal* q = dBodyGetQuaternion(bodies_[link]);
+  Pose2 pose;
+  pose.angle_rad = 2.0 * std::atan2(q[3], q[0]);
+  if (pose.angle_rad > M_PI) pose.angle_rad -= 2.0 * M_PI;
+  if (pose.angle_rad <= -M_PI) pose.angle_rad += 2.0 * M_PI;
+  pose.position = Vec2{p[0], p[1]} - rotate(model_->links()[link].com_m, pose.angle_rad);
+  return pose;
+}
+
+Status OdeBackend::advance(double dt_s) noexcept {
+  if (!ready_) return Status::not_configured;
+  if (fault_ != Status::ok) return fault_;
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) return Status::not_configured;
+  if (dt_s == 0.0) return Status::ok;
+  const double h = params_.physics_step_s;
+  // Normally dt == h (the runner calls once per physics step); a longer dt is split into
+  // equal steps no longer than h.
+  const double ratio = dt_s / h;
+  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(ratio - 1e-9)));
+  const double sub = n == 1 ? dt_s : dt_s / static_cast<double>(n);
+  try {
+    ensure_ode_thread_data();  // a no-op unless this thread has never used ODE
+    for (std::uint64_t i = 0; i < n; ++i) {
+      step_once(sub);
+      t_s_ += sub;
+      const Status s = check_state();
+      if (s != Status::ok) {
+        fault_ = s;
+        return s;
+      }
+    }
+  } catch (...) {
+    fault_ = Status::engine_error;
+    return fault_;
+  }
+  return Status::ok;
+}
+
+Status OdeBackend::read(SensorFrame& frame) noexcept {
+  if (!ready_) return Status::not_configured;
+  const RobotModel& m = *model_;
+  Status s = fault_;
+  frame.t_s = t_s_;
+  frame.sequence = ++sequence_;
+  frame.theta_rad.fill(0.0);
+  frame.theta_dot_radps.fill(0.0);
+  frame.cell_force_n.fill(0.0);
+  try {
+    const auto& joints = m.joints();
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      frame.theta_rad[j] = joints[j].theta_from_q(dJointGetHingeAngle(hinges_[j]));
+      frame.theta_dot_radps[j] = joints[j].angle_sign * dJointGetHingeAngleRate(hinges_[j]);
+      if (s == Status::ok && !(std::isfinite(frame.theta_rad[j]) && std::isfinite(frame.theta_dot_radps[j])))
+        s = Status::not_finite;
+    }
+  } catch (...) {
+    s = Status::engine_error;
+  }
+  for (std::size_t c = 0; c < m.load_cells().size(); ++c) {
+    frame.cell_force_n[c] = cell_force_n_[c];
+    if (s == Status::ok && !std::isfinite(cell_force_n_[c])) s = Status::not_finite;
+  }
+  frame.status = kSensorSimulated;
+  return s;
+}
+
+Status OdeBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
+  if (!ready_) return Status::not_configured;
+  const RobotModel& m = *model_;
+  Status s = Status::ok;
+  const bool torque_mode = command.mode == ActuatorMode::torque;
+  for (std::size_t j = 0; j < m.joints().size(); ++j) {
+    double tau = torque_mode ? command.tau_nm[j] : 0.0;
+    if (!std::isfinite(tau)) {  // never let a NaN into the engine state
+      s = Status::not_finite;
+      tau = 0.0;
+    }
+    hinge_torque_nm_[j] = m.joints()[j].hinge_torque(tau);
+  }
+  if (environment_.contact == ContactMode::welded && fault_ == Status::ok) {
+    try {
+      for (std::size_t f = 0; f < m.feet().size(); ++f)
+        if (contacts.weld[f] != welded_[f]) set_weld(f, contacts.weld[f]);
+    } catch (...) {
+      fault_ = Status::engine_error;
+    }
+  }
+  return fault_ != Status::ok ? fault_ : s;
+}
+
+bool OdeBackend::ground_truth(LinkPoses& poses) const noexcept {
+  if (!ready_ || fault_ == Status::engine_error) return false;
+  for (std::size_t i = 0; i < model_->links().size(); ++i) poses[i] = body_pose(i);
+  return true;
+}
+
+BackendInfo OdeBackend::describe() const {
+  BackendInfo info;
+  info.name = "ode";
+  info.engine = "ODE";
+  info.engine_version = ZMPCTL_ODE_VERSION;
+  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  info.honoured = {"slope_rad",           "gravity_mps2", "external_force_n",
+                   "external_force_link", "friction",     "contact"};
+  info.physics_step_s = params_.physics_step_s;
+  if (model_) {
+    const auto& links = model_->links();
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      BuiltLink b;
+      b.name = links[i].name;
+      if (bodies_[i]) {
+        dMass mass;
+        dBodyGetMass(bodies_[i], &mass);
+        b.mass_kg = mass.mass;
+        b.inertia_kgm2 = mass.I[2 * 4 + 2];  // I_zz (ODE stores a 3x4 matrix)
+        b.com_m = ready_ ? initial_com_m_[i] : links[i].com_m;
+      } else {
+        b.mass_kg = links[i].mass_kg;
+        b.inertia_kgm2 = links[i].inertia_kgm2;
+        b.com_m = links[i].com_m;
+      }
+      info.links.push_back(b);
+    }
+  }
+  return info;
+}
+
+}  // namespace zmpctl::ode

@@ -1,0 +1,73 @@
+#pragma once
+// The ODE physics backend (MODEL.md §5): a planar robot built from the engine-neutral
+// RobotModel, stepped with dWorldStep, with unilateral sphere contacts at the load cells or
+// welded feet.
+#include <ode/ode.h>
+
+#include <array>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+
+#include "ode_params.hpp"
+#include "zmpctl/backend.hpp"
+
+namespace zmpctl::ode {
+
+class OdeBackend final : public Backend {
+ public:
+  explicit OdeBackend(const nlohmann::json& params);
+  ~OdeBackend() override;
+  OdeBackend(const OdeBackend&) = delete;
+  OdeBackend& operator=(const OdeBackend&) = delete;
+
+  void load(const RobotModel& model, const Environment& environment) override;
+  void reset(const InitialState& initial) override;
+  Status read(SensorFrame& frame) noexcept override;
+  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  Status advance(double dt_s) noexcept override;
+  double physics_step_s() const noexcept override { return params_.physics_step_s; }
+  bool ground_truth(LinkPoses& poses) const noexcept override;
+  BackendInfo describe() const override;
+
+ private:
+  void build_world();  // bodies and joints in the reference pose (hinge q = 0 there)
+  void destroy_world() noexcept;
+  void place(const InitialState& initial);  // move bodies to the initial posture, at rest
+  void set_weld(std::size_t foot, bool on);
+  void step_once(double h);  // may throw EngineError (from ODE's handlers)
+  void project_planar() noexcept;
+  Status check_state() const noexcept;
+  void update_cell_forces() noexcept;
+  Pose2 body_pose(std::size_t link) const noexcept;
+  bool foot_welded(std::size_t link) const noexcept;
+
+  OdeParams params_;
+  std::optional<RobotModel> model_;
+  Environment environment_;
+  std::size_t external_link_ = RobotModel::npos;
+  double contact_erp_ = 0.0;  // soft_erp/soft_cfm of the contacts for physics_step_s
+  double contact_cfm_ = 0.0;
+
+  dWorldID world_ = nullptr;
+  dJointGroupID contact_group_ = nullptr;
+  dGeomID ground_ = nullptr;
+  std::array<dBodyID, kMaxLinks> bodies_{};
+  std::array<dJointID, kMaxLinks> planes_{};  // Plane2D on each root link (nullptr elsewhere)
+  std::array<dJointID, kMaxJoints> hinges_{};
+  std::array<dGeomID, kMaxCells> spheres_{};
+  std::array<dJointID, kMaxFeet> welds_{};
+  std::array<bool, kMaxFeet> welded_{};
+  std::array<dJointFeedback, kMaxCells> contact_feedback_{};
+  std::array<dJointFeedback, kMaxFeet> weld_feedback_{};
+  std::array<bool, kMaxCells> in_contact_{};
+  std::array<double, kMaxCells> cell_force_n_{};
+  std::array<double, kMaxJoints> hinge_torque_nm_{};  // u = angle_sign·τ, held between writes
+  std::array<Vec2, kMaxLinks> initial_com_m_{};       // CoMs as placed by the last reset
+
+  double t_s_ = 0.0;
+  std::uint64_t sequence_ = 0;
+  bool ready_ = false;         // load + reset done
+  Status fault_ = Status::ok;  // latched engine fault, cleared by reset
+};
+
+}  // namespace zmpctl::ode

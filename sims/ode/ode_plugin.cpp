@@ -1,0 +1,25 @@
+// Plugin ABI export of the ODE backend (plugin.hpp).
+#include <nlohmann/json.hpp>
+
+#include "ode_backend.hpp"
+#include "ode_params.hpp"
+#include "zmpctl/plugin.hpp"
+
+namespace {
+
+zmpctl_plugin_descriptor ode_descriptor() {
+  return zmpctl_plugin_descriptor{
+      zmpctl::kPluginAbiVersion,
+      sizeof(zmpctl_plugin_descriptor),
+      "ode",
+      "backend",
+      "0.1.0",
+      "ODE " ZMPCTL_ODE_VERSION " rigid-body simulation (dWorldStep, planar, sphere contacts or welded feet)",
+      zmpctl::ode::kParamsSchema,
+      R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])",
+  };
+}
+
+}  // namespace
+
+ZMPCTL_PLUGIN(zmpctl::Backend, zmpctl::ode::OdeBackend, ode_descriptor())

@@ -1,0 +1,143 @@
+// The command line contract of DESIGN.md: outputs, exit codes 0 / 1 / 2, messages.
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+
+namespace {
+
+std::string zmpctl_bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : (zmpctl::test::binary_path("bin/zmpctl").string());
+}
+std::string scenario(const std::string& name) {
+  return zmpctl::test::source_path("configs/scenarios/" + name).string();
+}
+std::string read_file(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+std::vector<std::string> csv_header(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::stringstream ss(line);
+  std::string c;
+  while (std::getline(ss, c, ',')) cols.push_back(c);
+  return cols;
+}
+std::size_t csv_rows(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(in, line)) ++n;
+  return n - 1;
+}
+
+}  // namespace
+
+TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and exits 0") {
+  const auto out = zmpctl::test::temp_dir("cli-run");
+  std::string output;
+  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+                                               " --set run.duration_s=2 --set environment.slope_rad=0.1 --out " +
+                                               out.string(),
+                                           &output);
+  INFO(output);
+  REQUIRE(rc == 0);
+  const auto cols = csv_header(out / "log.csv");
+  for (const char* c : {"t", "phase", "support", "cop", "cop_ref", "phi", "com_x", "q.ankle", "qd.ankle",
+                        "tau.ankle", "f.toe", "f.heel"})
+    CHECK_MESSAGE(std::find(cols.begin(), cols.end(), c) != cols.end(), c);
+  CHECK(csv_rows(out / "log.csv") == 200);  // 2 s at 1 ms, every 10th tick
+  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  CHECK(summary["fell"] == false);
+  CHECK(summary["exit_code"] == 0);
+  CHECK(summary["backend"]["name"] == "ode");
+  CHECK(summary["phases"][0]["phase"] == "balance");
+  CHECK(summary["plugins"].size() >= 3);
+  const auto resolved = nlohmann::json::parse(read_file(out / "config.resolved.json"));
+  CHECK(resolved["environment"]["slope_rad"] == 0.1);
+  CHECK(resolved["robot"]["name"] == "single_link_l010");  // inlined: the run can be repeated exactly
+  // The resolved config runs again, unchanged, to the same result.
+  const auto out2 = zmpctl::test::temp_dir("cli-rerun");
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + (out / "config.resolved.json").string() + " --out " +
+                                    out2.string()) == 0);
+  CHECK(read_file(out / "log.csv") == read_file(out2 / "log.csv"));
+}
+
+TEST_CASE("bad input exits 2 with the file, pointer and hint; validate lists every error") {
+  std::string output;
+  int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+                                         " --set environment.slope_radd=0.1 --set run.duration_s=-1",
+                                     &output);
+  CHECK(rc == 2);
+  CHECK(output.find("balance.json: /environment/slope_radd: unknown key") != std::string::npos);
+  CHECK(output.find("did you mean \"slope_rad\"?") != std::string::npos);
+  CHECK(output.find("/run/duration_s: out of range") != std::string::npos);
+  rc = zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario("balance.json") +
+                                     " --set phases.balance.laws.ankle.params.kpp=3 --set environment.friction=-1",
+                                 &output);
+  CHECK(rc == 2);
+  CHECK(output.find("/phases/balance/laws/ankle/params/kpp") != std::string::npos);
+  CHECK(output.find("/environment/friction") != std::string::npos);
+  CHECK(output.find("2 errors") != std::string::npos);
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario("balance.json")) == 0);
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " run /nonexistent.json", &output) == 2);
+  CHECK(output.find("cannot open file") != std::string::npos);
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " run", &output) == 2);  // missing argument
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " frobnicate", &output) == 2);
+}
+
+TEST_CASE("a fall exits 1 and the log is complete up to that moment") {
+  const auto out = zmpctl::test::temp_dir("cli-fall");
+  std::string output;
+  // Gains far below the stability condition (5), explicitly allowed: the robot falls.
+  const int rc = zmpctl::test::run_command(
+      zmpctl_bin() + " run " + scenario("balance.json") +
+          " --set phases.balance.laws.ankle.params.kp=1 --set phases.balance.laws.ankle.params.kd=0.1"
+          " --set phases.balance.laws.ankle.params.allow_unstable=true --set run.log_every=1 --out " + out.string(),
+      &output);
+  INFO(output);
+  CHECK(rc == 1);
+  CHECK(output.find("the robot fell at t = ") != std::string::npos);
+  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  CHECK(summary["fell"] == true);
+  const double t_end = summary["t_end_s"].get<double>();
+  CHECK(t_end > 0.1);
+  CHECK(t_end < 5.0);
+  // One row per tick up to the fall.
+  CHECK(static_cast<double>(csv_rows(out / "log.csv")) == doctest::Approx(t_end / 1e-3 + 1).epsilon(0.01));
+}
+
+TEST_CASE("a simulation that blows up stops with exit 1 naming the time and the signal") {
+  const auto out = zmpctl::test::temp_dir("cli-blowup");
+  std::string output;
+  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance_welded.json") +
+                                               " --set environment.external_force_n=[100000,0]"
+                                               " --set phases.balance.laws.ankle.params.allow_unstable=true --out " + out.string(),
+                                           &output);
+  INFO(output);
+  CHECK(rc == 1);
+  CHECK(output.find("simulation blew up at t = ") != std::string::npos);
+  CHECK(output.find("qd.ankle") != std::string::npos);
+  CHECK(std::filesystem::exists(out / "log.csv"));
+  CHECK(std::filesystem::exists(out / "summary.json"));
+}
+
+TEST_CASE("zmpctl plugins lists the installed plugins with kind, version and parameters") {
+  std::string output;
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " plugins", &output) == 0);
+  for (const char* p : {"backend  ode", "estimator  cop_estimator", "law  cop_balance", "interpolator  linear",
+                        "interpolator  minimum_jerk", "interpolator  raised_cosine"})
+    CHECK_MESSAGE(output.find(p) != std::string::npos, p);
+  CHECK(output.find("kp") != std::string::npos);
+}

@@ -1,0 +1,13 @@
+// The ABI function says 1 but the descriptor says 2 (a plugin assembled from mixed headers).
+#include "dummy_law.hpp"
+
+namespace {
+constexpr zmpctl_plugin_descriptor make() {
+  zmpctl_plugin_descriptor d = zmpctl::test::dummy_descriptor("descriptor_abi");
+  d.abi_version = 2;
+  return d;
+}
+constexpr zmpctl_plugin_descriptor kDescriptor = make();
+}  // namespace
+
+ZMPCTL_PLUGIN(zmpctl::ControlLaw, zmpctl::test::DummyLaw, kDescriptor)
