@@ -10,6 +10,8 @@ namespace {
 struct GuardNode {
   GuardSpec::Kind kind = GuardSpec::Kind::never;
   double value = 0.0;
+  double min_height_m = 0.0;
+  std::uint32_t phase = 0;  // entered
   SignalRef signal;
   std::size_t foot = 0;
   std::uint32_t law = 0, ref = 0;        // reference_done
@@ -50,8 +52,10 @@ struct PhaseMachine::Impl {
   std::vector<GuardNode> nodes;
   std::vector<std::uint32_t> children;  // indices into nodes, ranges per node
   std::vector<std::string> channels;    // global channel names (for reference())
-  std::array<bool, kMaxFeet> was_unloaded{};
+  std::array<bool, kMaxFeet> was_unloaded{};  // touchdown armed: unloaded (and high enough) since entry
   std::size_t n_feet = 0;
+  std::array<double, kMaxFeet> max_height{};  // highest sole height since entry
+  std::vector<std::uint64_t> entries;  // times each phase was entered
 
   std::uint32_t channel(const std::string& name) {
     for (std::uint32_t i = 0; i < channels.size(); ++i)
@@ -65,6 +69,7 @@ struct PhaseMachine::Impl {
     GuardNode node;
     node.kind = g.kind;
     node.value = g.value;
+    node.min_height_m = g.min_height_m;
     const RobotModel& model = sc.robot;
     switch (g.kind) {
       case GuardSpec::Kind::above:
@@ -86,6 +91,22 @@ struct PhaseMachine::Impl {
                       "a foot of robot \"" + model.name() + "\"", "\"" + g.signal + "\"",
                       near.empty() ? "" : "did you mean \"" + near + "\"?"});
           node.foot = 0;
+        }
+        break;
+      }
+      case GuardSpec::Kind::entered: {
+        bool found = false;
+        for (std::uint32_t i = 0; i < sc.phases.size(); ++i)
+          if (sc.phases[i].name == g.signal) {
+            node.phase = i;
+            found = true;
+          }
+        if (!found) {
+          std::vector<std::string> names;
+          for (const auto& q : sc.phases) names.push_back(q.name);
+          const std::string near = did_you_mean(g.signal, names);
+          issues.add({file, g.pointer + "/entered", "unknown phase", "the name of a phase", "\"" + g.signal + "\"",
+                      near.empty() ? "" : "did you mean \"" + near + "\"?"});
         }
         break;
       }
@@ -128,7 +149,9 @@ struct PhaseMachine::Impl {
       case GuardSpec::Kind::after: return elapsed >= n.value;
       case GuardSpec::Kind::above: return n.signal.read(s) > n.value;
       case GuardSpec::Kind::below: return n.signal.read(s) < n.value;
-      case GuardSpec::Kind::touchdown: return was_unloaded[n.foot] && s.feet[n.foot].loaded;
+      case GuardSpec::Kind::touchdown:
+        return was_unloaded[n.foot] && max_height[n.foot] >= n.min_height_m && s.feet[n.foot].loaded;
+      case GuardSpec::Kind::entered: return static_cast<double>(entries[n.phase]) >= n.value;
       case GuardSpec::Kind::liftoff: return !s.feet[n.foot].loaded;
       case GuardSpec::Kind::reference_done: {
         const auto& ref = phase.laws[n.law].refs[n.ref];
@@ -162,6 +185,7 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
   };
 
   impl_->phases.resize(sc.phases.size());
+  impl_->entries.assign(sc.phases.size(), 0);
   for (std::size_t pi = 0; pi < sc.phases.size(); ++pi) {
     const PhaseSpec& ps = sc.phases[pi];
     PhaseRuntime& rt = impl_->phases[pi];
@@ -305,6 +329,7 @@ double PhaseMachine::reference(std::uint32_t channel) const noexcept {
 
 void PhaseMachine::start(const State& state) noexcept {
   history_size_ = 0;
+  std::fill(impl_->entries.begin(), impl_->entries.end(), 0);
   // The scenario loader guarantees the initial phase exists; index 0 if names_ is in file order.
   enter(initial_, state, JointTorques{});
 }
@@ -315,7 +340,11 @@ void PhaseMachine::enter(std::uint32_t phase, const State& state, const JointTor
   if (history_size_ < kMaxHistory) history_[history_size_++] = {state.t_s, phase};
   else ++history_dropped_;
   if (phase == kEnd) return;
-  for (std::size_t f = 0; f < impl_->n_feet; ++f) impl_->was_unloaded[f] = !state.feet[f].loaded;
+  ++impl_->entries[phase];
+  for (std::size_t f = 0; f < impl_->n_feet; ++f) {
+    impl_->was_unloaded[f] = !state.feet[f].loaded;
+    impl_->max_height[f] = state.feet[f].height_m;
+  }
   for (auto& law : impl_->phases[phase].laws) {
     for (std::size_t r = 0; r < law.refs.size(); ++r) {
       auto& ref = law.refs[r];
@@ -335,8 +364,10 @@ Status PhaseMachine::step(const State& state, const JointTorques& previous, Join
                           ContactRequest& contacts) noexcept {
   out = JointTorques{};
   if (current_ == kEnd) return Status::ok;
-  for (std::size_t f = 0; f < impl_->n_feet; ++f)
+  for (std::size_t f = 0; f < impl_->n_feet; ++f) {
     if (!state.feet[f].loaded) impl_->was_unloaded[f] = true;
+    impl_->max_height[f] = std::max(impl_->max_height[f], state.feet[f].height_m);
+  }
   // Exits: the first guard that holds wins; at most one transition per tick.
   const PhaseRuntime* phase = &impl_->phases[current_];
   const double elapsed = state.t_s - entered_s_;

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "json_reader.hpp"
+#include "phase_templates.hpp"
 
 namespace zmpctl {
 
@@ -106,18 +107,18 @@ GuardSpec read_guard(const nlohmann::json& j, const std::string& file, const std
   g.pointer = pointer;
   JsonReader r(j, file, pointer, issues);
   if (!r.ok()) return g;
-  static const std::vector<std::string> kinds = {"after_s", "signal", "touchdown", "liftoff", "reference_done", "all", "any"};
+  static const std::vector<std::string> kinds = {"after_s", "signal", "touchdown", "liftoff", "reference_done", "entered", "all", "any"};
   std::string kind;
   for (const auto& k : kinds)
     if (r.has(k)) {
       if (!kind.empty() && !(kind == "signal")) {
-        r.error(k, "a guard has one kind", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, all, any",
+        r.error(k, "a guard has one kind", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
                 "both \"" + kind + "\" and \"" + k + "\"", "combine guards with \"all\" or \"any\"");
       }
       if (kind.empty()) kind = k;
     }
   if (kind.empty()) {
-    r.error("", "empty guard", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, all, any",
+    r.error("", "empty guard", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
             detail::describe_json(j), "");
     r.finish();
     return g;
@@ -137,6 +138,15 @@ GuardSpec read_guard(const nlohmann::json& j, const std::string& file, const std
   } else if (kind == "touchdown" || kind == "liftoff") {
     g.kind = kind == "touchdown" ? GuardSpec::Kind::touchdown : GuardSpec::Kind::liftoff;
     g.signal = r.string(kind, std::nullopt);
+    if (kind == "touchdown")
+      g.min_height_m = r.number("min_height_m", 0.0, Range::non_negative(),
+                                "the guard is armed once the foot has risen above this height in the phase");
+  } else if (kind == "entered") {
+    g.kind = GuardSpec::Kind::entered;
+    g.signal = r.string("entered", std::nullopt);
+    const double n = r.number("at_least", 1.0, Range{1.0, 1e9, false}, "number of times the phase was entered");
+    if (n != std::floor(n)) r.error("at_least", "not an integer", "a positive integer", std::to_string(n));
+    g.value = n;
   } else if (kind == "reference_done") {
     g.kind = GuardSpec::Kind::reference_done;
     g.signal = r.string(kind, std::nullopt);
@@ -324,9 +334,15 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     f->finish();
   }
 
-  // Phases.
-  if (auto ph = root.object("phases", true)) {
-    const nlohmann::json& phases = doc["phases"];
+  // Phases (templates "base"/"mirror"/"override" expanded first).
+  nlohmann::json expanded_phases;
+  if (doc.contains("phases")) expanded_phases = detail::expand_phase_templates(doc["phases"], file, issues);
+  std::optional<JsonReader> ph;
+  root.allow("phases");
+  if (!doc.contains("phases")) root.error("phases", "missing required key", "an object of phases keyed by name", "nothing");
+  else ph.emplace(expanded_phases, file, "/phases", issues);
+  if (ph && ph->ok()) {
+    const nlohmann::json& phases = expanded_phases;
     if (phases.is_object() && phases.empty()) ph->error("", "no phases", "at least one phase", "{}");
     if (phases.is_object()) {
       for (auto it = phases.begin(); it != phases.end(); ++it) {

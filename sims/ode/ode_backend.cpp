@@ -1,10 +1,12 @@
 #include "ode_backend.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "ode_runtime.hpp"
 #include "weld_split.hpp"
@@ -156,15 +158,18 @@ void OdeBackend::build_world() {
 }
 
 void OdeBackend::destroy_world() noexcept {
-  for (auto& s : spheres_) {
-    if (s) dGeomDestroy(s);
-    s = nullptr;
+  try {
+    for (dGeomID s : spheres_)
+      if (s) dGeomDestroy(s);
+    if (ground_) dGeomDestroy(ground_);
+    if (contact_group_) dJointGroupDestroy(contact_group_);
+    if (world_) dWorldDestroy(world_);  // also destroys bodies and the other joints
+  } catch (...) {
+    // ODE reported an error while tearing down; nothing is left to recover.
   }
-  if (ground_) dGeomDestroy(ground_);
+  spheres_.fill(nullptr);
   ground_ = nullptr;
-  if (contact_group_) dJointGroupDestroy(contact_group_);
   contact_group_ = nullptr;
-  if (world_) dWorldDestroy(world_);  // also destroys bodies and the other joints
   world_ = nullptr;
   bodies_.fill(nullptr);
   planes_.fill(nullptr);
@@ -298,7 +303,7 @@ void OdeBackend::step_once(double h) {
   update_cell_forces();
 }
 
-void OdeBackend::project_planar() noexcept {
+void OdeBackend::project_planar() {
   // Remove round-off drift out of the plane (ODE's Plane2D does not correct orientation).
   for (std::size_t i = 0; i < model_->links().size(); ++i) {
     dBodyID b = bodies_[i];
@@ -319,7 +324,7 @@ void OdeBackend::project_planar() noexcept {
   }
 }
 
-void OdeBackend::update_cell_forces() noexcept {
+void OdeBackend::update_cell_forces() {
   const RobotModel& m = *model_;
   const auto& cells = m.load_cells();
   for (std::size_t c = 0; c < cells.size(); ++c)
@@ -340,7 +345,7 @@ void OdeBackend::update_cell_forces() noexcept {
   }
 }
 
-Status OdeBackend::check_state() const noexcept {
+Status OdeBackend::check_state() const {
   Status s = Status::ok;
   for (std::size_t i = 0; i < model_->links().size(); ++i) {
     const dReal* p = dBodyGetPosition(bodies_[i]);
@@ -357,7 +362,7 @@ Status OdeBackend::check_state() const noexcept {
   return s;
 }
 
-Pose2 OdeBackend::body_pose(std::size_t link) const noexcept {
+Pose2 OdeBackend::body_pose(std::size_t link) const {
   const dReal* p = dBodyGetPosition(bodies_[link]);
   const dReal* q = dBodyGetQuaternion(bodies_[link]);
   Pose2 pose;
@@ -451,7 +456,11 @@ Status OdeBackend::write(const ActuatorCommand& command, const ContactRequest& c
 
 bool OdeBackend::ground_truth(LinkPoses& poses) const noexcept {
   if (!ready_ || fault_ == Status::engine_error) return false;
-  for (std::size_t i = 0; i < model_->links().size(); ++i) poses[i] = body_pose(i);
+  try {
+    for (std::size_t i = 0; i < model_->links().size(); ++i) poses[i] = body_pose(i);
+  } catch (...) {
+    return false;
+  }
   return true;
 }
 

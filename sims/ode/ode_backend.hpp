@@ -34,11 +34,13 @@ class OdeBackend final : public Backend {
   void destroy_world() noexcept;
   void place(const InitialState& initial);  // move bodies to the initial posture, at rest
   void set_weld(std::size_t foot, bool on);
-  void step_once(double h);  // may throw EngineError (from ODE's handlers)
-  void project_planar() noexcept;
-  Status check_state() const noexcept;
-  void update_cell_forces() noexcept;
-  Pose2 body_pose(std::size_t link) const noexcept;
+  // The helpers below call ODE and may throw EngineError (from ODE's handlers); the per-tick
+  // entry points catch it.
+  void step_once(double h);
+  void project_planar();
+  Status check_state() const;
+  void update_cell_forces();
+  Pose2 body_pose(std::size_t link) const;
   bool foot_welded(std::size_t link) const noexcept;
 
   OdeParams params_;

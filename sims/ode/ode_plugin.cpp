@@ -5,6 +5,10 @@
 #include "ode_params.hpp"
 #include "zmpctl/plugin.hpp"
 
+#ifndef ZMPCTL_ODE_VERSION
+#define ZMPCTL_ODE_VERSION "unknown"
+#endif
+
 namespace {
 
 zmpctl_plugin_descriptor ode_descriptor() {

@@ -46,9 +46,10 @@ struct LawSpec {
 
 /// Guard expression on the state; evaluated by the phase machine every tick.
 struct GuardSpec {
-  enum class Kind { after, above, below, touchdown, liftoff, reference_done, all, any, never } kind = Kind::never;
-  double value = 0.0;           ///< seconds (after) or threshold (above/below)
-  std::string signal;           ///< above/below: signal name; touchdown/liftoff: foot; reference_done: "law.channel"
+  enum class Kind { after, above, below, touchdown, liftoff, reference_done, entered, all, any, never } kind = Kind::never;
+  double value = 0.0;           ///< seconds (after), threshold (above/below), count (entered)
+  double min_height_m = 0.0;    ///< touchdown: armed only once the foot rose above this
+  std::string signal;           ///< above/below: signal; touchdown/liftoff: foot; reference_done: "law.channel"; entered: phase
   std::vector<GuardSpec> children;  ///< all/any
   std::string pointer;
 };
