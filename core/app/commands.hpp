@@ -15,6 +15,7 @@ struct RunOptions {
 int cmd_run(const RunOptions& options);
 int cmd_validate(const RunOptions& options);
 int cmd_plugins(bool json);
+int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
 
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.
 int report_setup_error(const std::exception& e);

@@ -31,6 +31,13 @@ int main(int argc, char** argv) {
   auto* plugins = app.add_subcommand("plugins", "list every plugin found, with kind, version and parameters");
   plugins->add_flag("--json", plugins_json, "print as JSON");
 
+  std::vector<std::string> plot_runs;
+  std::string plot_out, plot_title;
+  auto* plot = app.add_subcommand("plot", "draw the paper's figures (CoP, CoM x, phi vs time) from runs, overlaid");
+  plot->add_option("runs", plot_runs, "output directories of `zmpctl run`")->required();
+  plot->add_option("--out", plot_out, "directory for cop.png, com_x.png, phi.png (default: the first run's)");
+  plot->add_option("--title", plot_title, "figure title prefix");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -42,5 +49,6 @@ int main(int argc, char** argv) {
   if (*run) return zmpctl::app::cmd_run(run_opts);
   if (*validate) return zmpctl::app::cmd_validate(validate_opts);
   if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
+  if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
   return zmpctl::kExitBadInput;
 }

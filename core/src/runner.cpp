@@ -4,6 +4,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "zmpctl/posture.hpp"
+
 namespace zmpctl {
 
 namespace {
@@ -79,6 +81,22 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
   } catch (const std::exception& e) {
     issues.add({file, "/phases", e.what(), "", "", ""});
   }
+  // Initial posture: as written, or solved from the environment ("balanced").
+  for (std::size_t j = 0; j < model.joints().size(); ++j) {
+    auto it = scenario.initial.joint_angles_rad.find(model.joints()[j].name);
+    initial_.theta_rad[j] = it == scenario.initial.joint_angles_rad.end() ? 0.0 : it->second;
+  }
+  initial_.base_link = model.link_index(scenario.initial.base_link);
+  if (initial_.base_link == RobotModel::npos) initial_.base_link = model.root_link();
+  if (scenario.initial.balanced) {
+    const PostureResult p =
+        balanced_posture(model, scenario.environment, initial_.base_link, initial_.theta_rad, scenario.initial.cop_m);
+    if (!p.converged)
+      issues.add({file, "/initial/balanced", "no balanced posture found near the given joint angles",
+                  "a posture with every foot flat and the static CoP at " + std::to_string(scenario.initial.cop_m) + " m",
+                  "residual " + std::to_string(p.residual), "give initial.joint_angles_rad closer to a standing posture"});
+    initial_.theta_rad = p.theta_rad;
+  }
   issues.throw_if_any();
 
   actuator_ = ActuatorOutput(model, scenario.actuator, scenario.run.control_period_s);
@@ -103,15 +121,7 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
 Runner::~Runner() = default;
 
 void Runner::start() {
-  InitialState init;
-  const RobotModel& model = scenario_.robot;
-  for (std::size_t j = 0; j < model.joints().size(); ++j) {
-    auto it = scenario_.initial.joint_angles_rad.find(model.joints()[j].name);
-    init.theta_rad[j] = it == scenario_.initial.joint_angles_rad.end() ? 0.0 : it->second;
-  }
-  init.base_link = model.link_index(scenario_.initial.base_link);
-  if (init.base_link == RobotModel::npos) init.base_link = model.root_link();
-  backend_->reset(init);
+  backend_->reset(initial_);
   info_ = backend_->describe();
   tick_ = 0;
   over_ = false;

@@ -314,6 +314,8 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     s.initial.base_link = in->string("base_link", robot_ok && !s.robot.feet().empty() ? s.robot.links()[s.robot.feet().front().link].name : std::string());
     if (robot_ok && s.robot.link_index(s.initial.base_link) == RobotModel::npos)
       in->error("base_link", "unknown link", "a link of the robot", "\"" + s.initial.base_link + "\"");
+    s.initial.balanced = in->boolean("balanced", false);
+    s.initial.cop_m = in->number("cop_m", 0.0, Range::between(-1.0, 1.0), "static CoP of the balanced posture, m");
     if (auto q = in->object("joint_angles_rad", false)) {
       if (robot_ok) {
         for (const auto& n : s.robot.joint_names())

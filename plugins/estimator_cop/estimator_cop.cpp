@@ -200,6 +200,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
   }
 
   void reset(const zmpctl::SensorFrame& frame) noexcept override {
+    active_base_ = base_link_;
     for (std::size_t j = 0; j < zmpctl::kMaxJoints; ++j)
       rate_[j] = j < n_joints_ ? frame.theta_dot_radps[j] : 0.0;
     std::array<double, zmpctl::kMaxFeet> force{};
@@ -286,8 +287,11 @@ class CopEstimator final : public zmpctl::StateEstimator {
     out.phi_rad = phi * sway_scale_;
     out.phi_dot_radps = phi_dot * sway_scale_;
 
-    // CoM and sole heights from the encoders, base foot flat at its reference placement.
-    zmpctl::forward_kinematics(*model_, base_link_, zmpctl::Pose2{},
+    // CoM and sole heights from the encoders, base foot flat at its reference placement. In
+    // single support the stance foot is the base (so the swing foot's height is measured from
+    // the ground); in double support the last base is kept.
+    if (n_loaded == 1) active_base_ = foot_link_[last_loaded];
+    zmpctl::forward_kinematics(*model_, active_base_, zmpctl::Pose2{},
                                std::span<const double>(out.theta_rad.data(), n_joints_), poses_);
     const zmpctl::Vec2 com = zmpctl::center_of_mass(*model_, poses_);
     out.com_x_m = com.x;
@@ -372,6 +376,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
   std::size_t n_plus_ = 0, n_minus_ = 0;
   double sway_scale_ = 0.0;
   std::size_t base_link_ = 0;
+  std::size_t active_base_ = 0;  // the foot assumed flat this tick
   std::array<double, zmpctl::kMaxCells> cell_x_{};
   std::array<zmpctl::Vec2, zmpctl::kMaxCells> cell_local_{};
   std::array<std::size_t, zmpctl::kMaxCells> cell_foot_{};

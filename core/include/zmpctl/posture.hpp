@@ -3,6 +3,7 @@
 /// and the static CoP at a target (0 = the ankle midpoint), computed from the environment so
 /// that one scenario serves every slope (MODEL.md §3.3: start at φ = α, P = 0).
 #include <array>
+#include <span>
 
 #include "zmpctl/environment.hpp"
 #include "zmpctl/model.hpp"

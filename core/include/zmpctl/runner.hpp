@@ -74,6 +74,7 @@ class Runner {
   BackendInfo info_;
   std::vector<PluginInfo> plugins_used_;
 
+  InitialState initial_{};
   std::size_t substeps_ = 1;
   double physics_dt_ = 0.0;
   std::uint64_t max_ticks_ = 0;

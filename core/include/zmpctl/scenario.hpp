@@ -71,7 +71,11 @@ struct PhaseSpec {
 
 struct InitialSpec {
   std::string base_link;                         ///< link resting at its reference placement
-  std::map<std::string, double> joint_angles_rad;  ///< θ per joint (missing: 0)
+  std::map<std::string, double> joint_angles_rad;  ///< θ per joint (missing: 0); the guess if balanced
+  /// Solve the posture from the environment: every foot flat at its reference placement,
+  /// at rest, static CoP at cop_m (MODEL.md §3.3: φ = α, P = 0 on any slope).
+  bool balanced = false;
+  double cop_m = 0.0;
   std::string pointer;
 };
 
