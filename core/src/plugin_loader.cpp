@@ -12,11 +12,17 @@
 
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
+// GCC 12 reports a false -Wmaybe-uninitialized inside <regex> (which valijson uses) when
+// building with -fsanitize (ZMPCTL_SANITIZE); the location is in these headers.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <regex>
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
+#pragma GCC diagnostic pop
 
 #include <dlfcn.h>
 
@@ -27,7 +33,6 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
-#include <regex>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -413,7 +418,9 @@ std::vector<std::string> property_names(const json* schema) {
   return names;
 }
 
-// One valijson error → one or more issues.
+// One valijson error → one or more issues. The common cases are recognised by valijson
+// 1.0's wording and rewritten with expected/found from the schema; anything else keeps
+// valijson's text (tidied), so a different valijson degrades the wording, not the pointer.
 void convert_error(const valijson::ValidationResults::Error& error, const json& params,
                    const json& schema, const std::string& file, const std::string& base,
                    std::vector<ConfigIssue>& out) {

@@ -1,0 +1,347 @@
+// Control law "cop_weight_shift": the double-support weight shift of paper Sec. III-B,
+//   τ_φ = −K_d φ' + K_p(φ_d − φ) + K_f τ_f,   τ_f' = P_d − P                     eq. (26)
+// (sign of the integrand as in (26)/(46), not (41)/(43); MODEL.md §3.1, §8.5), distributed to
+// the four joints [RA, RH, LH, LA] through the Jacobian of eq. (33)–(36) so that Jᵀτ = τ_φ
+// (eq. (37)), either by the paper-literal generalised inverse of eq. (38) with p = 0 or by the
+// load-weighted hip solution "HIPW" of MODEL.md §3.2 (the default).
+//
+// φ and φ' come from the State (eq. (25), computed by the estimator), P is state.cop_m and P_d
+// the reference channel "cop". The chain geometry (ℓ_B, L, x_f) is read from the robot model.
+// configure() also checks that the model's joint angles are the paper's (MODEL.md §2.2): the
+// reference-pose angles match the anchors, and moving along J keeps the chain closed. The joints
+// may be listed [RA, RH, LH, LA] or, mirrored, [LA, LH, RH, RA]; the law uses the paper's order.
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "weight_shift_math.hpp"
+#include "zmpctl/error.hpp"
+#include "zmpctl/kinematics.hpp"
+#include "zmpctl/law.hpp"
+#include "zmpctl/plugin.hpp"
+
+namespace {
+
+namespace ws = zmpctl::weight_shift;
+using zmpctl::ConfigError;
+using zmpctl::ConfigIssue;
+using zmpctl::RobotModel;
+using zmpctl::Vec2;
+
+constexpr const char* kSchema = R"json({
+  "$schema": "http://json-schema.org/draft-07/schema#",
+  "type": "object",
+  "additionalProperties": false,
+  "properties": {
+    "kd": {"type": "number", "minimum": 0, "maximum": 100000, "default": 5,
+           "description": "K_d of eq. (26), damping on the sway rate phi', N m s/rad"},
+    "kp": {"type": "number", "minimum": 0, "maximum": 100000, "default": 10,
+           "description": "K_p of eq. (26), stiffness about phi_d (phi at phase entry), N m/rad"},
+    "kf": {"type": "number", "minimum": 0, "maximum": 1000000, "default": 100,
+           "description": "K_f of eq. (26), gain on tau_f = integral of (P_d - P) dt, N m per (m s)"},
+    "distribution": {"type": "string", "enum": ["hip_weighted", "pseudo_inverse"], "maxLength": 32,
+                     "default": "hip_weighted",
+                     "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (MODEL.md 3.2); pseudo_inverse = eq. (38) with p = 0"},
+    "w_min": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
+              "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (MODEL.md 3.2), dimensionless"}
+  }
+})json";
+
+enum class Distribution { hip_weighted, pseudo_inverse };
+
+struct Params {
+  ws::Gains gains;
+  Distribution distribution = Distribution::hip_weighted;
+  double w_min = 0.02;
+};
+
+[[noreturn]] void bad(const std::string& pointer, const std::string& message,
+                      const std::string& expected, const nlohmann::json& found) {
+  throw ConfigError(ConfigIssue{"", pointer, message, expected, found.dump(), ""});
+}
+
+double number(const nlohmann::json& j, const char* key, double fallback) {
+  if (!j.contains(key)) return fallback;
+  const auto& v = j.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+    bad(std::string("/") + key, "bad value", "a finite number >= 0", v);
+  return v.get<double>();
+}
+
+Params parse(const nlohmann::json& j) {
+  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
+  Params p;
+  p.gains.kd = number(j, "kd", p.gains.kd);
+  p.gains.kp = number(j, "kp", p.gains.kp);
+  p.gains.kf = number(j, "kf", p.gains.kf);
+  p.w_min = number(j, "w_min", p.w_min);
+  if (!(p.w_min > 0.0 && p.w_min <= 1.0))
+    bad("/w_min", "bad value", "0 < w_min <= 1", j.at("w_min"));
+  if (j.contains("distribution")) {
+    const auto& v = j.at("distribution");
+    if (v == "hip_weighted") p.distribution = Distribution::hip_weighted;
+    else if (v == "pseudo_inverse") p.distribution = Distribution::pseudo_inverse;
+    else bad("/distribution", "unknown distribution", "\"hip_weighted\" or \"pseudo_inverse\"", v);
+  }
+  return p;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+double norm(Vec2 v) { return std::sqrt(zmpctl::dot(v, v)); }
+
+/// Difference of two angles, wrapped to (−π, π].
+double angle_diff(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
+
+constexpr std::array<const char*, 4> kRole = {"right ankle (RA)", "right hip (RH)", "left hip (LH)",
+                                              "left ankle (LA)"};
+constexpr std::array<std::string_view, 1> kReferences = {"cop"};
+
+class CopWeightShiftLaw final : public zmpctl::ControlLaw {
+ public:
+  explicit CopWeightShiftLaw(const nlohmann::json& params) : params_(parse(params)) {}
+
+  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
+    const RobotModel& model = ctx.model;
+    const std::string at = ctx.pointer + "/joints";
+    const std::string order_hint =
+        "list the joints in the paper's order [RA, RH, LH, LA], e.g. "
+        "[\"right_ankle\", \"right_hip\", \"left_hip\", \"left_ankle\"]";
+    if (joints.size() != 4)
+      throw ConfigError(ConfigIssue{ctx.file, at, "cop_weight_shift drives exactly four joints",
+                                    "4 joints [right ankle, right hip, left hip, left ankle]",
+                                    std::to_string(joints.size()) + " joint(s)", order_hint});
+    for (std::size_t k = 0; k < 4; ++k)
+      if (joints[k] >= model.joints().size())
+        throw ConfigError(ConfigIssue{ctx.file, at + "/" + std::to_string(k), "joint index out of range",
+                                      "< " + std::to_string(model.joints().size()),
+                                      std::to_string(joints[k]), ""});
+    if (!(ctx.control_period_s > 0.0) || !std::isfinite(ctx.control_period_s))
+      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "bad control period", "> 0 s",
+                                    num(ctx.control_period_s), ""});
+    for (std::size_t k = 0; k < 4; ++k) joint_[k] = joints[k];
+    // The chain may also be listed from the left ankle ([LA, LH, RH, RA], e.g. by a mirrored
+    // phase template that swaps "left"/"right"): the law works in the ground frame (x toward the
+    // left foot), so it restores the paper's order from the anchors.
+    if (anchor(model, 0).x > anchor(model, 3).x) {
+      std::swap(joint_[0], joint_[3]);
+      std::swap(joint_[1], joint_[2]);
+    }
+    dt_s_ = ctx.control_period_s;
+
+    check_chain(ctx, at, order_hint);
+    read_geometry(ctx, at);
+    check_reference_angles(ctx, at);
+    check_closure(ctx, at);
+    configured_ = true;
+  }
+
+  std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
+
+  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
+    if (!configured_) return;
+    const auto& g = params_.gains;
+    const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));
+    // τ_φ applied on the last tick, eq. (37); joints without a finite previous torque count 0.
+    double tau_phi_prev = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double t = previous.tau_nm[joint_[k]];
+      if (std::isfinite(t)) tau_phi_prev += jac[k] * t;
+    }
+    if (!std::isfinite(tau_phi_prev)) tau_phi_prev = 0.0;
+    const double phi = std::isfinite(state.phi_rad) ? state.phi_rad : 0.0;
+    const double phi_dot = std::isfinite(state.phi_dot_radps) ? state.phi_dot_radps : 0.0;
+    // Bumpless start (MODEL.md §3.1 REC): φ_d = φ, so the K_p term vanishes and
+    // τ_φ(t0) = −K_d φ' + K_f τ_f = τ_φ,prev.
+    phi_d_ = phi;
+    tau_f_ = 0.0;
+    if (g.kf > 0.0) tau_f_ = (tau_phi_prev + g.kd * phi_dot) / g.kf;
+    else if (g.kp > 0.0) phi_d_ = phi + (tau_phi_prev + g.kd * phi_dot) / g.kp;
+    cop_ref_m_ = state.cop_valid && std::isfinite(state.cop_m) ? state.cop_m : 0.0;
+    started_ = true;
+  }
+
+  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
+                        zmpctl::JointTorques& out) noexcept override {
+    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+    zmpctl::Status status = zmpctl::Status::ok;
+    if (!refs.empty()) cop_ref_m_ = refs[0].value;  // P_d; held at its last value otherwise
+    else status = zmpctl::Status::not_configured;
+    const auto& g = params_.gains;
+    const double p_d = cop_ref_m_;
+    const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));  // eq. (33)–(36)
+    const double tau_phi = -g.kd * state.phi_dot_radps + g.kp * (phi_d_ - state.phi_rad) +
+                           g.kf * tau_f_;  // eq. (26)
+    const ws::Vec4 tau =
+        params_.distribution == Distribution::hip_weighted
+            ? ws::hip_weighted(jac, tau_phi, ws::hip_weights(geometry_.half_stance_m, p_d, params_.w_min))
+            : ws::pseudo_inverse(jac, tau_phi);  // eq. (38), p = 0
+    bool finite = std::isfinite(p_d);
+    for (double t : tau) finite = finite && std::isfinite(t);
+    for (std::size_t k = 0; k < 4; ++k) {
+      out.driven[joint_[k]] = true;
+      out.tau_nm[joint_[k]] = finite ? tau[k] : 0.0;
+    }
+    if (!finite) return zmpctl::Status::not_finite;
+    // eq. (26): τ_f' = P_d − P over one control period; held while the CoP is undefined.
+    if (state.cop_valid && std::isfinite(state.cop_m)) tau_f_ += (p_d - state.cop_m) * dt_s_;
+    return status;
+  }
+
+ private:
+  ws::Vec4 gather(const std::array<double, zmpctl::kMaxJoints>& v) const noexcept {
+    return {v[joint_[0]], v[joint_[1]], v[joint_[2]], v[joint_[3]]};
+  }
+
+  const Vec2& anchor(const RobotModel& model, std::size_t k) const {
+    return model.joints()[joint_[k]].anchor_m;
+  }
+
+  /// RA–RH share the right leg, RH–LH the body, LH–LA the left leg; the feet are the other
+  /// links of RA and LA; the right ankle lies toward −x (MODEL.md §0).
+  void check_chain(const zmpctl::SetupContext& ctx, const std::string& at, const std::string& hint) {
+    const RobotModel& model = ctx.model;
+    auto shared = [&](std::size_t a, std::size_t b) {
+      const auto& ja = model.joints()[joint_[a]];
+      const auto& jb = model.joints()[joint_[b]];
+      if (ja.parent == jb.parent || ja.parent == jb.child) return ja.parent;
+      if (ja.child == jb.parent || ja.child == jb.child) return ja.child;
+      return RobotModel::npos;
+    };
+    const std::array<std::size_t, 3> link = {shared(0, 1), shared(1, 2), shared(2, 3)};
+    const std::array<const char*, 3> what = {"the right leg", "the body", "the left leg"};
+    for (std::size_t k = 0; k < 3; ++k)
+      if (link[k] == RobotModel::npos)
+        throw ConfigError(ConfigIssue{
+            ctx.file, at, "joints are not the closed chain of Fig. 3",
+            std::string(kRole[k]) + " and " + kRole[k + 1] + " sharing a link (" + what[k] + ")",
+            "\"" + model.joints()[joint_[k]].name + "\" and \"" + model.joints()[joint_[k + 1]].name +
+                "\" share no link",
+            hint});
+    auto other = [&](std::size_t k, std::size_t l) {
+      const auto& j = model.joints()[joint_[k]];
+      return j.parent == l ? j.child : j.parent;
+    };
+    foot_link_[0] = other(0, link[0]);
+    foot_link_[1] = other(3, link[2]);
+    if (anchor(model, 0).x >= anchor(model, 3).x)
+      throw ConfigError(ConfigIssue{
+          ctx.file, at, "the first joint must be the right ankle",
+          "the right ankle at smaller x than the left ankle (x points to the robot's left, MODEL.md 0)",
+          "\"" + model.joints()[joint_[0]].name + "\" at x = " + num(anchor(model, 0).x) + " m, \"" +
+              model.joints()[joint_[3]].name + "\" at x = " + num(anchor(model, 3).x) + " m",
+          hint});
+  }
+
+  /// ℓ_B, L, x_f from the anchors in the reference pose (MODEL.md §2.1).
+  void read_geometry(const zmpctl::SetupContext& ctx, const std::string& at) {
+    const RobotModel& model = ctx.model;
+    const double half_body = 0.5 * norm(anchor(model, 2) - anchor(model, 1));
+    const double leg_r = norm(anchor(model, 1) - anchor(model, 0));
+    const double leg_l = norm(anchor(model, 2) - anchor(model, 3));
+    const double half_stance = 0.5 * norm(anchor(model, 3) - anchor(model, 0));
+    if (!(half_body > 1e-6 && leg_r > 1e-6 && leg_l > 1e-6 && half_stance > 1e-6))
+      throw ConfigError(ConfigIssue{ctx.file, at, "degenerate chain geometry in the robot model",
+                                    "l_B, L, x_f > 0",
+                                    "l_B = " + num(half_body) + ", L = " + num(leg_r) + "/" + num(leg_l) +
+                                        ", x_f = " + num(half_stance) + " m",
+                                    "check the joint anchors"});
+    if (std::abs(leg_r - leg_l) > 1e-6 * std::max(leg_r, leg_l))
+      throw ConfigError(ConfigIssue{ctx.file, at, "the legs differ in length; eq. (35) assumes one L",
+                                    "equal ankle-to-hip distances",
+                                    "right " + num(leg_r) + " m, left " + num(leg_l) + " m",
+                                    "check the ankle and hip anchors"});
+    geometry_ = {half_body, 0.5 * (leg_r + leg_l), half_stance};
+  }
+
+  /// θ at q = 0 must be the paper's angles of the reference pose, from the anchors
+  /// (MODEL.md §2.2: θ_RA = −a_R, θ_LA = a_L, θ_RH = π/2 + a_B − a_R, θ_LH = π/2 − a_B + a_L).
+  void check_reference_angles(const zmpctl::SetupContext& ctx, const std::string& at) const {
+    const RobotModel& model = ctx.model;
+    const Vec2 ra = anchor(model, 0), rh = anchor(model, 1), lh = anchor(model, 2), la = anchor(model, 3);
+    const double a_r = std::atan2(-(rh.x - ra.x), rh.y - ra.y);
+    const double a_l = std::atan2(-(lh.x - la.x), lh.y - la.y);
+    const double a_b = std::atan2(lh.y - rh.y, lh.x - rh.x);
+    const double half_pi = 0.5 * std::numbers::pi;
+    const ws::Vec4 expected = {-a_r, half_pi + a_b - a_r, half_pi - a_b + a_l, a_l};
+    for (std::size_t k = 0; k < 4; ++k) {
+      const auto& j = model.joints()[joint_[k]];
+      const double found = j.theta_from_q(0.0);
+      if (std::abs(angle_diff(found, expected[k])) > 1e-6)
+        throw ConfigError(ConfigIssue{
+            ctx.file, at + "/" + std::to_string(k),
+            "joint \"" + j.name + "\" (" + kRole[k] + ") does not measure the paper's angle",
+            "theta = " + num(expected[k]) + " rad at q = 0 (reference pose, MODEL.md 2.2)",
+            "angle_offset_rad = " + num(found),
+            "fix angle_offset_rad of \"" + j.name + "\" in the robot file"});
+    }
+  }
+
+  /// Moving θ along J (eq. (27)) from the reference pose must keep the left foot where it is
+  /// when the kinematics start from the right foot: this checks every angle_sign.
+  void check_closure(const zmpctl::SetupContext& ctx, const std::string& at) const {
+    const RobotModel& model = ctx.model;
+    std::array<double, zmpctl::kMaxJoints> theta0{};
+    for (std::size_t j = 0; j < model.joints().size() && j < theta0.size(); ++j)
+      theta0[j] = model.joints()[j].theta_from_q(0.0);
+    const ws::Vec4 jac = ws::jacobian(geometry_, gather(theta0));
+    constexpr double kEps = 1e-5;  // rad of φ; the loop then stays closed to O(kEps²)
+    auto gap = [&](const ws::Vec4& direction) {
+      std::array<double, zmpctl::kMaxJoints> theta = theta0;
+      for (std::size_t k = 0; k < 4; ++k) theta[joint_[k]] += kEps * direction[k];
+      zmpctl::LinkPoses poses{};
+      zmpctl::forward_kinematics(model, foot_link_[0], zmpctl::Pose2{},
+                                 std::span<const double>(theta.data(), model.joints().size()), poses);
+      const zmpctl::Pose2& left = poses[foot_link_[1]];  // identity when closed
+      return norm(left.position) + geometry_.leg_m * std::abs(left.angle_rad);
+    };
+    const double tolerance = 1e-3 * kEps * geometry_.leg_m;
+    const double g = gap(jac);
+    if (g <= tolerance) return;
+    std::string culprit;
+    for (std::size_t k = 0; k < 4 && culprit.empty(); ++k) {
+      ws::Vec4 flipped = jac;
+      flipped[k] = -flipped[k];
+      if (gap(flipped) <= tolerance) culprit = model.joints()[joint_[k]].name;
+    }
+    throw ConfigError(ConfigIssue{
+        ctx.file, at, "the joint angle signs do not match the paper's (MODEL.md 2.2)",
+        "moving along J of eq. (33) keeps the left foot fixed to O(eps^2)",
+        "a step of " + num(kEps) + " rad in phi moves the left foot by " + num(g) + " m",
+        culprit.empty() ? "check angle_sign of the four joints in the robot file (MODEL.md 2.2 hinge table)"
+                        : "angle_sign of \"" + culprit + "\" looks inverted (MODEL.md 2.2 hinge table)"});
+  }
+
+  Params params_;
+  ws::Geometry geometry_{};
+  std::array<std::size_t, 4> joint_{};      // model joint indices of [RA, RH, LH, LA]
+  std::array<std::size_t, 2> foot_link_{};  // right, left foot links
+  double dt_s_ = 1e-3;
+  double phi_d_ = 0.0;      // φ_d, latched at start
+  double tau_f_ = 0.0;      // τ_f of eq. (26), m·s
+  double cop_ref_m_ = 0.0;  // last P_d
+  bool configured_ = false;
+  bool started_ = false;
+};
+
+}  // namespace
+
+ZMPCTL_PLUGIN(zmpctl::ControlLaw, CopWeightShiftLaw,
+              (zmpctl_plugin_descriptor{
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_weight_shift",
+                  "law", "1.0.0",
+                  "double-support weight shift, eq. (26): tau_phi = -Kd phi' + Kp (phi_d - phi) + Kf "
+                  "int (P_d - P) dt, distributed to [RA, RH, LH, LA] by eq. (33)-(38)",
+                  kSchema, R"(["bumpless_start", "cop_reference", "torque_distribution"])"}))

@@ -1,0 +1,238 @@
+// Control law "joint_pd": PD on one joint with reference-velocity feed-forward,
+//   τ = K_p(θ_ref − θ) + K_d(θ_ref' − θ')          (MODEL.md §4.1, hip PD of Sec. IV-C/IV-E)
+// or, without feed-forward, τ = K_p(θ_ref − θ) − K_d θ'. Optionally adds the "nonlinear
+// compensation" of Sec. IV-E as a static gravity (+ constant external force) compensation:
+// the torque that holds the links on the far side of the joint from base_link, evaluated each
+// tick at the measured posture by forward kinematics from base_link at its reference pose.
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "zmpctl/error.hpp"
+#include "zmpctl/kinematics.hpp"
+#include "zmpctl/law.hpp"
+#include "zmpctl/plugin.hpp"
+
+namespace {
+
+using zmpctl::ConfigError;
+using zmpctl::ConfigIssue;
+using zmpctl::RobotModel;
+using zmpctl::Vec2;
+
+constexpr const char* kSchema = R"json({
+  "$schema": "http://json-schema.org/draft-07/schema#",
+  "type": "object",
+  "additionalProperties": false,
+  "properties": {
+    "kp": {"type": "number", "minimum": 0, "maximum": 1000000, "default": 500,
+           "description": "K_p, stiffness on theta_ref - theta, N m/rad"},
+    "kd": {"type": "number", "minimum": 0, "maximum": 100000, "default": 100,
+           "description": "K_d, damping on theta_ref' - theta' (or on -theta' without feed-forward), N m s/rad"},
+    "feedforward": {"type": "boolean", "default": true,
+                    "description": "true: the D term acts on the rate error theta_ref' - theta' (MODEL.md 4.1); false: tau = Kp e - Kd theta'"},
+    "gravity_compensation": {
+      "type": "object",
+      "additionalProperties": false,
+      "default": {"enabled": false, "base_link": ""},
+      "description": "add the static torque (N m) that holds, against gravity and the constant external force, the links on the far side of the joint from base_link, at the measured posture",
+      "properties": {
+        "enabled": {"type": "boolean", "default": false,
+                    "description": "add the gravity (and external force) compensation torque"},
+        "base_link": {"type": "string", "maxLength": 128, "default": "",
+                      "description": "link assumed at its reference pose for the kinematics (e.g. the stance foot or the body); required when enabled"}
+      }
+    }
+  }
+})json";
+
+struct GravityCompensation {
+  bool enabled = false;
+  std::string base_link;
+};
+
+struct Params {
+  double kp = 500.0;  // N·m/rad
+  double kd = 100.0;  // N·m·s/rad
+  bool feedforward = true;
+  GravityCompensation gravity;
+};
+
+[[noreturn]] void bad(const std::string& pointer, const std::string& message,
+                      const std::string& expected, const nlohmann::json& found) {
+  throw ConfigError(ConfigIssue{"", pointer, message, expected, found.dump(), ""});
+}
+
+double number(const nlohmann::json& j, const char* key, double fallback) {
+  if (!j.contains(key)) return fallback;
+  const auto& v = j.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+    bad(std::string("/") + key, "bad value", "a finite number >= 0", v);
+  return v.get<double>();
+}
+
+bool boolean(const nlohmann::json& j, const char* key, bool fallback, const std::string& at) {
+  if (!j.contains(key)) return fallback;
+  if (!j.at(key).is_boolean()) bad(at + "/" + key, "bad value", "true or false", j.at(key));
+  return j.at(key).get<bool>();
+}
+
+Params parse(const nlohmann::json& j) {
+  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
+  Params p;
+  p.kp = number(j, "kp", p.kp);
+  p.kd = number(j, "kd", p.kd);
+  p.feedforward = boolean(j, "feedforward", p.feedforward, "");
+  if (j.contains("gravity_compensation")) {
+    const auto& g = j.at("gravity_compensation");
+    if (!g.is_object()) bad("/gravity_compensation", "bad value", "an object {enabled, base_link}", g);
+    p.gravity.enabled = boolean(g, "enabled", false, "/gravity_compensation");
+    if (g.contains("base_link")) {
+      if (!g.at("base_link").is_string())
+        bad("/gravity_compensation/base_link", "bad value", "a link name (string)", g.at("base_link"));
+      p.gravity.base_link = g.at("base_link").get<std::string>();
+    }
+  }
+  return p;
+}
+
+constexpr std::array<std::string_view, 1> kReferences = {"angle"};
+
+/// True if @p link is on the child side of @p joint (reached from its child without crossing it).
+bool in_child_subtree(const RobotModel& model, std::size_t joint, std::size_t link) {
+  for (std::size_t guard = 0; guard <= model.links().size(); ++guard) {
+    const std::size_t pj = model.parent_joint_of(link);
+    if (pj == RobotModel::npos) return false;
+    if (pj == joint) return true;
+    link = model.joints()[pj].parent;
+  }
+  return false;
+}
+
+class JointPdLaw final : public zmpctl::ControlLaw {
+ public:
+  explicit JointPdLaw(const nlohmann::json& params) : params_(parse(params)) {}
+
+  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
+    const RobotModel& model = ctx.model;
+    if (joints.size() != 1 || joints[0] >= model.joints().size())
+      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/joints", "joint_pd drives exactly one joint",
+                                    "one model joint", std::to_string(joints.size()) + " joint(s)",
+                                    "use one joint_pd law per joint"});
+    joint_ = joints[0];
+    if (params_.gravity.enabled) configure_gravity(ctx);
+    configured_ = true;
+  }
+
+  std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
+
+  void start(const zmpctl::State& state, const zmpctl::JointTorques& /*previous*/) noexcept override {
+    if (!configured_) return;
+    hold_ = {state.theta_rad[joint_], 0.0};  // used only if no reference sample arrives
+    started_ = true;
+  }
+
+  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
+                        zmpctl::JointTorques& out) noexcept override {
+    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+    zmpctl::Status status = zmpctl::Status::ok;
+    if (refs.empty()) status = zmpctl::Status::not_configured;
+    const zmpctl::RefSample ref = refs.empty() ? hold_ : refs[0];
+    const double theta = state.theta_rad[joint_];
+    const double theta_dot = state.theta_dot_radps[joint_];
+    double tau = params_.kp * (ref.value - theta) +
+                 (params_.feedforward ? params_.kd * (ref.rate - theta_dot) : -params_.kd * theta_dot);
+    if (params_.gravity.enabled) tau += gravity_torque(state);
+    out.driven[joint_] = true;
+    if (!std::isfinite(tau)) {
+      out.tau_nm[joint_] = 0.0;
+      return zmpctl::Status::not_finite;
+    }
+    out.tau_nm[joint_] = tau;
+    return status;
+  }
+
+ private:
+  void configure_gravity(const zmpctl::SetupContext& ctx) {
+    const RobotModel& model = ctx.model;
+    const std::string at = ctx.pointer + "/params/gravity_compensation/base_link";
+    if (model.joints().size() > zmpctl::kMaxJoints || model.links().size() > zmpctl::kMaxLinks)
+      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "robot too large for gravity compensation",
+                                    "at most " + std::to_string(zmpctl::kMaxJoints) + " joints and " +
+                                        std::to_string(zmpctl::kMaxLinks) + " links",
+                                    std::to_string(model.joints().size()) + " joints, " +
+                                        std::to_string(model.links().size()) + " links",
+                                    ""});
+    std::string links;
+    for (const auto& l : model.links()) links += (links.empty() ? "" : ", ") + l.name;
+    const std::string& name = params_.gravity.base_link;
+    if (name.empty())
+      throw ConfigError(ConfigIssue{ctx.file, at, "gravity compensation needs a base link",
+                                    "one of: " + links, "\"\"",
+                                    "name the link held fixed (the stance foot, or the body for a swing hip)"});
+    base_ = model.link_index(name);
+    if (base_ == RobotModel::npos) {
+      std::vector<std::string> names;
+      for (const auto& l : model.links()) names.push_back(l.name);
+      const std::string best = zmpctl::did_you_mean(name, names);
+      throw ConfigError(ConfigIssue{ctx.file, at, "unknown link", "one of: " + links, "\"" + name + "\"",
+                                    best.empty() ? "" : "did you mean \"" + best + "\"?"});
+    }
+    far_is_child_ = !in_child_subtree(model, joint_, base_);
+    model_ = model;  // the law must not outlive a borrowed model; copied once here
+    gravity_ = ctx.environment.gravity_vector();
+    external_force_ = ctx.environment.external_force_n;
+    external_link_ = model.link_index(ctx.environment.external_force_link);
+    external_on_far_side_ = external_link_ != RobotModel::npos &&
+                            (external_force_.x != 0.0 || external_force_.y != 0.0) &&
+                            in_child_subtree(model, joint_, external_link_) == far_is_child_;
+  }
+
+  /// Static torque τ (conjugate to θ) that holds the far side: it must receive −M, M being the
+  /// moment of gravity (and the external force) about the joint. The hinge applies +u to the
+  /// child and −u to the parent, and u = s·τ for θ = s·q + c (model.hpp, MODEL.md §2.2).
+  double gravity_torque(const zmpctl::State& state) const noexcept {
+    zmpctl::LinkPoses poses{};
+    zmpctl::forward_kinematics(model_, base_, zmpctl::Pose2{},
+                               std::span<const double>(state.theta_rad.data(), model_.joints().size()), poses);
+    const zmpctl::Joint& jt = model_.joints()[joint_];
+    const Vec2 a = poses[jt.child].apply(jt.anchor_m);
+    const auto far = zmpctl::subtree_inertia(model_, joint_, far_is_child_, poses, a);
+    double moment = zmpctl::cross(far.com_m - a, far.mass_kg * gravity_);
+    if (external_on_far_side_)
+      moment += zmpctl::cross(poses[external_link_].apply(model_.links()[external_link_].com_m) - a,
+                              external_force_);
+    const double u = far_is_child_ ? -moment : moment;
+    return u / jt.angle_sign;
+  }
+
+  Params params_;
+  std::size_t joint_ = 0;
+  zmpctl::RefSample hold_{};
+  // Gravity compensation (configured only when enabled).
+  RobotModel model_{};
+  std::size_t base_ = 0;
+  bool far_is_child_ = true;
+  Vec2 gravity_{};
+  Vec2 external_force_{};
+  std::size_t external_link_ = RobotModel::npos;
+  bool external_on_far_side_ = false;
+  bool configured_ = false;
+  bool started_ = false;
+};
+
+}  // namespace
+
+ZMPCTL_PLUGIN(zmpctl::ControlLaw, JointPdLaw,
+              (zmpctl_plugin_descriptor{
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "joint_pd", "law",
+                  "1.0.0",
+                  "joint PD with reference-velocity feed-forward: tau = Kp (theta_ref - theta) + Kd "
+                  "(theta_ref' - theta') [+ static gravity compensation]",
+                  kSchema, R"(["feedforward", "gravity_compensation"])"}))
