@@ -37,7 +37,15 @@ struct LawRuntime {
 struct ExitRuntime {
   std::uint32_t target = PhaseMachine::kEnd;
   std::uint32_t guard = 0;
+  bool touchdown = false;  // the guard tests a touchdown: taking this exit completes a step
 };
+
+bool has_touchdown(const GuardSpec& g) {
+  if (g.kind == GuardSpec::Kind::touchdown) return true;
+  for (const auto& c : g.children)
+    if (has_touchdown(c)) return true;
+  return false;
+}
 
 struct PhaseRuntime {
   std::vector<LawRuntime> laws;
@@ -275,6 +283,7 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
       ExitRuntime ex;
       ex.target = es.to == "end" ? kEnd : phase_index(es.to);
       ex.guard = impl_->add_guard(es.when, sc, ps, rt, file, issues);
+      ex.touchdown = has_touchdown(es.when);
       rt.exits.push_back(ex);
     }
     for (std::size_t f = 0; f < model.feet().size(); ++f) rt.weld.weld[f] = ps.weld_all_loaded;
@@ -329,6 +338,7 @@ double PhaseMachine::reference(std::uint32_t channel) const noexcept {
 
 void PhaseMachine::start(const State& state) noexcept {
   history_size_ = 0;
+  steps_ = 0;
   std::fill(impl_->entries.begin(), impl_->entries.end(), 0);
   // The scenario loader guarantees the initial phase exists; index 0 if names_ is in file order.
   enter(initial_, state, JointTorques{});
@@ -373,6 +383,7 @@ Status PhaseMachine::step(const State& state, const JointTorques& previous, Join
   const double elapsed = state.t_s - entered_s_;
   for (const auto& e : phase->exits)
     if (impl_->eval(e.guard, state, elapsed, *phase)) {
+      if (e.touchdown) ++steps_;
       enter(e.target, state, previous);
       if (current_ == kEnd) return Status::ok;
       phase = &impl_->phases[current_];

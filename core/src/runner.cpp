@@ -131,7 +131,6 @@ void Runner::start() {
   estimator_->reset(frame_);
   (void)estimator_->update(frame_, state_);
   phases_->start(state_);
-  last_support_ = state_.support;
 }
 
 void Runner::record() noexcept {
@@ -192,10 +191,7 @@ bool Runner::tick() noexcept {
   record();
   ++tick_;
 
-  // Supports and steps (a step = a single-support phase ended by the swing foot landing).
-  if ((last_support_ == Support::left || last_support_ == Support::right) && state_.support == Support::double_support)
-    ++result_.steps_completed;
-  last_support_ = state_.support;
+  result_.steps_completed = static_cast<int>(phases_->steps());
 
   // Stop conditions, in order: fault, fall, end of the phase graph, duration, stop request.
   if (stop_status_ != Status::ok) {
@@ -281,8 +277,8 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
       std::snprintf(buf, sizeof buf, "simulation blew up at t = %.4f s: %s = %g (%s)", state_.t_s, signal.c_str(),
                     stop_value_, to_string(stop_status_));
     else
-      std::snprintf(buf, sizeof buf, "run-time fault at t = %.4f s: backend reported %s", state_.t_s,
-                    to_string(stop_status_));
+      std::snprintf(buf, sizeof buf, "run-time fault at t = %.4f s: backend reported %s%s%s", state_.t_s,
+                    to_string(stop_status_), backend_->fault_message()[0] ? ": " : "", backend_->fault_message());
     finish(kExitFell, false, buf);
   } else if (result_.fell) {
     std::snprintf(buf, sizeof buf, "the robot fell at t = %.4f s: %s = %g beyond the fall criterion", state_.t_s,
@@ -337,6 +333,7 @@ nlohmann::json Runner::summary() const {
   b["engine_version"] = info_.engine_version;
   b["capabilities"] = info_.capabilities;
   b["honoured"] = info_.honoured;
+  b["warnings"] = backend_->describe().warnings;
   s["backend"] = b;
   nlohmann::json plugins = nlohmann::json::array();
   for (const auto& p : plugins_used_)

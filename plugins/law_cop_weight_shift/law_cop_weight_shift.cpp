@@ -51,7 +51,9 @@ constexpr const char* kSchema = R"json({
                      "default": "hip_weighted",
                      "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (MODEL.md 3.2); pseudo_inverse = eq. (38) with p = 0"},
     "w_min": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
-              "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (MODEL.md 3.2), dimensionless"}
+              "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (MODEL.md 3.2), dimensionless"},
+    "null_space_blend_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0,
+              "description": "bumpless transfer of the internal (null-space) torques: at phase entry the difference between the last applied joint torques and this law's distribution (a null-space vector of J^T, it does not change tau_phi) is added and decays with this time constant, s; 0 = off. With real contacts it keeps a lightly loaded landed foot's leg supported while the weight shift loads it"}
   }
 })json";
 
@@ -61,6 +63,7 @@ struct Params {
   ws::Gains gains;
   Distribution distribution = Distribution::hip_weighted;
   double w_min = 0.02;
+  double null_space_blend_s = 0.0;
 };
 
 [[noreturn]] void bad(const std::string& pointer, const std::string& message,
@@ -83,6 +86,7 @@ Params parse(const nlohmann::json& j) {
   p.gains.kp = number(j, "kp", p.gains.kp);
   p.gains.kf = number(j, "kf", p.gains.kf);
   p.w_min = number(j, "w_min", p.w_min);
+  p.null_space_blend_s = number(j, "null_space_blend_s", p.null_space_blend_s);
   if (!(p.w_min > 0.0 && p.w_min <= 1.0))
     bad("/w_min", "bad value", "0 < w_min <= 1", j.at("w_min"));
   if (j.contains("distribution")) {
@@ -170,6 +174,13 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     if (g.kf > 0.0) tau_f_ = (tau_phi_prev + g.kd * phi_dot) / g.kf;
     else if (g.kp > 0.0) phi_d_ = phi + (tau_phi_prev + g.kd * phi_dot) / g.kp;
     cop_ref_m_ = state.cop_valid && std::isfinite(state.cop_m) ? state.cop_m : 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double t = previous.tau_nm[joint_[k]];
+      previous_[k] = std::isfinite(t) ? t : 0.0;
+    }
+    blend_ = {};
+    t0_s_ = state.t_s;
+    first_tick_ = true;
     started_ = true;
   }
 
@@ -184,10 +195,19 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));  // eq. (33)–(36)
     const double tau_phi = -g.kd * state.phi_dot_radps + g.kp * (phi_d_ - state.phi_rad) +
                            g.kf * tau_f_;  // eq. (26)
-    const ws::Vec4 tau =
+    const ws::Vec4 tau_dist =
         params_.distribution == Distribution::hip_weighted
             ? ws::hip_weighted(jac, tau_phi, ws::hip_weights(geometry_.half_stance_m, p_d, params_.w_min))
             : ws::pseudo_inverse(jac, tau_phi);  // eq. (38), p = 0
+    ws::Vec4 tau = tau_dist;
+    // Bumpless null-space transfer: b = τ_prev − τ_dist(τ_φ,prev) satisfies Jᵀb = 0 at entry.
+    if (params_.null_space_blend_s > 0.0) {
+      if (first_tick_)
+        for (std::size_t k = 0; k < 4; ++k) blend_[k] = previous_[k] - tau_dist[k];
+      const double decay = std::exp(-(state.t_s - t0_s_) / params_.null_space_blend_s);
+      for (std::size_t k = 0; k < 4; ++k) tau[k] += decay * blend_[k];
+    }
+    first_tick_ = false;
     bool finite = std::isfinite(p_d);
     for (double t : tau) finite = finite && std::isfinite(t);
     for (std::size_t k = 0; k < 4; ++k) {
@@ -201,6 +221,11 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   }
 
  private:
+  ws::Vec4 previous_{};  // torques applied on the tick before entry
+  ws::Vec4 blend_{};     // null-space bias, decays with null_space_blend_s
+  double t0_s_ = 0.0;
+  bool first_tick_ = false;
+
   ws::Vec4 gather(const std::array<double, zmpctl::kMaxJoints>& v) const noexcept {
     return {v[joint_[0]], v[joint_[1]], v[joint_[2]], v[joint_[3]]};
   }

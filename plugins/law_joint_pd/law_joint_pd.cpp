@@ -35,6 +35,10 @@ constexpr const char* kSchema = R"json({
            "description": "K_p, stiffness on theta_ref - theta, N m/rad"},
     "kd": {"type": "number", "minimum": 0, "maximum": 100000, "default": 100,
            "description": "K_d, damping on theta_ref' - theta' (or on -theta' without feed-forward), N m s/rad"},
+    "bumpless": {"type": "boolean", "default": false,
+                 "description": "true: at phase entry the torque continues from the last applied one - the difference to the PD torque at entry is kept as a constant bias for the phase (it carries e.g. the gravity load into a hold); false: plain PD"},
+    "bumpless_tau_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0,
+                       "description": "time constant with which the bumpless bias decays to zero, s; 0 = the bias is held for the whole phase"},
     "feedforward": {"type": "boolean", "default": true,
                     "description": "true: the D term acts on the rate error theta_ref' - theta' (MODEL.md 4.1); false: tau = Kp e - Kd theta'"},
     "gravity_compensation": {
@@ -61,6 +65,8 @@ struct Params {
   double kp = 500.0;  // N·m/rad
   double kd = 100.0;  // N·m·s/rad
   bool feedforward = true;
+  bool bumpless = false;
+  double bumpless_tau_s = 0.0;
   GravityCompensation gravity;
 };
 
@@ -89,6 +95,8 @@ Params parse(const nlohmann::json& j) {
   p.kp = number(j, "kp", p.kp);
   p.kd = number(j, "kd", p.kd);
   p.feedforward = boolean(j, "feedforward", p.feedforward, "");
+  p.bumpless = boolean(j, "bumpless", p.bumpless, "");
+  p.bumpless_tau_s = number(j, "bumpless_tau_s", p.bumpless_tau_s);
   if (j.contains("gravity_compensation")) {
     const auto& g = j.at("gravity_compensation");
     if (!g.is_object()) bad("/gravity_compensation", "bad value", "an object {enabled, base_link}", g);
@@ -132,9 +140,13 @@ class JointPdLaw final : public zmpctl::ControlLaw {
 
   std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
 
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& /*previous*/) noexcept override {
+  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
     if (!configured_) return;
     hold_ = {state.theta_rad[joint_], 0.0};  // used only if no reference sample arrives
+    previous_tau_ = previous.tau_nm[joint_];
+    t0_s_ = state.t_s;
+    bias_ = 0.0;
+    first_tick_ = true;
     started_ = true;
   }
 
@@ -149,6 +161,12 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     double tau = params_.kp * (ref.value - theta) +
                  (params_.feedforward ? params_.kd * (ref.rate - theta_dot) : -params_.kd * theta_dot);
     if (params_.gravity.enabled) tau += gravity_torque(state);
+    // Bumpless transfer: the first tick continues from the torque applied last tick.
+    if (first_tick_) {
+      if (params_.bumpless && std::isfinite(previous_tau_)) bias_ = previous_tau_ - tau;
+      first_tick_ = false;
+    }
+    tau += params_.bumpless_tau_s > 0.0 ? bias_ * std::exp(-(state.t_s - t0_s_) / params_.bumpless_tau_s) : bias_;
     out.driven[joint_] = true;
     if (!std::isfinite(tau)) {
       out.tau_nm[joint_] = 0.0;
@@ -225,6 +243,10 @@ class JointPdLaw final : public zmpctl::ControlLaw {
   bool external_on_far_side_ = false;
   bool configured_ = false;
   bool started_ = false;
+  bool first_tick_ = false;
+  double previous_tau_ = 0.0;
+  double bias_ = 0.0;
+  double t0_s_ = 0.0;
 };
 
 }  // namespace

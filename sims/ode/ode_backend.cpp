@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <span>
 #include <stdexcept>
@@ -398,6 +399,10 @@ Status OdeBackend::advance(double dt_s) noexcept {
         return s;
       }
     }
+  } catch (const std::exception& e) {
+    std::strncpy(fault_message_.data(), e.what(), fault_message_.size() - 1);
+    fault_ = Status::engine_error;
+    return fault_;
   } catch (...) {
     fault_ = Status::engine_error;
     return fault_;
@@ -473,6 +478,9 @@ BackendInfo OdeBackend::describe() const {
   info.engine = "ODE";
   info.engine_version = ZMPCTL_ODE_VERSION;
   info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  if (warning_count() > 0)
+    info.warnings.push_back(std::to_string(warning_count()) + " ODE warnings (the solver went on); last: " +
+                            last_warning());
   info.honoured = {"slope_rad",           "gravity_mps2", "external_force_n",
                    "external_force_link", "friction",     "contact"};
   info.physics_step_s = params_.physics_step_s;

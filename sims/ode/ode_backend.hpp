@@ -28,6 +28,7 @@ class OdeBackend final : public Backend {
   double physics_step_s() const noexcept override { return params_.physics_step_s; }
   bool ground_truth(LinkPoses& poses) const noexcept override;
   BackendInfo describe() const override;
+  const char* fault_message() const noexcept override { return fault_message_.data(); }
 
  private:
   void build_world();  // bodies and joints in the reference pose (hinge q = 0 there)
@@ -70,6 +71,7 @@ class OdeBackend final : public Backend {
   std::uint64_t sequence_ = 0;
   bool ready_ = false;         // load + reset done
   Status fault_ = Status::ok;  // latched engine fault, cleared by reset
+  std::array<char, 256> fault_message_{};
 };
 
 }  // namespace zmpctl::ode

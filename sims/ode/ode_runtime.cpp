@@ -3,6 +3,7 @@
 #include <ode/ode.h>
 
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <mutex>
 #include <string>
@@ -24,9 +25,22 @@ namespace {
 // so an exception propagates to the backend, which reports Status::engine_error.
 void on_error(int errnum, const char* msg, va_list ap) { throw_engine_error("error", errnum, msg, ap); }
 void on_debug(int errnum, const char* msg, va_list ap) { throw_engine_error("debug", errnum, msg, ap); }
-void on_message(int errnum, const char* msg, va_list ap) { throw_engine_error("message", errnum, msg, ap); }
+// Messages are ODE's warnings: it goes on after them (e.g. "LCP internal error, s <= 0" when
+// the Dantzig solver meets a degenerate contact set, and uses its best solution for that step).
+// They are counted and the last one kept, not turned into a fault.
+thread_local std::uint64_t g_warnings = 0;
+thread_local char g_last_warning[256] = "";
+void on_message(int errnum, const char* msg, va_list ap) {
+  ++g_warnings;
+  const int n = std::snprintf(g_last_warning, sizeof g_last_warning, "ODE message %d: ", errnum);
+  if (n > 0 && static_cast<std::size_t>(n) < sizeof g_last_warning)
+    std::vsnprintf(g_last_warning + n, sizeof g_last_warning - static_cast<std::size_t>(n), msg ? msg : "", ap);
+}
 
 }  // namespace
+
+std::uint64_t warning_count() noexcept { return g_warnings; }
+const char* last_warning() noexcept { return g_last_warning; }
 
 void ensure_ode_initialised() {
   static std::once_flag once;

@@ -1,10 +1,10 @@
-// The ABI function says 1 but the descriptor says 2 (a plugin assembled from mixed headers).
+// The ABI function says the host version but the descriptor says another (a plugin assembled from mixed headers).
 #include "dummy_law.hpp"
 
 namespace {
 constexpr zmpctl_plugin_descriptor make() {
   zmpctl_plugin_descriptor d = zmpctl::test::dummy_descriptor("descriptor_abi");
-  d.abi_version = 2;
+  d.abi_version = zmpctl::kPluginAbiVersion + 1;
   return d;
 }
 constexpr zmpctl_plugin_descriptor kDescriptor = make();

@@ -40,6 +40,7 @@ struct BackendInfo {
   std::vector<std::string> honoured;      ///< environment keys it honours, e.g. "slope_rad"
   std::vector<BuiltLink> links;           ///< as built, after reset
   double physics_step_s = 0.0;
+  std::vector<std::string> warnings;      ///< engine warnings so far (e.g. solver trouble), summarised
 };
 
 class Backend {
@@ -66,6 +67,8 @@ class Backend {
     return false;
   }
   virtual BackendInfo describe() const = 0;
+  /// The engine's own message for the last fault (static or member storage), "" if none.
+  virtual const char* fault_message() const noexcept { return ""; }
 };
 
 }  // namespace zmpctl

@@ -54,6 +54,8 @@ class PhaseMachine {
   /// Entries dropped because the history was full (reported, not silently lost).
   std::uint64_t history_dropped() const noexcept { return history_dropped_; }
   double phase_start_s() const noexcept { return entered_s_; }
+  /// Steps completed: exits taken on a guard that tests a touchdown.
+  std::uint64_t steps() const noexcept { return steps_; }
   /// The reference value of the first reference channel of the current phase named
   /// @p channel (e.g. "cop" for cop_ref in the log); NaN if the phase has none.
   double reference(std::uint32_t channel_id) const noexcept;
@@ -71,6 +73,7 @@ class PhaseMachine {
   std::array<PhaseEntry, kMaxHistory> history_{};
   std::size_t history_size_ = 0;
   std::uint64_t history_dropped_ = 0;
+  std::uint64_t steps_ = 0;
 };
 
 }  // namespace zmpctl

@@ -21,7 +21,7 @@
 
 namespace zmpctl {
 /// Bumped whenever an interface header or the descriptor layout changes.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+inline constexpr std::uint32_t kPluginAbiVersion = 2;  // 2: Backend::fault_message
 }  // namespace zmpctl
 
 extern "C" {

@@ -86,7 +86,6 @@ class Runner {
   ContactRequest contacts_{};
   FaultCounter faults_;
   double unloaded_since_s_ = -1.0;
-  Support last_support_ = Support::none;
   std::uint32_t cop_ref_channel_ = 0;
   bool over_ = false;
   RunResult result_;
