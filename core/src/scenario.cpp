@@ -355,6 +355,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
         p.pointer = pr.pointer();
         if (!pr.ok()) continue;
         pr.allow("description");
+        p.terminal = pr.boolean("terminal", false);
         if (auto laws = pr.object("laws", true)) {
           for (auto lt = it.value()["laws"].begin(); lt != it.value()["laws"].end(); ++lt) {
             laws->allow(lt.key());
@@ -455,6 +456,12 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     issues.add({file, "/run/initial_phase", "unknown phase", "the name of a phase under /phases",
                 "\"" + s.run.initial_phase + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
   }
+  // A phase without an exit is a dead end unless it is the only phase or marked terminal.
+  if (s.phases.size() > 1)
+    for (const auto& p : s.phases)
+      if (p.exits.empty() && !p.terminal)
+        issues.add({file, p.pointer + "/exits", "phase without an exit", "at least one exit {\"to\": ..., \"when\": ...}",
+                    "none", "add an exit, or \"terminal\": true if the phase should run until run.duration_s"});
   for (const auto& p : s.phases)
     for (const auto& e : p.exits)
       if (e.to != "end" && !s.phase(e.to)) {

@@ -159,7 +159,7 @@ TEST_CASE("phase graph errors: unknown target, unknown initial phase, unreachabl
   d["phases"]["balance"]["exits"] = json::array({{{"to", "balanse"}, {"when", {{"after_s", 1.0}}}},
                                                  {{"to", "end"}, {"when", {{"signal", "copp"}, {"above", 0.1}}}}});
   d["phases"]["orphan"] = d["phases"]["balance"];
-  d["phases"]["orphan"]["exits"] = json::array();
+  d["phases"]["orphan"]["exits"] = json::array({{{"to", "end"}, {"when", {{"after_s", 1.0}}}}});
   auto issues = issues_of(d);
   const ConfigIssue* t = find(issues, "/phases/balance/exits/0/to");
   REQUIRE(t);
@@ -172,6 +172,15 @@ TEST_CASE("phase graph errors: unknown target, unknown initial phase, unreachabl
   CHECK(sig->hint == "did you mean \"cop\"?");
   d["run"]["initial_phase"] = "balanc";
   CHECK(find(issues_of(d), "/run/initial_phase"));
+  // A phase without an exit: a dead end in a graph of several phases, unless marked terminal.
+  d["run"]["initial_phase"] = "balance";
+  d["phases"]["orphan"]["exits"] = json::array();
+  issues = issues_of(d);
+  const ConfigIssue* dead = find(issues, "/phases/orphan/exits");
+  REQUIRE(dead);
+  CHECK(dead->message == "phase without an exit");
+  d["phases"]["orphan"]["terminal"] = true;
+  CHECK(!find(issues_of(d), "/phases/orphan/exits"));
 }
 
 TEST_CASE("unknown plugin, joint and link names are errors with did-you-mean") {

@@ -66,6 +66,7 @@ struct PhaseSpec {
   std::vector<ExitSpec> exits;
   std::vector<std::string> weld_feet;  ///< feet welded while in this phase (welded contact mode)
   bool weld_all_loaded = true;         ///< no explicit list: weld every foot
+  bool terminal = false;               ///< runs until run.duration_s: allowed to have no exit
   std::string pointer;
 };
 
