@@ -141,3 +141,24 @@ TEST_CASE("zmpctl plugins lists the installed plugins with kind, version and par
     CHECK_MESSAGE(output.find(p) != std::string::npos, p);
   CHECK(output.find("kp") != std::string::npos);
 }
+
+TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory without a log is bad input") {
+  const auto a = zmpctl::test::temp_dir("cli-plot-a"), b = zmpctl::test::temp_dir("cli-plot-b"),
+             figs = zmpctl::test::temp_dir("cli-plot-figs");
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") + " --set run.duration_s=1 --out " +
+                                    a.string()) == 0);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+                                    " --set run.duration_s=1 --set environment.slope_rad=0.2 --out " + b.string()) == 0);
+  std::string output;
+  const int rc = zmpctl::test::run_command(
+      zmpctl_bin() + " plot " + a.string() + " " + b.string() + " --out " + figs.string(), &output);
+  INFO(output);
+  REQUIRE(rc == 0);
+  for (const char* f : {"cop.png", "com_x.png", "phi.png"}) {
+    CAPTURE(f);
+    CHECK(std::filesystem::file_size(figs / f) > 1000);
+  }
+  CHECK(read_file(figs / "figures.gp").find("slope 0.20 rad") != std::string::npos);  // runs labelled by slope
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " plot " + figs.string() + "/nope", &output) == 2);
+  CHECK(output.find("no log.csv") != std::string::npos);
+}
