@@ -16,8 +16,13 @@
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
+
+using zmpctl::params::bad;
+using zmpctl::params::number;
+using zmpctl::params::num;
 
 using zmpctl::ConfigError;
 using zmpctl::ConfigIssue;
@@ -64,19 +69,6 @@ struct Params {
   zmpctl::cop_balance::Plant plant_override;  // 0 = from the model
 };
 
-[[noreturn]] void bad(const std::string& pointer, const std::string& message,
-                      const std::string& expected, const nlohmann::json& found) {
-  throw ConfigError(ConfigIssue{"", pointer, message, expected, found.dump(), ""});
-}
-
-double number(const nlohmann::json& j, const char* key, double fallback, const std::string& at) {
-  if (!j.contains(key)) return fallback;
-  const auto& v = j.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-    bad(at + "/" + key, "bad value", "a finite number >= 0", v);
-  return v.get<double>();
-}
-
 std::string text(const nlohmann::json& j, const char* key) {
   if (!j.contains(key)) return "";
   const auto& v = j.at(key);
@@ -105,12 +97,6 @@ Params parse(const nlohmann::json& j) {
     p.plant_override.half_length_m = number(pl, "half_length_m", 0.0, "/plant");
   }
   return p;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 class CopBalanceLaw final : public zmpctl::ControlLaw {

@@ -27,8 +27,13 @@
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
+
+using zmpctl::params::bad;
+using zmpctl::params::number;
+using zmpctl::params::num;
 
 namespace ws = zmpctl::weight_shift;
 using zmpctl::ConfigError;
@@ -66,19 +71,6 @@ struct Params {
   double null_space_blend_s = 0.0;
 };
 
-[[noreturn]] void bad(const std::string& pointer, const std::string& message,
-                      const std::string& expected, const nlohmann::json& found) {
-  throw ConfigError(ConfigIssue{"", pointer, message, expected, found.dump(), ""});
-}
-
-double number(const nlohmann::json& j, const char* key, double fallback) {
-  if (!j.contains(key)) return fallback;
-  const auto& v = j.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-    bad(std::string("/") + key, "bad value", "a finite number >= 0", v);
-  return v.get<double>();
-}
-
 Params parse(const nlohmann::json& j) {
   if (!j.is_object()) bad("", "parameters must be an object", "object", j);
   Params p;
@@ -96,12 +88,6 @@ Params parse(const nlohmann::json& j) {
     else bad("/distribution", "unknown distribution", "\"hip_weighted\" or \"pseudo_inverse\"", v);
   }
   return p;
-}
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 double norm(Vec2 v) { return std::sqrt(zmpctl::dot(v, v)); }

@@ -18,8 +18,13 @@
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
+
+using zmpctl::params::bad;
+using zmpctl::params::number;
+using zmpctl::params::boolean;
 
 using zmpctl::ConfigError;
 using zmpctl::ConfigIssue;
@@ -69,25 +74,6 @@ struct Params {
   double bumpless_tau_s = 0.0;
   GravityCompensation gravity;
 };
-
-[[noreturn]] void bad(const std::string& pointer, const std::string& message,
-                      const std::string& expected, const nlohmann::json& found) {
-  throw ConfigError(ConfigIssue{"", pointer, message, expected, found.dump(), ""});
-}
-
-double number(const nlohmann::json& j, const char* key, double fallback) {
-  if (!j.contains(key)) return fallback;
-  const auto& v = j.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-    bad(std::string("/") + key, "bad value", "a finite number >= 0", v);
-  return v.get<double>();
-}
-
-bool boolean(const nlohmann::json& j, const char* key, bool fallback, const std::string& at) {
-  if (!j.contains(key)) return fallback;
-  if (!j.at(key).is_boolean()) bad(at + "/" + key, "bad value", "true or false", j.at(key));
-  return j.at(key).get<bool>();
-}
 
 Params parse(const nlohmann::json& j) {
   if (!j.is_object()) bad("", "parameters must be an object", "object", j);

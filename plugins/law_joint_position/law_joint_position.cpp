@@ -13,8 +13,11 @@
 #include "zmpctl/error.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
+
+using zmpctl::params::number;
 
 using zmpctl::ConfigError;
 using zmpctl::ConfigIssue;
@@ -35,14 +38,6 @@ struct Params {
   double kp = 500.0;  // N·m/rad
   double kd = 30.0;   // N·m·s/rad
 };
-
-double number(const nlohmann::json& j, const char* key, double fallback) {
-  if (!j.contains(key)) return fallback;
-  const auto& v = j.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-    throw ConfigError(ConfigIssue{"", std::string("/") + key, "bad value", "a finite number >= 0", v.dump(), ""});
-  return v.get<double>();
-}
 
 Params parse(const nlohmann::json& j) {
   if (!j.is_object())
