@@ -50,8 +50,7 @@ TEST_CASE("conformance: identical runs give bit-identical frames") {
     for (const ContactMode mode : {ContactMode::unilateral, ContactMode::welded}) {
       const std::string mode_name = zc::str(mode);
       CAPTURE(mode_name);
-      Environment env;
-      env.contact = mode;
+      Environment env = zc::environment(mode);
       env.slope_rad = 0.1;
       env.external_force_n = {0.5, 0.0};
       zc::Rig first(name, zc::single_link_model(), env);

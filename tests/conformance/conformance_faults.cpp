@@ -22,8 +22,7 @@ TEST_CASE("conformance: a huge torque is caught as a non-ok status, and reset re
     for (const ContactMode mode : {ContactMode::unilateral, ContactMode::welded}) {
       const std::string mode_name = zc::str(mode);
       CAPTURE(mode_name);
-      Environment env;
-      env.contact = mode;
+      Environment env = zc::environment(mode);
       zc::Rig rig(name, zc::single_link_model(), env);
       // 1e30 N m: the state leaves any plausible range at once; the largest double overflows
       // the engine's arithmetic (ODE then reports an internal error through its handlers).

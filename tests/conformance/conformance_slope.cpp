@@ -16,8 +16,7 @@ constexpr double kInertiaAnkle = 0.033333333333333333 + kMass * kL * kL;
 TEST_CASE("conformance: on a slope an upright body with zero torque falls downhill (welded)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
-    Environment env;
-    env.contact = ContactMode::welded;
+    Environment env = zc::environment(ContactMode::welded);
     env.slope_rad = 0.2;
     zc::Rig rig(name, zc::single_link_model(), env);
     rig.reset(zc::initial(0.0));
@@ -34,8 +33,7 @@ TEST_CASE("conformance: on a slope an upright body with zero torque falls downhi
 TEST_CASE("conformance: on a slope the body balances at theta_f = alpha with zero torque (welded)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
-    Environment env;
-    env.contact = ContactMode::welded;
+    Environment env = zc::environment(ContactMode::welded);
     env.slope_rad = 0.2;
     zc::Rig rig(name, zc::single_link_model(), env);
     rig.reset(zc::initial(env.slope_rad));

@@ -13,8 +13,7 @@ constexpr double kHalfFoot = 0.10;                                        // ℓ
 TEST_CASE("conformance: a positive ankle torque accelerates θ positively by tau / I") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
-    Environment env;
-    env.contact = ContactMode::welded;
+    Environment env = zc::environment(ContactMode::welded);
     env.gravity_mps2 = 0.0;  // torque alone
     zc::Rig rig(name, zc::single_link_model(), env);
     rig.reset(zc::initial(0.0));
@@ -42,8 +41,7 @@ TEST_CASE("conformance: welded, the ankle torque shows as F_H - F_T = tau / l (e
     CAPTURE(name);
     for (const double g : {0.0, 9.81}) {
       CAPTURE(g);
-      Environment env;
-      env.contact = ContactMode::welded;
+      Environment env = zc::environment(ContactMode::welded);
       env.gravity_mps2 = g;
       zc::Rig rig(name, zc::single_link_model(), env);
       rig.reset(zc::initial(0.0));
