@@ -19,7 +19,57 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+bool contains(const std::vector<std::string>& v, const std::string& x) {
+  for (const auto& e : v)
+    if (e == x) return true;
+  return false;
+}
+
+/// A setting the backend cannot honour is an error, never silently ignored: every
+/// environment key that differs from its default must be in the backend's `honoured` list,
+/// and the contact mode must be one of its capabilities.
+void check_honoured(const Scenario& sc, const BackendInfo& info, IssueList& issues) {
+  const Environment& env = sc.environment;
+  const Environment def;
+  const std::string who = "backend \"" + sc.backend.plugin + "\" (" + info.engine + ")";
+  auto need = [&](bool set, const char* key, std::string found) {
+    if (set && !contains(info.honoured, key))
+      issues.add({sc.file, std::string("/environment/") + key, who + " cannot honour this setting",
+                  "the default (or a backend that honours " + std::string(key) + ")", std::move(found),
+                  "remove environment." + std::string(key) + " or pick another backend with --backend; `zmpctl "
+                  "plugins` lists what each backend honours"});
+  };
+  need(env.slope_rad != def.slope_rad, "slope_rad", std::to_string(env.slope_rad));
+  need(env.gravity_mps2 != def.gravity_mps2, "gravity_mps2", std::to_string(env.gravity_mps2));
+  need(env.external_force_n.x != 0.0 || env.external_force_n.y != 0.0, "external_force_n",
+       "[" + std::to_string(env.external_force_n.x) + ", " + std::to_string(env.external_force_n.y) + "]");
+  need(env.external_force_link != def.external_force_link && (env.external_force_n.x != 0.0 || env.external_force_n.y != 0.0),
+       "external_force_link", env.external_force_link);
+  need(env.friction != def.friction, "friction", std::to_string(env.friction));
+  const std::string mode = to_string(env.contact);
+  if (!contains(info.capabilities, mode))
+    issues.add({sc.file, "/environment/contact", who + " does not support this contact mode",
+                "one of its capabilities", mode, "use another environment.contact or another backend"});
+}
+
+nlohmann::json model_json(const BackendInfo& info) {
+  nlohmann::json m;
+  m["total_mass_kg"] = info.total_mass_kg;
+  m["com_m"] = {info.com_m.x, info.com_m.y};
+  nlohmann::json links = nlohmann::json::array();
+  for (const auto& l : info.links)
+    links.push_back({{"name", l.name}, {"mass_kg", l.mass_kg}, {"inertia_kgm2", l.inertia_kgm2},
+                     {"com_m", {l.com_m.x, l.com_m.y}}});
+  m["links"] = links;
+  nlohmann::json cells = nlohmann::json::array();
+  for (const auto& c : info.cells) cells.push_back({{"name", c.name}, {"position_m", {c.position_m.x, c.position_m.y}}});
+  m["contact_points"] = cells;
+  return m;
+}
+
 }  // namespace
+
+nlohmann::json backend_model_json(const BackendInfo& info) { return model_json(info); }
 
 std::atomic<bool>& Runner::stop_flag() noexcept {
   static std::atomic<bool> flag{false};
@@ -38,6 +88,7 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
     backend_ = registry.create<Backend>(scenario.backend.plugin, scenario.backend.params, file, scenario.backend.pointer);
     plugins_used_.push_back(registry.find("backend", scenario.backend.plugin, file, scenario.backend.pointer));
     backend_->load(model, scenario.environment);
+    check_honoured(scenario, backend_->describe(), issues);
     physics_dt_ = backend_->physics_step_s();
     const double ratio = scenario.run.control_period_s / physics_dt_;
     if (!backend_->realtime()) {
@@ -334,6 +385,8 @@ nlohmann::json Runner::summary() const {
   b["capabilities"] = info_.capabilities;
   b["honoured"] = info_.honoured;
   b["warnings"] = backend_->describe().warnings;
+  b["physics_step_s"] = info_.physics_step_s;
+  b["model"] = model_json(info_);
   s["backend"] = b;
   nlohmann::json plugins = nlohmann::json::array();
   for (const auto& p : plugins_used_)

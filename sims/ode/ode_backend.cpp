@@ -501,6 +501,27 @@ BackendInfo OdeBackend::describe() const {
         b.com_m = links[i].com_m;
       }
       info.links.push_back(b);
+      info.total_mass_kg += b.mass_kg;
+      info.com_m = info.com_m + b.mass_kg * b.com_m;
+    }
+    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    // Contact points as the engine holds them: the lowest point of each sphere (its centre
+    // minus r along the link's own -y), read back from the geom's world pose.
+    const auto& cells = model_->load_cells();
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      BuiltCell bc;
+      bc.name = cells[c].name;
+      if (spheres_[c] && ready_) {
+        const dReal* p = dGeomGetPosition(spheres_[c]);
+        const dReal* R = dGeomGetRotation(spheres_[c]);
+        const double r = params_.contact_sphere_radius_m;
+        bc.position_m = {p[0] - r * R[1], p[1] - r * R[5]};  // column 1 of R is the body's y axis
+      } else {
+        LinkPoses poses{};
+        (void)ground_truth(poses);
+        bc.position_m = poses[cells[c].link].apply(cells[c].position_m);
+      }
+      info.cells.push_back(bc);
     }
   }
   return info;

@@ -32,6 +32,12 @@ struct BuiltLink {
   Vec2 com_m;  ///< at the initial posture
 };
 
+/// A contact point / load cell as built: world position at the initial posture.
+struct BuiltCell {
+  std::string name;
+  Vec2 position_m;
+};
+
 struct BackendInfo {
   std::string name;            ///< plugin name, e.g. "ode"
   std::string engine;          ///< e.g. "ODE"
@@ -39,6 +45,9 @@ struct BackendInfo {
   std::vector<std::string> capabilities;  ///< e.g. "unilateral", "welded", "ground_truth"
   std::vector<std::string> honoured;      ///< environment keys it honours, e.g. "slope_rad"
   std::vector<BuiltLink> links;           ///< as built, after reset
+  std::vector<BuiltCell> cells;           ///< contact points / load cells as built, after reset
+  double total_mass_kg = 0.0;             ///< sum of the built link masses
+  Vec2 com_m;                             ///< whole-robot CoM at the initial posture
   double physics_step_s = 0.0;
   std::vector<std::string> warnings;      ///< engine warnings so far (e.g. solver trouble), summarised
 };

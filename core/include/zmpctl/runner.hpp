@@ -34,6 +34,10 @@ struct RunResult {
   double wall_time_s = 0.0;
 };
 
+/// The model as the backend built it (total mass, CoM, links, contact points), as written
+/// to summary.json's backend.model; `compare` checks that every backend built the same one.
+nlohmann::json backend_model_json(const BackendInfo& info);
+
 class Runner {
  public:
   /// Build everything; throws ConfigError (all issues) or PluginError.
