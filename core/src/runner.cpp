@@ -167,6 +167,11 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
     return names;
   }());
   recorder_->set_labels(kColSupport, {"none", "double", "left", "right", "single"});
+  loop_log_ = std::make_unique<Recorder>(
+      std::vector<std::string>{"t", "wake_latency_us", "compute_us", "slack_us", "period_us"},
+      max_ticks_ / scenario.run.log_every + 2);
+  paced_ = backend_->realtime();
+  period_ns_ = static_cast<std::int64_t>(std::llround(scenario.run.control_period_s * 1e9));
 }
 
 Runner::~Runner() = default;
@@ -182,6 +187,46 @@ void Runner::start() {
   estimator_->reset(frame_);
   (void)estimator_->update(frame_, state_);
   phases_->start(state_);
+  loop_.reset(scenario_.run.control_period_s);
+  // Real-time backends: real-time scheduling when permitted, then the first deadline one
+  // period from now (the runner sleeps to absolute deadlines, never on simulated time).
+  if (paced_) realtime_ = enter_realtime(80);
+  wake_ns_ = prev_wake_ns_ = monotonic_ns();
+  deadline_ns_ = wake_ns_ + period_ns_;
+}
+
+void Runner::end_tick_timing(std::int64_t written_ns) noexcept {
+  LoopSample smp;
+  smp.compute_s = 1e-9 * static_cast<double>(written_ns - wake_ns_);
+  if (paced_) {
+    const std::int64_t deadline = deadline_ns_;
+    smp.slack_s = 1e-9 * static_cast<double>(deadline - written_ns);
+    sleep_until_ns(deadline);
+    prev_wake_ns_ = wake_ns_;
+    wake_ns_ = monotonic_ns();
+    smp.wake_latency_s = 1e-9 * static_cast<double>(wake_ns_ - deadline);
+    smp.period_s = 1e-9 * static_cast<double>(wake_ns_ - prev_wake_ns_);
+    // Keep the grid: the next deadline is one period later; after an overrun longer than a
+    // period the missed slots are skipped (counted as misses through the negative slack).
+    deadline_ns_ = deadline + period_ns_;
+    while (deadline_ns_ <= wake_ns_) deadline_ns_ += period_ns_;
+  } else {
+    // Simulated time: no sleeping; the "deadline" is one control period of wall time per
+    // tick, i.e. slack < 0 means this run could not have kept up in real time.
+    const std::int64_t end = monotonic_ns();
+    smp.slack_s = 1e-9 * static_cast<double>(period_ns_ - (end - wake_ns_));
+    prev_wake_ns_ = wake_ns_;
+    wake_ns_ = end;
+  }
+  loop_.add(smp);
+  if ((tick_ - 1) % scenario_.run.log_every == 0)
+    if (double* row = loop_log_->next_row()) {
+      row[0] = state_.t_s;
+      row[1] = smp.wake_latency_s * 1e6;
+      row[2] = smp.compute_s * 1e6;
+      row[3] = smp.slack_s * 1e6;
+      row[4] = smp.period_s * 1e6;
+    }
 }
 
 void Runner::record() noexcept {
@@ -281,6 +326,7 @@ bool Runner::tick() noexcept {
   for (std::size_t j = 0; j < nj; ++j) previous_.tau_nm[j] = command_.tau_nm[j];
   s = backend_->write(command_, contacts_);
   if (s != Status::ok) faults_.count(s);
+  const std::int64_t written_ns = monotonic_ns();
   for (std::size_t k = 0; k < substeps_; ++k) {
     s = backend_->advance(physics_dt_);
     if (s != Status::ok) {
@@ -289,6 +335,7 @@ bool Runner::tick() noexcept {
       break;
     }
   }
+  end_tick_timing(written_ns);  // paced: sleeps to the next deadline here
   s = backend_->read(frame_);
   if (s != Status::ok) {
     faults_.count(s);
@@ -317,6 +364,14 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   start();
   while (tick()) {
   }
+  // Whatever stopped the loop (end, fall, fault, watchdog, SIGINT/SIGTERM), the last command
+  // a backend sees is the safe one.
+  {
+    ActuatorCommand safe{};
+    actuator_.safe(state_.t_s, state_, safe);
+    (void)backend_->write(safe, contacts_);
+  }
+  if (paced_) leave_realtime(realtime_);
   result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   result_.t_end_s = state_.t_s;
   result_.ticks = tick_;
@@ -339,6 +394,7 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
     finish(kExitFell, false, "stopped by a signal (SIGINT/SIGTERM)");
   }
   recorder_->write_csv(out_dir / "log.csv");
+  loop_log_->write_csv(out_dir / "loop.csv");
   write_json(out_dir / "summary.json", summary());
   return result_;
 }
@@ -398,6 +454,13 @@ nlohmann::json Runner::summary() const {
     if (faults_.get(st)) faults[to_string(st)] = faults_.get(st);
   }
   s["faults"] = faults;
+  nlohmann::json loop = loop_.to_json(paced_);
+  if (paced_)
+    loop["realtime"] = {{"sched_fifo", realtime_.sched_fifo},
+                        {"priority", realtime_.priority},
+                        {"memory_locked", realtime_.memory_locked},
+                        {"note", realtime_.note}};
+  s["loop"] = loop;
   s["log_rows"] = recorder_->rows();
   s["log_rows_dropped"] = recorder_->dropped();
   s["environment"] = {{"slope_rad", scenario_.environment.slope_rad},

@@ -64,6 +64,17 @@ TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and 
   CHECK(summary["backend"]["name"] == "ode");
   CHECK(summary["phases"][0]["phase"] == "balance");
   CHECK(summary["plugins"].size() >= 3);
+  // The model as built: single_link_l010 (foot 0.05 kg + body 2.5 kg; cells at x = ±0.1 m).
+  CHECK(summary["backend"]["model"]["total_mass_kg"].get<double>() == doctest::Approx(2.55).epsilon(1e-12));
+  CHECK(summary["backend"]["model"]["contact_points"].size() == 2);
+  // Loop statistics of a simulated run: one sample per tick that wrote a command, not paced.
+  const auto& loop = summary["loop"];
+  CHECK(loop["paced"] == false);
+  CHECK(loop["ticks"].get<long>() == summary["ticks"].get<long>() - 1);  // the last tick only stops
+  CHECK(loop["compute_us"]["p50"].get<double>() > 0.0);
+  CHECK(loop["compute_us"]["p50"].get<double>() <= loop["compute_us"]["max"].get<double>());
+  CHECK(loop["wake_latency_us"].is_null());
+  CHECK(csv_rows(out / "loop.csv") == 200);
   const auto resolved = nlohmann::json::parse(read_file(out / "config.resolved.json"));
   CHECK(resolved["environment"]["slope_rad"] == 0.1);
   CHECK(resolved["robot"]["name"] == "single_link_l010");  // inlined: the run can be repeated exactly

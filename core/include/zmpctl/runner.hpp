@@ -13,8 +13,10 @@
 #include "zmpctl/actuator.hpp"
 #include "zmpctl/backend.hpp"
 #include "zmpctl/estimator.hpp"
+#include "zmpctl/loop_stats.hpp"
 #include "zmpctl/phase_machine.hpp"
 #include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/realtime_clock.hpp"
 #include "zmpctl/recorder.hpp"
 #include "zmpctl/scenario.hpp"
 
@@ -56,6 +58,9 @@ class Runner {
   const ActuatorCommand& command() const noexcept { return command_; }
   const Recorder& recorder() const noexcept { return *recorder_; }
   const PhaseMachine& phases() const noexcept { return *phases_; }
+  const LoopStats& loop_stats() const noexcept { return loop_; }
+  /// True when the loop sleeps to absolute deadlines on the steady clock (realtime backends).
+  bool paced() const noexcept { return paced_; }
   Backend& backend() noexcept { return *backend_; }
   const BackendInfo& backend_info() const noexcept { return info_; }
   const RunResult& result() const noexcept { return result_; }
@@ -97,6 +102,17 @@ class Runner {
   Status stop_status_ = Status::ok;
   int stop_signal_ = -1;  // index of the signal that failed (column of the log), -1 none
   double stop_value_ = 0.0;
+
+  // Loop timing (DESIGN.md: real-time backends run on a steady clock with absolute deadlines).
+  void end_tick_timing(std::int64_t written_ns) noexcept;
+  LoopStats loop_;
+  std::unique_ptr<Recorder> loop_log_;  // loop.csv: per logged tick timing
+  bool paced_ = false;
+  RealtimeSetup realtime_{};
+  std::int64_t period_ns_ = 0;
+  std::int64_t wake_ns_ = 0;       // this tick's wake-up (paced) or start (not paced)
+  std::int64_t prev_wake_ns_ = 0;
+  std::int64_t deadline_ns_ = 0;   // the next absolute deadline (paced)
 };
 
 }  // namespace zmpctl
