@@ -440,7 +440,13 @@ nlohmann::json Runner::summary() const {
   b["engine_version"] = info_.engine_version;
   b["capabilities"] = info_.capabilities;
   b["honoured"] = info_.honoured;
-  b["warnings"] = backend_->describe().warnings;
+  {
+    const BackendInfo now = backend_->describe();  // warnings and counters as of the end of the run
+    b["warnings"] = now.warnings;
+    nlohmann::json counters = nlohmann::json::object();
+    for (const auto& [name, n] : now.counters) counters[name] = n;
+    b["counters"] = counters;
+  }
   b["physics_step_s"] = info_.physics_step_s;
   b["model"] = model_json(info_);
   s["backend"] = b;

@@ -4,7 +4,9 @@
 /// Lifecycle: create (plugin, params validated by schema) → load(model, environment)
 /// (throws ConfigError / std::runtime_error) → reset(initial) → { read → write → advance }*.
 /// read/write/advance are the per-tick path: they return Status and never throw.
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "zmpctl/command.hpp"
@@ -50,6 +52,9 @@ struct BackendInfo {
   Vec2 com_m;                             ///< whole-robot CoM at the initial posture
   double physics_step_s = 0.0;
   std::vector<std::string> warnings;      ///< engine warnings so far (e.g. solver trouble), summarised
+  /// Event counters so far (e.g. the robot's dropped/stale/corrupt frames), written to
+  /// summary.json as backend.counters {name: count}.
+  std::vector<std::pair<std::string, std::uint64_t>> counters;
 };
 
 class Backend {
