@@ -12,7 +12,24 @@ struct RunOptions {
   std::string out;
 };
 
+struct CompareOptions {
+  std::string config;
+  std::vector<std::string> backends;  ///< --backends ode,simbody
+  std::vector<std::string> set;
+  std::string out;
+  std::string reference;              ///< external reference CSV ("" none)
+  std::string reference_map;          ///< "COL=SIGNAL,COL=-,…"
+  double fail_above = -1.0;           ///< < 0: not given
+  bool no_self_check = false;
+  double band_factor = 4.0;
+  std::size_t jobs = 0;               ///< 0: min(runs, cores)
+};
+
 int cmd_run(const RunOptions& options);
+/// Load + reset without running; print the backend and its model as built (JSON).
+int cmd_describe(const RunOptions& options);
+/// Run a scenario on several backends (child processes) and compare them.
+int cmd_compare(const CompareOptions& options);
 int cmd_validate(const RunOptions& options);
 int cmd_plugins(bool json);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);

@@ -1,0 +1,20 @@
+#pragma once
+// Overlay figures of `zmpctl compare` (gnuplot, PNG): one per signal, every backend's run at
+// its own physics step and the external reference if one maps to the signal.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "zmpctl/compare.hpp"
+
+namespace zmpctl::app {
+
+/// Draw figures/<signal>.png under @p out_dir for @p signals. Returns the figures drawn
+/// (paths relative to @p out_dir); sets @p note when gnuplot is missing or failed (then
+/// nothing is drawn, and the caller goes on without figures).
+std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& out_dir,
+                                                  const std::vector<compare::RunData>& runs,
+                                                  const compare::Reference* reference,
+                                                  const std::vector<std::string>& signals, std::string& note);
+
+}  // namespace zmpctl::app
