@@ -4,6 +4,7 @@ set(ZMPCTL_TEST_ENV
   "ZMPCTL_PLUGIN_PATH=${ZMPCTL_PLUGIN_OUTPUT_DIR}"
   "ZMPCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "ZMPCTL_BROKEN_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/broken_plugins"
+  "ZMPCTL_FAKE_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/fake_plugins"
   "ZMPCTL_BIN=${PROJECT_BINARY_DIR}/bin/zmpctl")
 
 add_library(zmpctl_test_main STATIC support/test_main.cpp support/test_support.cpp)
@@ -13,6 +14,7 @@ target_compile_definitions(zmpctl_test_main PUBLIC
   ZMPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ZMPCTL_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 add_subdirectory(plugins_broken)
+add_subdirectory(plugins_fake)
 
 function(zmpctl_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
