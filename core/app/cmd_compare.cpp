@@ -218,7 +218,10 @@ int cmd_compare(const CompareOptions& o) {
     commands.push_back({args, r.dir / "run.log", r.dir / "run.log"});
     which.emplace_back(i, false);
     const auto& h = built[i]["backend"]["physics_step_s"];
-    if (o.no_self_check || r.realtime || !h.is_number() || !(h.get<double>() > 0.0)) continue;
+    if (o.no_self_check || r.realtime || !h.is_number() || !(h.get<double>() > 0.0)) {
+      remove_outputs(out / (b + "@half"));  // never leave an earlier self-check beside this run
+      continue;
+    }
     r.half_dir = out / (b + "@half");
     fs::create_directories(r.half_dir);
     remove_outputs(r.half_dir);
@@ -230,7 +233,7 @@ int cmd_compare(const CompareOptions& o) {
   }
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = o.jobs ? o.jobs : std::min(commands.size(), cores);
-  std::cout << "zmpctl compare: " << commands.size() << " runs of " << o.config << ", " << jobs
+  std::cout << "zmpctl compare: " << commands.size() << (commands.size() == 1 ? " run of " : " runs of ") << o.config << ", " << jobs
             << " at a time, into " << out.string() << '\n';
   const auto st = run_children(exe, commands, jobs);
 

@@ -8,12 +8,14 @@
 //
 // Parameters (for the compare tests' model check): mass_scale multiplies every link mass as
 // built (1.01 = a model 1 % heavier than the robot file); contact_offset_m moves the first
-// contact point along x. It honours no environment setting (flat ground, default gravity
+// contact point along x; abort_after_s > 0 makes the process abort once the simulated time
+// reaches it (an engine crash: no log is written). It honours no environment setting (flat ground, default gravity
 // and friction only), so `--set environment.slope_rad=0.1` must be refused by the runner.
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -30,7 +32,8 @@ class FakeBackend final : public Backend {
   explicit FakeBackend(const nlohmann::json& p)
       : step_s_(p.value("physics_step_s", 1e-3)),
         mass_scale_(p.value("mass_scale", 1.0)),
-        contact_offset_m_(p.value("contact_offset_m", 0.0)) {}
+        contact_offset_m_(p.value("contact_offset_m", 0.0)),
+        abort_after_s_(p.value("abort_after_s", 0.0)) {}
 
   void load(const RobotModel& model, const Environment& environment) override {
     model_.emplace(model);
@@ -94,6 +97,7 @@ class FakeBackend final : public Backend {
   Status advance(double dt_s) noexcept override {
     if (!ready_) return Status::not_configured;
     t_s_ += dt_s;
+    if (abort_after_s_ > 0.0 && t_s_ >= abort_after_s_) std::abort();  // a crashing engine, on purpose
     return Status::ok;
   }
 
@@ -134,7 +138,7 @@ class FakeBackend final : public Backend {
     return poses_[cell.link].apply(local);
   }
 
-  double step_s_, mass_scale_, contact_offset_m_;
+  double step_s_, mass_scale_, contact_offset_m_, abort_after_s_;
   std::optional<RobotModel> model_;
   Environment environment_;
   InitialState initial_{};
@@ -155,7 +159,8 @@ zmpctl_plugin_descriptor fake_descriptor() {
       R"({"type": "object", "additionalProperties": false, "properties": {
            "physics_step_s": {"type": "number", "exclusiveMinimum": 0, "default": 0.001},
            "mass_scale": {"type": "number", "exclusiveMinimum": 0, "default": 1.0},
-           "contact_offset_m": {"type": "number", "default": 0.0}}})",
+           "contact_offset_m": {"type": "number", "default": 0.0},
+           "abort_after_s": {"type": "number", "minimum": 0, "default": 0.0}}})",
       R"(["unilateral", "welded"])",
   };
 }

@@ -39,9 +39,10 @@ TEST_CASE("compare: MODEL.md's reference columns map to the 5-link robot's joint
   CHECK(signal_of(cols, "FLI") == "f.left_inner");
   CHECK(signal_of(cols, "FLO") == "f.left_outer");
   CHECK(signal_of(cols, "tauf") == "");  // not logged: ignored, with the reason
-  // The real file maps completely.
-  const LogTable real = LogTable::read_csv("/work/shared/model/ds_timeseries_xf7_a0.csv");
-  CHECK(map_reference(real.names(), "", biped(), "ds.csv").size() == header.size() - 1);
+  // The header above is the one of model/ds_timeseries_*.csv; check against the file where it is.
+  const std::filesystem::path real = "/work/shared/model/ds_timeseries_xf7_a0.csv";
+  if (std::filesystem::exists(real))
+    CHECK(LogTable::read_csv(real).names() == header);
 }
 
 TEST_CASE("compare: unknown reference columns and bad map entries are errors naming the file, column and fix") {
