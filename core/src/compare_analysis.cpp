@@ -47,6 +47,17 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
                         "; its side of the band is the floor");
       continue;
     }
+    const auto outcome = [](const nlohmann::json& sm) {
+      if (!sm.is_object()) return std::string("no summary");
+      const std::string m = sm.value("message", "");
+      return m.empty() ? std::string("ran to the end") : m;
+    };
+    if (r->summary.is_object() && r->half_summary.is_object() &&
+        (r->summary.value("exit_code", -1) != r->half_summary.value("exit_code", -1) ||
+         r->summary.value("fell", false) != r->half_summary.value("fell", false)))
+      c.notes.push_back(r->backend + ": the outcome depends on the physics step — at h: " + outcome(r->summary) +
+                        "; at h/2: " + outcome(r->half_summary) +
+                        ". The self-check covers only the time both ran; its envelope stays at its last value after that");
     for (const auto& s : c.signals) {
       const Difference d = difference(series(*r->log, s), series(*r->half_log, s));
       if (d.t_s.empty()) continue;
@@ -99,10 +110,16 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
   }
 
   std::vector<std::vector<Event>> phases, supports;
+  // The self-checks too: a switch that moves with the step size (or a fall at h/2 only) is
+  // the engine's own uncertainty, to be seen beside the cross-engine differences.
   for (const RunData* r : logged) {
     c.phase_sources.push_back(r->backend);
     phases.push_back(phase_events(r->summary));
     supports.push_back(support_events(*r->log));
+    if (!r->half_log) continue;
+    c.phase_sources.push_back(r->backend + "@half");
+    phases.push_back(phase_events(r->half_summary));
+    supports.push_back(support_events(*r->half_log));
   }
   c.phases = align_events(phases);
   c.supports = align_events(supports);

@@ -305,20 +305,25 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
     o << ".\n\n";
   }
 
-  o << "## Phases (entered, from summary.json)\n\n";
+  o << "## Phases (entered, from summary.json)\n\nColumns `<backend>@half` are the self-checks at half the physics step; "
+       "spread = latest − earliest time of the switch over all columns.\n\n";
   event_table(o, c.phase_sources, c.phases);
   o << "## Supports (from log.csv: the first sample and every change)\n\n";
   event_table(o, c.phase_sources, c.supports);
 
-  o << "## Outcome\n\n| backend | exit | fell | ran to | message |\n|---|---|---|---|---|\n";
-  for (const auto& r : runs) {
-    if (!r.summary.is_object()) {
-      o << "| " << r.backend << " | — | — | — | no log: " << r.failure << " |\n";
-      continue;
+  o << "## Outcome\n\n| run | exit | fell | ran to | steps | message |\n|---|---|---|---|---|---|\n";
+  const auto outcome_row = [&](const std::string& name, const nlohmann::json& s, const std::string& failure) {
+    if (!s.is_object()) {
+      o << "| " << name << " | — | — | — | — | no log: " << failure << " |\n";
+      return;
     }
-    o << "| " << r.backend << " | " << r.summary.value("exit_code", -1) << " | "
-      << (r.summary.value("fell", false) ? "**yes**" : "no") << " | " << num(jnum(r.summary, "t_end_s"), "%.4f")
-      << " s | " << r.summary.value("message", "") << " |\n";
+    o << "| " << name << " | " << s.value("exit_code", -1) << " | " << (s.value("fell", false) ? "**yes**" : "no")
+      << " | " << num(jnum(s, "t_end_s"), "%.4f") << " s | " << s.value("steps_completed", 0) << " | "
+      << s.value("message", "") << " |\n";
+  };
+  for (const auto& r : runs) {
+    outcome_row(r.backend, r.summary, r.failure);
+    if (!r.half_dir.empty()) outcome_row(r.half_dir.filename().string(), r.half_summary, r.half_failure);
   }
   o << "\n## Speed\n\nWall time of the run loop as measured by each run (summary.json wall_time_s); up to " << ctx.jobs
     << " runs at a time, so times include contention for the cores.\n\n"

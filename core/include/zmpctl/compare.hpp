@@ -212,7 +212,7 @@ struct Comparison {
   std::vector<std::string> sources;    ///< backends (in --backends order) then "reference" if given
   std::vector<PairResult> pairs;       ///< per signal, per pair of sources that both have it
   std::vector<SelfResult> self;        ///< per backend with a self-check, per signal
-  std::vector<std::string> phase_sources;  ///< backends with a summary, for phases/supports
+  std::vector<std::string> phase_sources;  ///< runs with a log (backends and <backend>@half), for phases/supports
   std::vector<EventRow> phases, supports;
   double band_factor = 4.0;
   std::optional<double> fail_above;
