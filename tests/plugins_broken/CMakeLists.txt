@@ -37,7 +37,7 @@ zmpctl_broken_plugin(test_ok test_ok.cpp)                  # good law "test_ok"
 zmpctl_broken_plugin(ctor_throws ctor_throws.cpp)          # good handshake, create fails
 zmpctl_broken_plugin(abi_mismatch abi_mismatch.cpp)        # zmpctl_plugin_abi_version() = 99
 zmpctl_broken_plugin(missing_create missing_create.cpp)    # no zmpctl_plugin_create
-zmpctl_broken_plugin(descriptor_abi descriptor_abi.cpp)    # descriptor abi_version = 2
+zmpctl_broken_plugin(descriptor_abi descriptor_abi.cpp)    # descriptor abi_version = host + 1
 zmpctl_broken_plugin(descriptor_size descriptor_size.cpp)  # descriptor_size = 24
 zmpctl_broken_plugin(bad_schema bad_schema.cpp)            # params_schema not JSON
 zmpctl_broken_plugin(schema_not_object schema_not_object.cpp)  # params_schema an array

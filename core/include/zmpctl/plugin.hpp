@@ -21,7 +21,7 @@
 
 namespace zmpctl {
 /// Bumped whenever an interface header or the descriptor layout changes.
-inline constexpr std::uint32_t kPluginAbiVersion = 2;  // 2: Backend::fault_message
+inline constexpr std::uint32_t kPluginAbiVersion = 3;  // 2: Backend::fault_message; 3: BackendInfo cells/mass/CoM/counters
 }  // namespace zmpctl
 
 extern "C" {
