@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "zmpctl/emulator.hpp"
+
 namespace zmpctl::app {
 
 struct RunOptions {
@@ -12,7 +14,16 @@ struct RunOptions {
   std::string out;
 };
 
+struct EmulateOptions {
+  std::string config;
+  std::string backend;  ///< the simulator ("" = the scenario's backend)
+  std::vector<std::string> set;
+  EmulatorOptions emulator;  ///< listen "" = the scenario's backends.robot.address
+};
+
 int cmd_run(const RunOptions& options);
+/// Play the robot's I/O computer until SIGINT/SIGTERM or --die-after-s; exit 0, 2 on bad input.
+int cmd_emulate(const EmulateOptions& options);
 int cmd_validate(const RunOptions& options);
 int cmd_plugins(bool json);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
