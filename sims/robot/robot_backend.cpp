@@ -167,6 +167,7 @@ bool RobotBackend::drain(std::int64_t t_ns) noexcept {
         continue;
       }
       sequence64_ += static_cast<std::uint64_t>(d);
+      stats_.lost += static_cast<std::uint64_t>(d - 1);
     } else {
       sequence64_ = m.sequence;
     }
@@ -443,19 +444,23 @@ BackendInfo RobotBackend::describe() const {
                               " is not set by the robot backend: it must be the real floor's");
   }
   const RobotStats& s = stats_;
-  nlohmann::json j = {{"received", s.received},       {"accepted", s.accepted},
-                      {"superseded", s.superseded},   {"dropped", s.dropped()},
-                      {"corrupt", s.corrupt},         {"oversized", s.oversized},
-                      {"wrong_shape", s.wrong_shape}, {"foreign", s.foreign},
-                      {"duplicate", s.duplicate},     {"out_of_order", s.out_of_order},
-                      {"stale", s.stale},             {"stale_reads", s.stale_reads},
-                      {"commands_sent", s.commands_sent}, {"send_errors", s.send_errors},
-                      {"torque_clamps", s.torque_clamps}, {"safe_commands", s.safe_commands},
-                      {"watchdog_trips", s.watchdog_trips}};
+  info.counters = {{"frames_received", s.received},     {"frames_accepted", s.accepted},
+                   {"frames_superseded", s.superseded}, {"frames_dropped", s.dropped()},
+                   {"frames_corrupt", s.corrupt},       {"frames_oversized", s.oversized},
+                   {"frames_wrong_shape", s.wrong_shape}, {"frames_foreign", s.foreign},
+                   {"frames_duplicate", s.duplicate}, {"frames_lost", s.lost},   {"frames_out_of_order", s.out_of_order},
+                   {"frames_stale", s.stale},           {"stale_reads", s.stale_reads},
+                   {"commands_sent", s.commands_sent},  {"send_errors", s.send_errors},
+                   {"torque_clamps", s.torque_clamps},  {"safe_commands", s.safe_commands},
+                   {"watchdog_trips", s.watchdog_trips}};
   for (std::size_t r = 1; r < s.corrupt_by_reason.size(); ++r)
-    if (s.corrupt_by_reason[r])
-      j["corrupt_by_reason"][wire::to_string(static_cast<wire::DecodeError>(r))] = s.corrupt_by_reason[r];
-  info.warnings.push_back("robot_stats: " + j.dump());
+    info.counters.emplace_back(std::string("frames_") + wire::to_string(static_cast<wire::DecodeError>(r)),
+                               s.corrupt_by_reason[r]);
+  if (s.dropped() > 0)
+    info.warnings.push_back("robot link: " + std::to_string(s.dropped()) + " of " + std::to_string(s.received) +
+                            " sensor frames dropped (" + std::to_string(s.corrupt) + " corrupt, " +
+                            std::to_string(s.duplicate) + " duplicate, " + std::to_string(s.out_of_order) +
+                            " out of order, " + std::to_string(s.stale) + " stale); see backend.counters");
   return info;
 }
 

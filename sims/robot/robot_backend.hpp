@@ -30,6 +30,7 @@ struct RobotStats {
   std::uint64_t duplicate = 0;     ///< same sequence as the last accepted
   std::uint64_t out_of_order = 0;  ///< older sequence than the last accepted
   std::uint64_t stale = 0;         ///< newer sequence but the robot clock did not advance
+  std::uint64_t lost = 0;          ///< sequence numbers skipped between accepted frames (never arrived)
   std::uint64_t commands_sent = 0;
   std::uint64_t send_errors = 0;
   std::uint64_t torque_clamps = 0;  ///< commands with at least one torque clamped to its limit

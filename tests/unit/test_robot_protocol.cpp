@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "zmpctl/robot_protocol.hpp"
@@ -307,6 +308,6 @@ TEST_CASE("UDP loopback: a datagram sent is received whole; oversized ones repor
   REQUIRE(b.wait_readable(1.0));
   CHECK(b.receive(rx, from) == 1000);  // truncated in the buffer: the caller sees it is too long
   CHECK(b.receive(rx, from) == 0);     // nothing more waiting
-  CHECK_THROWS_WITH_AS(UdpSocket(parse_endpoint("127.0.0.1:" + std::to_string(a.local_port()))),
-                       doctest::Contains("cannot bind UDP"), std::runtime_error);
+  const Endpoint taken = parse_endpoint("127.0.0.1:" + std::to_string(a.local_port()));
+  CHECK_THROWS_WITH_AS(UdpSocket{taken}, doctest::Contains("cannot bind UDP"), std::runtime_error);
 }
