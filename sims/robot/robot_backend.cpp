@@ -388,7 +388,11 @@ Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest&
 Status RobotBackend::advance(double dt_s) noexcept {
   (void)dt_s;
   if (!ready_) return Status::not_configured;
-  (void)watchdog_expired(now_ns());
+  // Look at the socket first: the watchdog is about frames received, and the runner may have
+  // been busy (e.g. mlockall at start) while they queued up.
+  const std::int64_t t = now_ns();
+  (void)drain(t);
+  (void)watchdog_expired(t);
   return fault_;
 }
 

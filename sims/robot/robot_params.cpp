@@ -15,9 +15,9 @@ const char* const kParamsSchema = R"json({
   "type": "object",
   "additionalProperties": false,
   "properties": {
-    "address": {"type": "string", "pattern": "^[^:]+:[0-9]+$", "default": "127.0.0.1:47001",
+    "address": {"type": "string", "default": "127.0.0.1:47001",
                 "description": "HOST:PORT of the robot's I/O computer (or of `zmpctl emulate --listen`)"},
-    "bind": {"type": "string", "pattern": "^[^:]+:[0-9]+$", "default": "0.0.0.0:0",
+    "bind": {"type": "string", "default": "0.0.0.0:0",
              "description": "local HOST:PORT of this host (port 0: any free port)"},
     "watchdog_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
                    "description": "no valid sensor frame for this long: safe mode and a run-time fault"},
@@ -90,9 +90,12 @@ RobotParams parse_params(const nlohmann::json& j) {
     try {
       (void)wire::parse_endpoint(key == std::string("address") ? p.address : p.bind);
     } catch (const std::invalid_argument& e) {
-      throw ConfigError(ConfigIssue{"", std::string("/backends/robot/") + key, "bad address", "HOST:PORT",
-                                    "\"" + (key == std::string("address") ? p.address : p.bind) + "\"",
-                                    std::string(e.what()) + "; e.g. --set backends.robot.address=127.0.0.1:47001"});
+      const std::string what = e.what();
+      const auto at = what.find(", found ");
+      throw ConfigError(ConfigIssue{"", std::string("/backends/robot/") + key, "bad address",
+                                    "HOST:PORT (IPv4 address or host name, port 0-65535)",
+                                    at == std::string::npos ? what : what.substr(at + 8),
+                                    std::string("e.g. --set backends.robot.") + key + "=127.0.0.1:47001"});
     }
   }
   p.watchdog_s = params::number(j, "watchdog_s", p.watchdog_s);

@@ -345,7 +345,7 @@ TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a
 }
 
 TEST_CASE("robot backend: bad parameters are set-up errors naming the field") {
-  CHECK_THROWS_WITH(make({{"address", "localhost"}}), doctest::Contains("/address"));
+  CHECK_THROWS_WITH(make({{"address", "localhost"}}), doctest::Contains("/backends/robot/address: bad address"));
   CHECK_THROWS_WITH(make({{"address", "127.0.0.1:99999"}}), doctest::Contains("port beyond 65535"));
   auto b = make({{"calibration", {{"encoders", {{"ankel", {{"direction", -1}}}}}}}});
   try {

@@ -1,0 +1,326 @@
+// End to end over loopback UDP: `zmpctl run --backend robot` (the real command line, the robot
+// plugin, the runner's real-time pacing) against the emulator (in-process, on its own thread,
+// backed by the real ODE plugin), and `zmpctl emulate` itself. The direct ODE run is the
+// independent reference for the settled posture. Assertions are on counts and tolerances, never
+// on timing, except the watchdog bound, which is the contract.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "test_support.hpp"
+#include "zmpctl/emulator.hpp"
+#include "zmpctl/scenario.hpp"
+
+using namespace zmpctl;
+
+namespace {
+
+std::string bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : test::binary_path("bin/zmpctl").string();
+}
+std::string balance() { return test::source_path("configs/scenarios/balance.json").string(); }
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+struct Log {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    FAIL("no column " << name);
+    return 0;
+  }
+};
+
+Log read_log(const std::filesystem::path& p) {
+  Log log;
+  std::ifstream in(p);
+  std::string line, c;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  while (std::getline(hs, c, ',')) log.header.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    while (std::getline(ss, c, ',')) row.push_back(std::strtod(c.c_str(), nullptr));
+    log.rows.push_back(row);
+  }
+  return log;
+}
+
+/// The scenario with @p set applied, as both the emulator and `zmpctl run` see it.
+Scenario scenario(const std::vector<std::string>& set) {
+  LoadOptions o;
+  o.set = set;
+  return load_scenario(balance(), o);
+}
+
+std::string set_args(const std::vector<std::string>& set) {
+  std::string s;
+  for (const auto& a : set) s += " --set '" + a + "'";
+  return s;
+}
+
+struct RobotRun {
+  int rc = -1;
+  std::string output;
+  nlohmann::json summary;
+  Log log;
+  EmulatorStats emu;
+};
+
+/// Start the emulator on port 0, run the scenario through the robot backend against it.
+RobotRun run_robot(const std::string& name, const std::vector<std::string>& set, EmulatorOptions options) {
+  options.listen = "127.0.0.1:0";
+  Emulator emulator(scenario(set), test::registry(), options);
+  emulator.start();
+  const auto out = test::temp_dir(name);
+  RobotRun r;
+  r.rc = test::run_command(bin() + " run " + balance() + " --backend robot" + set_args(set) +
+                               " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) +
+                               " --out " + out.string(),
+                           &r.output);
+  emulator.stop();
+  r.emu = emulator.stats();
+  if (std::filesystem::exists(out / "summary.json")) r.summary = read_json(out / "summary.json");
+  if (std::filesystem::exists(out / "log.csv")) r.log = read_log(out / "log.csv");
+  return r;
+}
+
+std::uint64_t counter(const RobotRun& r, const char* name) {
+  const auto& c = r.summary["backend"]["counters"];
+  REQUIRE_MESSAGE(c.contains(name), name);
+  return c[name].get<std::uint64_t>();
+}
+
+// Slope 0.1 rad from theta = 0, with a faster integral gain so that 10 s settle (the slow pole
+// of the paper's Kf = 1 needs ~60 s); raw readings behind a non-identity calibration.
+const std::vector<std::string> kSettle = {
+    "environment.slope_rad=0.1", "initial.joint_angles_rad.ankle=0.0", "phases.balance.laws.ankle.params.kf=10",
+    "run.duration_s=10",
+    R"(backends.robot.calibration={"encoders":{"ankle":{"direction":-1,"zero_rad":0.3}},)"
+    R"("load_cells":{"toe":{"scale_n_per_unit":0.02,"zero":100},"heel":{"scale_n_per_unit":-0.5,"zero":-3}}})"};
+
+}  // namespace
+
+TEST_CASE("robot backend + emulator: the balance scenario settles like the direct ODE run") {
+  const RobotRun r = run_robot("robot-settle", kSettle, {});
+  INFO(r.output);
+  REQUIRE(r.rc == 0);
+  // The independent reference: the same scenario on ODE directly (lockstep).
+  const auto ref_dir = test::temp_dir("robot-settle-ode");
+  std::string ref_out;
+  REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
+  const auto ref = read_json(ref_dir / "summary.json");
+  const auto& f = r.summary["final"];
+  const auto& g = ref["final"];
+  // Tolerance: encoder quantisation 2 pi / 2^16 = 9.6e-5 rad, load-cell noise 0.01 N, the harness
+  // start (~1e-3 rad from the written posture); settled values agree to 1 mrad and 1 mm.
+  CHECK(std::abs(g["theta_rad"]["ankle"].get<double>() - 0.1) < 1e-4);  // the reference has settled: theta = slope
+  CHECK(std::abs(f["theta_rad"]["ankle"].get<double>() - g["theta_rad"]["ankle"].get<double>()) < 1e-3);
+  CHECK(std::abs(f["cop_m"].get<double>() - g["cop_m"].get<double>()) < 1e-3);
+  for (const char* c : {"toe", "heel"})
+    CHECK(std::abs(f["cell_force_n"][c].get<double>() - g["cell_force_n"][c].get<double>()) < 0.5);
+  CHECK(r.summary["backend"]["name"] == "robot");
+  CHECK(r.summary["ticks"] == 10000);
+  CHECK(counter(r, "frames_dropped") == 0);
+  CHECK(counter(r, "watchdog_trips") == 0);
+  CHECK(counter(r, "frames_accepted") > 9000);
+  CHECK(r.summary["loop"]["paced"] == true);
+  CHECK(r.emu.commands_by_mode[1] > 9000);  // torque commands reached the robot
+}
+
+TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reordered frames are counted, never used") {
+  EmulatorOptions o;
+  o.drop = 0.05;
+  o.corrupt = 0.02;
+  o.duplicate = 0.02;
+  o.delay_s = 0.002;
+  o.jitter_s = 0.0015;  // more than a period: frames overtake each other
+  o.seed = 7;
+  std::vector<std::string> set = kSettle;
+  set.push_back("run.duration_s=5");
+  const RobotRun r = run_robot("robot-faults", set, o);
+  INFO(r.output);
+  REQUIRE(r.rc == 0);  // it still completes
+  CHECK(r.summary["ticks"] == 5000);
+  const double sent = static_cast<double>(r.emu.frames_sent);
+  CHECK(static_cast<double>(r.emu.frames_dropped) == doctest::Approx(0.05 * (sent + static_cast<double>(r.emu.frames_dropped))).epsilon(0.2));
+  // The emulator keeps sending for a moment after the run ends: allow that tail.
+  auto near = [](std::uint64_t seen, std::uint64_t injected) {
+    const double d = std::abs(static_cast<double>(seen) - static_cast<double>(injected));
+    return d <= 5.0 + 0.05 * static_cast<double>(injected);
+  };
+  const std::uint64_t corrupt = counter(r, "frames_corrupt");
+  CHECK(r.emu.frames_corrupted > 40);
+  CHECK(near(corrupt, r.emu.frames_corrupted));  // every corrupted frame was rejected by the CRC (or magic ...)
+  std::uint64_t by_reason = 0;
+  for (const char* k : {"frames_bad_crc", "frames_bad_magic", "frames_bad_version", "frames_bad_counts", "frames_bad_length"})
+    by_reason += counter(r, k);
+  CHECK(by_reason == corrupt);
+  CHECK(counter(r, "frames_bad_crc") > corrupt / 2);
+  // A duplicated pair overtaken by a newer frame is counted out of order instead (and a duplicated
+  // corrupt frame as two corrupt ones), so duplicates seen <= duplicates sent.
+  CHECK(counter(r, "frames_duplicate") > r.emu.frames_duplicated / 2);
+  CHECK(counter(r, "frames_duplicate") <= r.emu.frames_duplicated + 5);
+  MESSAGE("emulator: sent " << r.emu.frames_sent << ", dropped " << r.emu.frames_dropped << ", corrupted "
+          << r.emu.frames_corrupted << ", duplicated " << r.emu.frames_duplicated << "; backend counters "
+          << r.summary["backend"]["counters"].dump());
+  CHECK(counter(r, "frames_out_of_order") > 10);
+  // Sequence gaps: frames never delivered (dropped) or rejected (corrupt, late).
+  CHECK(near(counter(r, "frames_lost"), r.emu.frames_dropped + corrupt + counter(r, "frames_out_of_order")));
+  CHECK(counter(r, "watchdog_trips") == 0);
+  // Nothing implausible reached the controller: a used corrupt frame would show as a jump.
+  const std::size_t cq = r.log.col("q.ankle"), ct = r.log.col("f.toe"), ch = r.log.col("f.heel");
+  for (const auto& row : r.log.rows) {
+    CHECK(std::abs(row[cq] - 0.05) < 0.06);
+    CHECK(row[ct] > -1.0);
+    CHECK(row[ct] < 30.0);
+    CHECK(row[ch] > -1.0);
+    CHECK(row[ch] < 30.0);
+  }
+  CHECK(std::abs(r.summary["final"]["theta_rad"]["ankle"].get<double>() - 0.1) < 0.01);
+}
+
+TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run in safe mode within the watchdog") {
+  EmulatorOptions o;
+  o.die_after_s = 3.0;            // robot time
+  o.listen_after_death = true;    // keep listening: record when the safe command arrives
+  std::vector<std::string> set = kSettle;
+  set.push_back("run.log_every=1");
+  const RobotRun r = run_robot("robot-die", set, o);
+  INFO(r.output);
+  CHECK(r.rc == 1);
+  CHECK(r.output.find("watchdog: no valid sensor frame") != std::string::npos);
+  CHECK(r.summary["exit_code"] == 1);
+  CHECK(r.summary["message"].get<std::string>().find("last good frame #") != std::string::npos);
+  CHECK(counter(r, "watchdog_trips") == 1);
+  REQUIRE(r.emu.t_died_s > 0.0);
+  REQUIRE(r.emu.first_safe_after_death_ns > 0);
+  // The contract: safe mode within the watchdog (20 ms) plus one period (1 ms) of the death, plus
+  // the emulator's own 1 ms receive poll and 8 ms of scheduling slack on a loaded machine.
+  const double latency_ms = 1e-6 * static_cast<double>(r.emu.first_safe_after_death_ns - r.emu.died_ns);
+  MESSAGE("safe command " << latency_ms << " ms after the emulator died");
+  CHECK(latency_ms >= 15.0);  // not before the watchdog time (the last frame came 1 ms before death)
+  CHECK(latency_ms <= 20.0 + 1.0 + 1.0 + 8.0);
+  // The log is complete up to the last frame the robot sent before it died.
+  REQUIRE(!r.log.rows.empty());
+  const double t_last = r.log.rows.back()[r.log.col("t")];
+  CHECK(t_last <= r.emu.t_died_s + 1e-9);
+  CHECK(t_last >= r.emu.t_died_s - 0.005);
+  CHECK(r.log.rows.size() == r.summary["log_rows"].get<std::size_t>());
+  CHECK(r.log.rows.size() >= r.summary["ticks"].get<std::size_t>());
+}
+
+TEST_CASE("robot backend + emulator: commands never exceed the limits, even when the law saturates") {
+  // 0.2 N m cannot hold the 2.5 kg body at 0.05 rad (m g L sin 0.05 = 0.245 N m): the law
+  // saturates, the robot tips over to the backend's angle limit, which commands safe mode.
+  std::vector<std::string> set = {"initial.joint_angles_rad.ankle=0.05", "run.duration_s=10", "run.log_every=1",
+                                  R"(backends.robot.torque_limit_nm={"ankle":0.2})",
+                                  R"(backends.robot.joint_limits_rad={"ankle":[-0.15,0.15]})"};
+  const RobotRun r = run_robot("robot-limits", set, {});
+  INFO(r.output);
+  CHECK(r.rc == 1);
+  CHECK(r.output.find("joint 'ankle' at 0.15") != std::string::npos);
+  CHECK(r.output.find("outside its limits [-0.15, 0.15] rad") != std::string::npos);
+  // What the robot received: never beyond 0.2 N m, then safe.
+  CHECK(r.emu.commands_by_mode[1] > 100);
+  CHECK(r.emu.max_abs_torque_nm[0] <= 0.2);
+  CHECK(r.emu.max_abs_torque_nm[0] > 0.19);  // the limit was reached
+  CHECK(r.emu.commands_by_mode[2] >= 1);
+  // What the law asked for: far more.
+  double max_law = 0.0;
+  for (const auto& row : r.log.rows) max_law = std::max(max_law, std::abs(row[r.log.col("tau.ankle")]));
+  CHECK(max_law > 1.0);
+  CHECK(counter(r, "torque_clamps") > 100);
+}
+
+TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused before any torque") {
+  EmulatorOptions o;
+  o.dead_cells = {"heel"};
+  const RobotRun r = run_robot("robot-dead-cell", {"run.duration_s=5"}, o);
+  CHECK(r.rc == 1);
+  CHECK(r.output.find("refusing to start: load cell 'heel' reads 0.000 N in all 50 frames (dead?)") != std::string::npos);
+  CHECK(r.emu.commands_by_mode[0] >= 50);  // disabled during the dry read
+  CHECK(r.emu.commands_by_mode[1] == 0);   // never torque
+}
+
+TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robot in safe mode") {
+  Emulator emulator(scenario({}), test::registry(), [] {
+    EmulatorOptions o;
+    o.listen = "127.0.0.1:0";
+    return o;
+  }());
+  emulator.start();
+  const auto out = test::temp_dir("robot-sigint");
+  std::string output;
+  const int rc = test::run_command(
+      "sh -c '" + bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" +
+          std::to_string(emulator.port()) + " --out " + out.string() + " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
+      &output);
+  emulator.stop();
+  INFO(output);
+  CHECK(rc == 1);
+  const auto summary = read_json(out / "summary.json");
+  CHECK(summary["message"].get<std::string>().find("signal") != std::string::npos);
+  CHECK(summary["ticks"].get<int>() > 200);
+  CHECK(read_log(out / "log.csv").rows.size() == summary["log_rows"].get<std::size_t>());
+  const EmulatorStats s = emulator.stats();
+  CHECK(s.commands_by_mode[1] > 200);
+  CHECK(s.commands_by_mode[2] >= 1);  // the last word was safe
+}
+
+TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog") {
+  const auto out = test::temp_dir("robot-emulate-cli");
+  std::string output;
+  const std::string port = "47321";
+  const int rc = test::run_command(
+      "sh -c '" + bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
+          " --die-after-s 2 --drop 0.01 --seed 3 > " + (out / "emulate.txt").string() + " 2>&1 & e=$!; sleep 0.5; " +
+          bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" + port + " --out " +
+          out.string() + "; r=$?; wait $e; exit $r'",
+      &output);
+  INFO(output);
+  CHECK(rc == 1);
+  CHECK(output.find("watchdog") != std::string::npos);
+  std::ifstream in(out / "emulate.txt");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  INFO(ss.str());
+  CHECK(ss.str().find("listening on 127.0.0.1:" + port) != std::string::npos);
+  CHECK(ss.str().find("died (--die-after-s) at robot time 2") != std::string::npos);
+  const auto summary = read_json(out / "summary.json");
+  CHECK(summary["backend"]["counters"]["frames_lost"].get<int>() > 0);
+}
+
+TEST_CASE("zmpctl emulate and the robot backend: bad input exits 2 naming the option or field") {
+  std::string output;
+  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --drop 1.5", &output) == 2);
+  CHECK(output.find("--drop: not a probability") != std::string::npos);
+  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen nonsense", &output) == 2);
+  CHECK(output.find("--listen: bad address") != std::string::npos);
+  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --dead-cell hel", &output) == 2);
+  CHECK(output.find("did you mean \"heel\"?") != std::string::npos);
+  CHECK(test::run_command(bin() + " emulate " + balance() + " --backend robot --listen 127.0.0.1:0", &output) == 2);
+  CHECK(output.find("the emulator needs a simulator backend") != std::string::npos);
+  CHECK(test::run_command(bin() + " run " + balance() + " --backend robot --set backends.robot.address=nonsense", &output) == 2);
+  CHECK(output.find("/backends/robot/address: bad address; expected HOST:PORT") != std::string::npos);
+  CHECK(test::run_command(bin() + " run " + test::source_path("configs/scenarios/balance_welded.json").string() +
+                              " --backend robot", &output) == 2);
+  CHECK(output.find("does not support this contact mode") != std::string::npos);
+  // Nobody listening: a run-time refusal (exit 1), not bad input.
+  CHECK(test::run_command(bin() + " run " + balance() +
+                              " --backend robot --set backends.robot.address=127.0.0.1:9 --set backends.robot.dry_read_timeout_s=0.3",
+                          &output) == 1);
+  CHECK(output.find("only 0 of 50 sensor frames within 0.3 s") != std::string::npos);
+}
