@@ -39,3 +39,7 @@ endif()
 if(ZMPCTL_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# libFuzzer target of the robot protocol decoder (needs clang; .ci/run builds it separately).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_subdirectory(fuzz)
+endif()

@@ -15,9 +15,9 @@ const char* const kParamsSchema = R"json({
   "type": "object",
   "additionalProperties": false,
   "properties": {
-    "address": {"type": "string", "default": "127.0.0.1:47001",
+    "address": {"type": "string", "maxLength": 255, "default": "127.0.0.1:47001",
                 "description": "HOST:PORT of the robot's I/O computer (or of `zmpctl emulate --listen`)"},
-    "bind": {"type": "string", "default": "0.0.0.0:0",
+    "bind": {"type": "string", "maxLength": 255, "default": "0.0.0.0:0",
              "description": "local HOST:PORT of this host (port 0: any free port)"},
     "watchdog_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
                    "description": "no valid sensor frame for this long: safe mode and a run-time fault"},
@@ -25,11 +25,11 @@ const char* const kParamsSchema = R"json({
                         "description": "plausible sensor frames required at start-up, before any torque"},
     "dry_read_timeout_s": {"type": "number", "exclusiveMinimum": 0, "maximum": 60, "default": 2.0,
                            "description": "time allowed to collect them"},
-    "initial_tolerance_rad": {"type": "number", "exclusiveMinimum": 0, "default": 0.3,
+    "initial_tolerance_rad": {"type": "number", "exclusiveMinimum": 0, "maximum": 6.3, "default": 0.3,
                               "description": "allowed |theta - initial theta| per joint at start-up"},
-    "max_joint_speed_radps": {"type": "number", "exclusiveMinimum": 0, "default": 50.0,
+    "max_joint_speed_radps": {"type": "number", "exclusiveMinimum": 0, "maximum": 10000, "default": 50.0,
                               "description": "plausible encoder speed at start-up"},
-    "load_cell_max_n": {"type": "number", "minimum": 0, "default": 0.0,
+    "load_cell_max_n": {"type": "number", "minimum": 0, "maximum": 1000000, "default": 0.0,
                         "description": "plausible |F| of one load cell in N; 0: 4 m g"},
     "weight_tolerance": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5,
                          "description": "start-up: |sum of cell forces - m g cos(slope)| <= tolerance * m g"},
@@ -40,11 +40,13 @@ const char* const kParamsSchema = R"json({
       "description": "raw readings to SI: theta = direction (raw - zero_rad), F = scale_n_per_unit (raw - zero)",
       "properties": {
         "encoders": {"type": "object", "default": {},
+          "description": "per joint name: direction (1 or -1) and zero_rad (raw reading at theta = 0)",
           "additionalProperties": {"type": "object", "additionalProperties": false,
-            "properties": {"direction": {"enum": [-1, 1]}, "zero_rad": {"type": "number"}}}},
+            "properties": {"direction": {"enum": [-1, 1], "default": 1}, "zero_rad": {"type": "number", "default": 0}}}},
         "load_cells": {"type": "object", "default": {},
+          "description": "per load-cell name: scale_n_per_unit and zero (raw reading at no load)",
           "additionalProperties": {"type": "object", "additionalProperties": false,
-            "properties": {"scale_n_per_unit": {"type": "number"}, "zero": {"type": "number"}}}}
+            "properties": {"scale_n_per_unit": {"type": "number", "default": 1}, "zero": {"type": "number", "default": 0}}}}
       }
     },
     "torque_limit_nm": {"type": "object", "default": {},

@@ -121,16 +121,27 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   const auto ref_dir = test::temp_dir("robot-settle-ode");
   std::string ref_out;
   REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
-  const auto ref = read_json(ref_dir / "summary.json");
-  const auto& f = r.summary["final"];
-  const auto& g = ref["final"];
-  // Tolerance: encoder quantisation 2 pi / 2^16 = 9.6e-5 rad, load-cell noise 0.01 N, the harness
-  // start (~1e-3 rad from the written posture); settled values agree to 1 mrad and 1 mm.
-  CHECK(std::abs(g["theta_rad"]["ankle"].get<double>() - 0.1) < 1e-4);  // the reference has settled: theta = slope
-  CHECK(std::abs(f["theta_rad"]["ankle"].get<double>() - g["theta_rad"]["ankle"].get<double>()) < 1e-3);
-  CHECK(std::abs(f["cop_m"].get<double>() - g["cop_m"].get<double>()) < 1e-3);
-  for (const char* c : {"toe", "heel"})
-    CHECK(std::abs(f["cell_force_n"][c].get<double>() - g["cell_force_n"][c].get<double>()) < 0.5);
+  const Log ref = read_log(ref_dir / "log.csv");
+  // Means over the last second: encoder quantisation (2 pi / 2^16 = 9.6e-5 rad) times Kp = 500
+  // steps the torque by 0.05 N m, i.e. the CoP by ~2 mm, tick to tick; load cells carry 0.01 N
+  // of noise. Settled means agree to 0.2 mrad, 0.5 mm and 0.2 N.
+  auto mean_last_second = [](const Log& log, const std::string& col) {
+    const std::size_t ct = log.col("t"), c = log.col(col);
+    const double t_end = log.rows.back()[ct];
+    double sum = 0.0;
+    int n = 0;
+    for (const auto& row : log.rows)
+      if (row[ct] > t_end - 1.0) {
+        sum += row[c];
+        ++n;
+      }
+    return sum / n;
+  };
+  CHECK(std::abs(mean_last_second(ref, "q.ankle") - 0.1) < 1e-4);  // the reference has settled: theta = slope
+  CHECK(std::abs(mean_last_second(r.log, "q.ankle") - mean_last_second(ref, "q.ankle")) < 2e-4);
+  CHECK(std::abs(mean_last_second(r.log, "cop") - mean_last_second(ref, "cop")) < 5e-4);
+  for (const char* c : {"f.toe", "f.heel"})
+    CHECK(std::abs(mean_last_second(r.log, c) - mean_last_second(ref, c)) < 0.2);
   CHECK(r.summary["backend"]["name"] == "robot");
   CHECK(r.summary["ticks"] == 10000);
   CHECK(counter(r, "frames_dropped") == 0);
