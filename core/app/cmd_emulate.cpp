@@ -43,7 +43,8 @@ int cmd_emulate(const EmulateOptions& o) {
             << " dropped, " << s.frames_corrupted << " corrupted, " << s.frames_duplicated << " duplicated, "
             << s.frames_delayed << " delayed), " << s.commands_received << " commands received ("
             << s.commands_by_mode[1] << " torque, " << s.commands_by_mode[2] << " safe), " << s.commands_rejected
-            << " rejected, " << s.late_wakeups << " late wake-ups" << (s.sim_fault ? "; the simulator faulted" : "")
+            << " rejected, " << s.late_wakeups << " late wake-ups" << (s.realtime ? " (SCHED_FIFO)" : " (normal scheduling)")
+            << (s.sim_fault ? "; the simulator faulted" : "")
             << std::endl;
   return kExitOk;
 }

@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
   emulate->add_option("--cell-noise-n", emu.emulator.cell_noise_n, "load-cell noise sigma in N");
   emulate->add_option("--dead-cell", emu.emulator.dead_cells, "a load cell that reads raw 0 (repeatable)");
   emulate->add_option("--command-timeout-ms", command_timeout_ms, "no valid command this long: zero torque");
+  emulate->add_option("--rt-priority", emu.emulator.realtime_priority, "SCHED_FIFO priority when permitted (0: normal scheduling)");
 
   try {
     app.parse(argc, argv);

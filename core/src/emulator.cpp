@@ -5,6 +5,8 @@
 #include <cmath>
 #include <ctime>
 #include <mutex>
+#include <pthread.h>
+#include <sched.h>
 #include <thread>
 
 #include "zmpctl/backend.hpp"
@@ -289,6 +291,16 @@ struct Emulator::Impl {
 
   void loop(const std::atomic<bool>* external_stop) noexcept {
     is_running = true;
+    // Real-time scheduling for this thread when permitted (restored at the end: run() may be
+    // called on the command's main thread).
+    int old_policy = SCHED_OTHER;
+    sched_param old_param{};
+    (void)pthread_getschedparam(pthread_self(), &old_policy, &old_param);
+    if (options.realtime_priority > 0) {
+      sched_param p{};
+      p.sched_priority = std::min(options.realtime_priority, sched_get_priority_max(SCHED_FIFO));
+      st.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+    }
     const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
     const std::int64_t t0 = now_ns();
     std::uint64_t k = 0;  // periods simulated
@@ -325,6 +337,7 @@ struct Emulator::Impl {
       publish();
       if (dead_now && !options.listen_after_death) break;
     }
+    if (st.realtime) (void)pthread_setschedparam(pthread_self(), old_policy, &old_param);
     publish();
     is_running = false;
   }

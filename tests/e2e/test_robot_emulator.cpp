@@ -9,11 +9,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
 #include "zmpctl/emulator.hpp"
+#include "zmpctl/robot_protocol.hpp"
 #include "zmpctl/scenario.hpp"
 
 using namespace zmpctl;
@@ -80,7 +82,11 @@ struct RobotRun {
 };
 
 /// Start the emulator on port 0, run the scenario through the robot backend against it.
-RobotRun run_robot(const std::string& name, const std::vector<std::string>& set, EmulatorOptions options) {
+/// Tests that are not about the watchdog widen it to 0.1 s: on a loaded 2-core machine an
+/// emulator thread without real-time scheduling can be held off the CPU for 20 ms.
+RobotRun run_robot(const std::string& name, std::vector<std::string> set, EmulatorOptions options,
+                   bool default_watchdog = false) {
+  if (!default_watchdog) set.push_back("backends.robot.watchdog_s=0.1");
   options.listen = "127.0.0.1:0";
   Emulator emulator(scenario(set), test::registry(), options);
   emulator.start();
@@ -209,7 +215,7 @@ TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run
   o.listen_after_death = true;    // keep listening: record when the safe command arrives
   std::vector<std::string> set = kSettle;
   set.push_back("run.log_every=1");
-  const RobotRun r = run_robot("robot-die", set, o);
+  const RobotRun r = run_robot("robot-die", set, o, /*default_watchdog=*/true);
   INFO(r.output);
   CHECK(r.rc == 1);
   CHECK(r.output.find("watchdog: no valid sensor frame") != std::string::npos);
@@ -276,13 +282,15 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
   const auto out = test::temp_dir("robot-sigint");
   std::string output;
   const int rc = test::run_command(
-      "sh -c '" + bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" +
-          std::to_string(emulator.port()) + " --out " + out.string() + " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
+      "sh -c '" + bin() + " run " + balance() + " --backend robot --set backends.robot.watchdog_s=0.1"
+          " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) + " --out " + out.string() +
+          " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
       &output);
   emulator.stop();
   INFO(output);
   CHECK(rc == 1);
   const auto summary = read_json(out / "summary.json");
+  MESSAGE("emulator under SCHED_FIFO: " << emulator.stats().realtime);
   CHECK(summary["message"].get<std::string>().find("signal") != std::string::npos);
   CHECK(summary["ticks"].get<int>() > 200);
   CHECK(read_log(out / "log.csv").rows.size() == summary["log_rows"].get<std::size_t>());
@@ -334,4 +342,67 @@ TEST_CASE("zmpctl emulate and the robot backend: bad input exits 2 naming the op
                               " --backend robot --set backends.robot.address=127.0.0.1:9 --set backends.robot.dry_read_timeout_s=0.3",
                           &output) == 1);
   CHECK(output.find("only 0 of 50 sensor frames within 0.3 s") != std::string::npos);
+}
+
+TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until torque, obeys the modes") {
+  const Scenario sc = scenario({});
+  EmulatorOptions o;
+  o.listen = "127.0.0.1:0";
+  o.drop = 0.1;
+  o.corrupt = 0.1;
+  o.duplicate = 0.1;
+  o.delay_s = 0.001;
+  o.jitter_s = 0.0005;
+  Emulator emulator(sc, test::registry(), o);
+  wire::UdpSocket host(wire::parse_endpoint("127.0.0.1:0"));
+  const wire::Endpoint robot = wire::parse_endpoint("127.0.0.1:" + std::to_string(emulator.port()));
+  std::array<std::uint8_t, wire::kMaxDatagramBytes> buf{};
+  auto command = [&](wire::CommandMode mode, double tau) {
+    wire::CommandMessage c;
+    static std::uint32_t seq = 0;
+    c.sequence = ++seq;
+    c.mode = mode;
+    c.joints = 1;
+    c.torque_nm[0] = tau;
+    const std::size_t n = wire::encode(c, buf);
+    REQUIRE(host.send(std::span<const std::uint8_t>(buf.data(), n), robot.address));
+  };
+  emulator.start();
+  command(wire::CommandMode::disabled, 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  {
+    // Only the emulator's thread runs meanwhile (this one sleeps or sends).
+    test::AllocationCounter guard;
+    for (int i = 0; i < 200; ++i) {
+      command(i < 100 ? wire::CommandMode::disabled : wire::CommandMode::torque, 0.3);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    CHECK(guard.count() == 0);
+  }
+  command(wire::CommandMode::safe, 0.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  emulator.stop();
+  const EmulatorStats s = emulator.stats();
+  CHECK(s.periods > 200);
+  CHECK(s.commands_received == 202);
+  CHECK(s.commands_by_mode[0] == 101);
+  CHECK(s.commands_by_mode[1] == 100);
+  CHECK(s.commands_by_mode[2] == 1);
+  CHECK(s.max_abs_torque_nm[0] == 0.3);
+  CHECK(s.t_enabled_s > 0.1);  // held in the harness until the first torque command
+  CHECK(s.frames_dropped > 0);
+  CHECK(s.frames_corrupted > 0);
+  CHECK(s.frames_duplicated > 0);
+  CHECK(s.frames_delayed > 0);
+  // What the host received: valid frames decode, corrupted ones are refused.
+  std::size_t ok = 0, bad = 0;
+  sockaddr_in from{};
+  for (;;) {
+    const long n = host.receive(buf, from);
+    if (n <= 0) break;
+    wire::SensorMessage m;
+    (wire::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), m) == wire::DecodeError::ok ? ok : bad)++;
+  }
+  CHECK(ok > 100);
+  CHECK(bad > 0);
 }

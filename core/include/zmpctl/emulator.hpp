@@ -39,6 +39,9 @@ struct EmulatorOptions {
   double cell_noise_n = 0.01;                    ///< load-cell noise σ in N (a live cell is never constant)
   std::vector<std::string> dead_cells;           ///< load cells that read raw 0 (a dead cell)
   double command_timeout_s = 0.1;                ///< enabled, no valid command this long: zero torque
+  /// SCHED_FIFO priority of the loop's thread when permitted (an I/O computer is real-time);
+  /// 0: normal scheduling. Not permitted: normal scheduling, EmulatorStats::realtime false.
+  int realtime_priority = 70;
   /// Tests only: after death keep receiving (not sending) and record when the first safe command
   /// arrives, to measure the host's watchdog.
   bool listen_after_death = false;
@@ -64,6 +67,7 @@ struct EmulatorStats {
   std::int64_t first_safe_after_death_ns = 0;  ///< CLOCK_MONOTONIC when a safe command first arrived after death
   std::uint64_t safe_after_death = 0;
   bool sim_fault = false;           ///< the simulator reported a fault (frames carry the power fault bit)
+  bool realtime = false;            ///< the loop ran under SCHED_FIFO
 };
 
 /// Parse "HOST:PORT" and check every option; throws ConfigError naming the option and the fix.
