@@ -1,5 +1,7 @@
 // zmpctl emulate: plays the robot's I/O computer over UDP, backed by the scenario's simulator,
 // so that `zmpctl run --backend robot` can be tested without hardware.
+#include <sys/mman.h>
+
 #include <iostream>
 
 #include "commands.hpp"
@@ -8,6 +10,10 @@
 #include "zmpctl/runner.hpp"
 
 namespace zmpctl::app {
+
+namespace {
+bool eo_realtime(const EmulateOptions& o) { return o.emulator.realtime_priority > 0; }
+}  // namespace
 
 int cmd_emulate(const EmulateOptions& o) {
   std::unique_ptr<Scenario> scenario;
@@ -36,14 +42,18 @@ int cmd_emulate(const EmulateOptions& o) {
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }
+  // An I/O computer does not page: lock memory when permitted (the loop also asks for SCHED_FIFO).
+  const bool locked = eo_realtime(o) && ::mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
   emulator->run(&Runner::stop_flag());
+  if (locked) ::munlockall();
   const EmulatorStats s = emulator->stats();
   std::cout << "zmpctl emulate: " << (s.t_died_s >= 0 ? "died (--die-after-s) at robot time " : "stopped at robot time ")
             << s.t_s << " s; " << s.periods << " periods, " << s.frames_sent << " frames sent (" << s.frames_dropped
             << " dropped, " << s.frames_corrupted << " corrupted, " << s.frames_duplicated << " duplicated, "
             << s.frames_delayed << " delayed), " << s.commands_received << " commands received ("
             << s.commands_by_mode[1] << " torque, " << s.commands_by_mode[2] << " safe), " << s.commands_rejected
-            << " rejected, " << s.late_wakeups << " late wake-ups" << (s.realtime ? " (SCHED_FIFO)" : " (normal scheduling)")
+            << " rejected, " << s.late_wakeups << " late wake-ups (longest " << s.max_wake_latency_s * 1e3 << " ms"
+            << (s.realtime ? ", SCHED_FIFO" : ", normal scheduling") << (locked ? ", memory locked)" : ")")
             << (s.sim_fault ? "; the simulator faulted" : "")
             << std::endl;
   return kExitOk;

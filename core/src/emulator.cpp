@@ -306,8 +306,10 @@ struct Emulator::Impl {
     std::uint64_t k = 0;  // periods simulated
     while (!stop_requested.load(std::memory_order_relaxed) &&
            !(external_stop && external_stop->load(std::memory_order_relaxed))) {
-      sleep_until(t0 + static_cast<std::int64_t>(k + 1) * period_ns);
+      const std::int64_t deadline = t0 + static_cast<std::int64_t>(k + 1) * period_ns;
+      sleep_until(deadline);
       const std::int64_t t = now_ns();
+      st.max_wake_latency_s = std::max(st.max_wake_latency_s, 1e-9 * static_cast<double>(t - deadline));
       drain_commands(t);
       if (!dead_now) {
         // Keep robot time with wall time: simulate every period that has elapsed (at most 20 per

@@ -50,6 +50,7 @@ struct EmulatorOptions {
 struct EmulatorStats {
   std::uint64_t periods = 0;          ///< control periods simulated
   std::uint64_t late_wakeups = 0;     ///< wake-ups that had to simulate more than one period
+  double max_wake_latency_s = 0.0;    ///< longest delay of a wake-up past its deadline
   std::uint64_t frames_sent = 0;      ///< datagrams handed to the kernel (duplicates included)
   std::uint64_t frames_unaddressed = 0;  ///< frames not sent: no host has commanded yet
   std::uint64_t frames_dropped = 0;
