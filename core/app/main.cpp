@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
     emu.emulator.delay_s = delay_ms * 1e-3;
     emu.emulator.jitter_s = jitter_ms * 1e-3;
     emu.emulator.command_timeout_s = command_timeout_ms * 1e-3;
+    // Given but not > 0: let the option check report it (negative means "never" only by default).
+    if (emulate->count("--die-after-s") > 0 && !(emu.emulator.die_after_s > 0.0)) emu.emulator.die_after_s = 0.0;
     return zmpctl::app::cmd_emulate(emu);
   }
   if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
