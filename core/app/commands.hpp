@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "zmpctl/emulator.hpp"
+
 namespace zmpctl::app {
 
 struct RunOptions {
@@ -30,6 +32,17 @@ int cmd_run(const RunOptions& options);
 int cmd_describe(const RunOptions& options);
 /// Run a scenario on several backends (child processes) and compare them.
 int cmd_compare(const CompareOptions& options);
+
+struct EmulateOptions {
+  std::string config;
+  std::string backend;  ///< the simulator ("" = the scenario's backend)
+  std::vector<std::string> set;
+  EmulatorOptions emulator;  ///< listen "" = the scenario's backends.robot.address
+};
+
+/// Play the robot's I/O computer until SIGINT/SIGTERM or --die-after-s; exit 0, 2 on bad input.
+int cmd_emulate(const EmulateOptions& options);
+
 int cmd_validate(const RunOptions& options);
 int cmd_plugins(bool json);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
