@@ -26,3 +26,14 @@ endif()
 if(ZMPCTL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# Simbody (Debian: libsimbody-dev, CMake package "Simbody"): on by default, and when it is not
+# installed the simbody backend is skipped with a message (sims/simbody/CMakeLists.txt).
+set(ZMPCTL_SIMBODY_FOUND FALSE)
+if(ZMPCTL_WITH_SIMBODY)
+  find_package(Simbody 3.6 CONFIG QUIET)
+  if(Simbody_FOUND)
+    set(ZMPCTL_SIMBODY_FOUND TRUE)
+    message(STATUS "zmpctl: Simbody ${Simbody_VERSION} found: building the simbody backend")
+  endif()
+endif()

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libode-dev libboost-dev nlohmann-json3-dev doctest-dev
-  libcli11-dev libvalijson-dev libbenchmark-dev gnuplot-nox
+  libcli11-dev libvalijson-dev libbenchmark-dev gnuplot-nox libsimbody-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,31 @@
+# Simbody backend: zmpctl_simbody.so (MODEL.md §5). Simbody's headers stay inside this folder:
+# they must never meet ODE's headers in one translation unit (DESIGN.md).
+if(NOT ZMPCTL_SIMBODY_FOUND)
+  message(STATUS "zmpctl: Simbody not found (or ZMPCTL_WITH_SIMBODY=OFF): skipping the simbody backend")
+  return()
+endif()
+
+# Simbody 3.7's headers do not compile as C++20 (ambiguous reversed operator== of its index
+# types), so the files that include them are a C++17 object library; they see only the
+# C++17-clean zmpctl headers (model, environment, types) and reach the backend through
+# simbody_engine.hpp.
+add_library(zmpctl_simbody_engine OBJECT simbody_engine.cpp robot_forces.cpp planar_weld.cpp)
+set_target_properties(zmpctl_simbody_engine PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden
+                                                       VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+target_include_directories(zmpctl_simbody_engine PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+# Simbody's own headers are not warning-clean under our flags: include them as system headers.
+target_include_directories(zmpctl_simbody_engine SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(zmpctl_simbody_engine PRIVATE nlohmann_json::nlohmann_json)
+zmpctl_warnings(zmpctl_simbody_engine)
+
+zmpctl_add_plugin(simbody
+  SOURCES
+    simbody_backend.cpp
+    simbody_params.cpp
+    simbody_plugin.cpp
+    $<TARGET_OBJECTS:zmpctl_simbody_engine>
+  LIBS ${Simbody_LIBRARIES})
+
+# Version of the Simbody we compile against (its CMake package); describe() reports the
+# run-time version from SimTK_version_simbody().
+target_compile_definitions(zmpctl_simbody PRIVATE ZMPCTL_SIMBODY_VERSION="${Simbody_VERSION}")

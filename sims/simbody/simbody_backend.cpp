@@ -1,0 +1,238 @@
+#include "simbody_backend.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "simbody_engine.hpp"
+#include "zmpctl/error.hpp"
+
+namespace zmpctl::simbody {
+
+SimbodyBackend::SimbodyBackend(const nlohmann::json& params) : params_(parse_params(params)) {}
+
+SimbodyBackend::~SimbodyBackend() = default;
+
+void SimbodyBackend::load(const RobotModel& model, const Environment& environment) {
+  const Vec2 g = environment.gravity_vector();
+  if (!std::isfinite(g.x) || !std::isfinite(g.y))
+    throw ConfigError(ConfigIssue{"", "/environment", "gravity is not finite", "finite slope_rad and gravity_mps2",
+                                  "", ""});
+  if (!(environment.friction >= 0.0))
+    throw ConfigError(ConfigIssue{"", "/environment/friction", "invalid friction", "a number >= 0",
+                                  std::to_string(environment.friction), ""});
+  if (!std::isfinite(environment.external_force_n.x) || !std::isfinite(environment.external_force_n.y))
+    throw ConfigError(ConfigIssue{"", "/environment/external_force_n", "external force is not finite",
+                                  "finite [x, y] in N", "", ""});
+  external_link_ = RobotModel::npos;
+  if (environment.external_force_n.x != 0.0 || environment.external_force_n.y != 0.0) {
+    external_link_ = model.link_index(environment.external_force_link);
+    if (external_link_ == RobotModel::npos) {
+      std::vector<std::string> names;
+      for (const Link& l : model.links()) names.push_back(l.name);
+      const std::string near = did_you_mean(environment.external_force_link, names);
+      throw ConfigError(ConfigIssue{"", "/environment/external_force_link", "unknown link",
+                                    "a link of robot \"" + model.name() + "\"",
+                                    "\"" + environment.external_force_link + "\"",
+                                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
+    }
+  }
+  ready_ = false;
+  engine_.reset();
+  model_.emplace(model);
+  environment_ = environment;
+  // Build now (so describe() can report the model as built before the first reset), in the
+  // reference pose: every engine angle q = 0, the root link at the origin.
+  InitialState reference;
+  for (std::size_t j = 0; j < model.joints().size(); ++j) reference.theta_rad[j] = model.joints()[j].theta_from_q(0.0);
+  reference.base_link = model.root_link();
+  try {
+    build_and_place(reference);
+  } catch (const std::exception& e) {
+    engine_.reset();
+    throw std::runtime_error(std::string("simbody: building the model failed: ") + e.what());
+  }
+}
+
+void SimbodyBackend::build_and_place(const InitialState& initial) {
+  const RobotModel& m = *model_;
+  engine_.reset();
+  engine_ = std::make_unique<Engine>(m, environment_, params_, external_link_);
+  LinkPoses poses{};
+  forward_kinematics(m, initial.base_link, initial.base_pose,
+                     std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses);
+  std::array<double, kMaxJoints> q{};
+  for (std::size_t j = 0; j < m.joints().size(); ++j) q[j] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+  // Welded mode: every foot starts welded where it stands (as the ODE backend).
+  engine_->place(poses, q, environment_.contact == ContactMode::welded);
+}
+
+void SimbodyBackend::reset(const InitialState& initial) {
+  if (!model_) throw std::logic_error("simbody: reset() called before load()");
+  const RobotModel& m = *model_;
+  if (initial.base_link >= m.links().size())
+    throw std::invalid_argument("simbody: reset(): base_link " + std::to_string(initial.base_link) +
+                                " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
+  for (std::size_t j = 0; j < m.joints().size(); ++j)
+    if (!std::isfinite(initial.theta_rad[j]))
+      throw std::invalid_argument("simbody: reset(): initial angle of joint \"" + m.joints()[j].name +
+                                  "\" is not finite");
+  ready_ = false;
+  // A fresh system every reset: identical runs start from identical engine state, and a
+  // system left behind by an engine error is never stepped again.
+  try {
+    build_and_place(initial);
+  } catch (const std::exception& e) {
+    engine_.reset();
+    throw std::runtime_error(std::string("simbody: reset failed: ") + e.what());
+  }
+  hinge_torque_nm_.fill(0.0);
+  t_s_ = 0.0;
+  sequence_ = 0;
+  fault_ = Status::ok;
+  fault_message_[0] = '\0';
+  ready_ = true;
+}
+
+void SimbodyBackend::latch(Status s, const char* message) noexcept {
+  fault_ = s;
+  std::strncpy(fault_message_.data(), message, fault_message_.size() - 1);
+  fault_message_[fault_message_.size() - 1] = '\0';
+}
+
+Status SimbodyBackend::advance(double dt_s) noexcept {
+  if (!ready_) return Status::not_configured;
+  if (fault_ != Status::ok) return fault_;
+  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) return Status::not_configured;
+  if (dt_s == 0.0) return Status::ok;
+  const double h = params_.physics_step_s;
+  // Normally dt == h (the runner calls once per physics step); a longer dt is split into
+  // equal lockstep intervals no longer than h.
+  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(dt_s / h - 1e-9)));
+  const double sub = n == 1 ? dt_s : dt_s / static_cast<double>(n);
+  try {
+    for (std::uint64_t i = 0; i < n; ++i) {
+      engine_->advance(sub);
+      t_s_ += sub;
+      switch (engine_->check()) {
+        case Health::ok: break;
+        case Health::not_finite:
+          latch(Status::not_finite, "simbody: the state is not finite");
+          return fault_;
+        case Health::runaway:
+          latch(Status::runaway,
+                "simbody: the state left its plausible range (|v| > 1e3 m/s, |w| > 1e5 rad/s or |x| > 1e4 m)");
+          return fault_;
+      }
+    }
+  } catch (const std::exception& e) {
+    latch(Status::engine_error, e.what());
+    return fault_;
+  } catch (...) {
+    latch(Status::engine_error, "simbody: unknown exception");
+    return fault_;
+  }
+  return Status::ok;
+}
+
+Status SimbodyBackend::read(SensorFrame& frame) noexcept {
+  if (!ready_) return Status::not_configured;
+  const RobotModel& m = *model_;
+  Status s = fault_;
+  frame.t_s = t_s_;
+  frame.sequence = ++sequence_;
+  frame.theta_rad.fill(0.0);
+  frame.theta_dot_radps.fill(0.0);
+  frame.cell_force_n.fill(0.0);
+  try {
+    const auto& joints = m.joints();
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+      frame.theta_rad[j] = joints[j].theta_from_q(engine_->q(j));
+      frame.theta_dot_radps[j] = joints[j].angle_sign * engine_->u(j);
+      if (s == Status::ok && !(std::isfinite(frame.theta_rad[j]) && std::isfinite(frame.theta_dot_radps[j])))
+        s = Status::not_finite;
+    }
+  } catch (...) {
+    s = Status::engine_error;
+  }
+  const auto& cells = engine_->cell_forces_n();
+  for (std::size_t c = 0; c < m.load_cells().size(); ++c) {
+    frame.cell_force_n[c] = cells[c];
+    if (s == Status::ok && !std::isfinite(cells[c])) s = Status::not_finite;
+  }
+  frame.status = kSensorSimulated;
+  return s;
+}
+
+Status SimbodyBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
+  if (!ready_) return Status::not_configured;
+  const RobotModel& m = *model_;
+  Status s = Status::ok;
+  const bool torque_mode = command.mode == ActuatorMode::torque;
+  for (std::size_t j = 0; j < m.joints().size(); ++j) {
+    double tau = torque_mode ? command.tau_nm[j] : 0.0;
+    if (!std::isfinite(tau)) {  // never let a NaN into the engine state
+      s = Status::not_finite;
+      tau = 0.0;
+    }
+    hinge_torque_nm_[j] = m.joints()[j].hinge_torque(tau);
+  }
+  engine_->set_hinge_torques(hinge_torque_nm_);
+  if (environment_.contact == ContactMode::welded && fault_ == Status::ok) {
+    try {
+      for (std::size_t f = 0; f < m.feet().size(); ++f)
+        if (contacts.weld[f] != engine_->welded(f)) engine_->set_weld(f, contacts.weld[f]);
+    } catch (const std::exception& e) {
+      latch(Status::engine_error, e.what());
+    } catch (...) {
+      latch(Status::engine_error, "simbody: unknown exception while switching a weld");
+    }
+  }
+  return fault_ != Status::ok ? fault_ : s;
+}
+
+bool SimbodyBackend::ground_truth(LinkPoses& poses) const noexcept {
+  if (!ready_ || !engine_ || fault_ == Status::engine_error) return false;
+  try {
+    engine_->link_poses(poses);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
+BackendInfo SimbodyBackend::describe() const {
+  BackendInfo info;
+  info.name = "simbody";
+  info.engine = "Simbody";
+  info.engine_version = Engine::version();
+  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
+  info.physics_step_s = params_.physics_step_s;
+  if (model_ && engine_) {
+    // Read back from the Simbody system at the last reset (or the reference pose after load).
+    const auto& links = model_->links();
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      BuiltLink b;
+      b.name = links[i].name;
+      b.mass_kg = engine_->built_mass_kg(i);
+      b.inertia_kgm2 = engine_->built_inertia_kgm2(i);
+      b.com_m = engine_->built_com_m(i);
+      info.links.push_back(b);
+      info.total_mass_kg += b.mass_kg;
+      info.com_m = info.com_m + b.mass_kg * b.com_m;
+    }
+    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    const auto& cells = model_->load_cells();
+    for (std::size_t c = 0; c < cells.size(); ++c) info.cells.push_back(BuiltCell{cells[c].name, engine_->built_cell_m(c)});
+    if (std::string w = engine_->warnings(); !w.empty()) info.warnings.push_back(std::move(w));
+  }
+  return info;
+}
+
+}  // namespace zmpctl::simbody
