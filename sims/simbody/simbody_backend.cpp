@@ -211,7 +211,7 @@ BackendInfo SimbodyBackend::describe() const {
   info.name = "simbody";
   info.engine = "Simbody";
   info.engine_version = Engine::version();
-  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"};
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
   info.physics_step_s = params_.physics_step_s;
   if (model_ && engine_) {

@@ -19,8 +19,9 @@ namespace {
 constexpr double kMaxSpeed_mps = 1e3;
 constexpr double kMaxAngularSpeed_radps = 1e5;
 constexpr double kMaxDistance_m = 1e4;
-// An advance that needs more stepTo calls than this is stuck (error control at its limit).
-constexpr int kMaxStepCalls = 1000000;
+// One lockstep interval may take at most this many internal steps (error control shrinking
+// the step without end means the state is blowing up or absurdly stiff).
+constexpr int kMaxInternalSteps = 20000;
 
 SimTK::Vec3 v3(Vec2 v) { return SimTK::Vec3(v.x, v.y, 0.0); }
 
@@ -123,7 +124,8 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
   using namespace SimTK;
   const RobotModel& m = model_;
   Impl& e = *impl_;
-  State s = e.system.getDefaultState();
+  State s = e.system.getDefaultState();  // u = 0: at rest
+  e.system.realize(s, Stage::Instance);
   const auto& links = m.links();
   for (std::size_t i = 0; i < links.size(); ++i) {
     if (m.parent_joint_of(i) != RobotModel::npos) continue;
@@ -133,7 +135,6 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
     root.setOneQ(s, 2, poses[i].position.y);
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j) e.mobod(m.joints()[j].child).setOneQ(s, 0, q[j]);
-  s.updU() = 0.0;
   e.system.realize(s, Stage::Position);
   // The tree reproduces the given poses if the model and the angles are consistent.
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -186,6 +187,7 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
   in.setConstraintTolerance(params_.constraint_tolerance);
   in.setAllowInterpolation(false);  // a returned state is always a real step end
   in.setReturnEveryInternalStep(false);
+  in.setInternalStepLimit(kMaxInternalSteps);
   in.initialize(s);
 
   // The model as built and placed, read back from the system.
@@ -247,15 +249,20 @@ void Engine::advance(double dt_s) {
   SimTK::Integrator& in = *impl_->integrator;
   const double t1 = in.getTime() + dt_s;
   // The torques and friction anchors changed since the last step: the advanced state's force
-  // and acceleration cache must be recomputed before the integrator uses it.
-  in.updAdvancedState().invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
-  int calls = 0;
+  // and acceleration cache is recomputed before the integrator uses it (it expects a state
+  // realized through Acceleration and takes the step's first derivative from it).
+  SimTK::State& s = in.updAdvancedState();
+  s.invalidateAllCacheAtOrAbove(SimTK::Stage::Dynamics);
+  impl_->system.realize(s, SimTK::Stage::Acceleration);
   while (in.getTime() < t1) {
     // The scheduled-event time t1 stops the integrator exactly at t1 (no step past it, no
     // interpolation): the torques are held over exactly [t, t1]. The first call after
     // initialize() only reports the start of the interval.
-    in.stepTo(t1, t1);
-    if (++calls > kMaxStepCalls) throw std::runtime_error("simbody: the integrator makes no progress");
+    if (in.stepTo(t1, t1) == SimTK::Integrator::ReachedStepLimit)
+      throw std::runtime_error("simbody: the " + std::string(in.getMethodName()) + " integrator took " +
+                               std::to_string(kMaxInternalSteps) + " steps without reaching t = " +
+                               std::to_string(t1) + " s (last step " + std::to_string(in.getPreviousStepSizeTaken()) +
+                               " s): the state is blowing up or too stiff for the accuracy");
   }
   after_step();
 }
@@ -270,7 +277,12 @@ void Engine::after_step() {
   // Welded feet: the weld reaction, split into the foot's two cells (MODEL.md §2.5). Simbody
   // reports constraint forces with the sign opposite to applied forces, at the body origin,
   // in Ground; the ground's force on the foot is their negative.
+  // The integrator leaves its state realized through Velocity only; the reaction needs the
+  // multipliers of Stage::Acceleration.
   const auto& feet = m.feet();
+  bool any = false;
+  for (std::size_t f = 0; f < feet.size(); ++f) any = any || welded_[f];
+  if (any) e.system.realize(e.integrator->updAdvancedState(), SimTK::Stage::Acceleration);
   for (std::size_t f = 0; f < feet.size(); ++f) {
     if (!welded_[f]) continue;
     e.matter.getConstraint(e.weld[f]).getConstraintForcesAsVectors(s, e.weld_body_forces, e.weld_mobility_forces);

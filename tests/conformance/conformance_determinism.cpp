@@ -47,6 +47,7 @@ std::size_t first_difference(const std::vector<SensorFrame>& a, const std::vecto
 TEST_CASE("conformance: identical runs give bit-identical frames") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral", "welded", "slope", "external_force"})) continue;
     for (const ContactMode mode : {ContactMode::unilateral, ContactMode::welded}) {
       const std::string mode_name = zc::str(mode);
       CAPTURE(mode_name);

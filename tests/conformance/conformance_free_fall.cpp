@@ -23,6 +23,7 @@ Vec2 system_com(const RobotModel& model, const LinkPoses& poses) {
 TEST_CASE("conformance: a robot dropped in unilateral mode falls with g until touchdown") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral", "ground_truth"})) continue;
     Environment env;  // unilateral, α = 0, g = 9.81
     zc::Rig rig(name, zc::single_link_model(), env);
     const double y0 = 0.05, g = env.gravity_mps2;
@@ -64,6 +65,7 @@ TEST_CASE("conformance: a robot dropped in unilateral mode falls with g until to
 TEST_CASE("conformance: a constant external force accelerates the centre of mass by F / M") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"external_force", "ground_truth"})) continue;
     Environment env;
     env.external_force_n = {3.0, 5.0};
     env.external_force_link = "body";

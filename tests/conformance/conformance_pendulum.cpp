@@ -36,6 +36,7 @@ RobotModel pendulum_model() {
 TEST_CASE("conformance: pendulum period matches 2 pi sqrt(I_pivot / (m g d))") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded"})) continue;
     Environment env = zc::environment(ContactMode::welded);
     env.gravity_mps2 = kG;
     zc::Rig rig(name, pendulum_model(), env);

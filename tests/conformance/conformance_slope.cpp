@@ -16,6 +16,7 @@ constexpr double kInertiaAnkle = 0.033333333333333333 + kMass * kL * kL;
 TEST_CASE("conformance: on a slope an upright body with zero torque falls downhill (welded)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded", "slope"})) continue;
     Environment env = zc::environment(ContactMode::welded);
     env.slope_rad = 0.2;
     zc::Rig rig(name, zc::single_link_model(), env);
@@ -33,6 +34,7 @@ TEST_CASE("conformance: on a slope an upright body with zero torque falls downhi
 TEST_CASE("conformance: on a slope the body balances at theta_f = alpha with zero torque (welded)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded", "slope"})) continue;
     Environment env = zc::environment(ContactMode::welded);
     env.slope_rad = 0.2;
     zc::Rig rig(name, zc::single_link_model(), env);
@@ -52,6 +54,7 @@ TEST_CASE("conformance: on a slope the body balances at theta_f = alpha with zer
 TEST_CASE("conformance: standing on a slope the normal load is M g cos(alpha) (unilateral)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral", "slope"})) continue;
     Environment env;
     env.slope_rad = 0.2;
     env.friction = 1.0;  // tan α = 0.2 < μ: no slip

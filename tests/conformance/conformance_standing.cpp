@@ -53,6 +53,7 @@ double mass_moment_x(const RobotModel& model, double theta) {
 TEST_CASE("conformance: standing upright on two contacts carries the total weight") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral"})) continue;
     zc::Rig rig(name, zc::single_link_model(), Environment{});
     const Averages a = stand(rig, 0.0, 2.0, 0.5);
     const double weight = rig.model.total_mass_kg() * rig.environment.gravity_mps2;
@@ -71,6 +72,7 @@ TEST_CASE("conformance: standing upright on two contacts carries the total weigh
 TEST_CASE("conformance: leaning, the toe/heel split balances the moment of the tilted CoM") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral", "ground_truth"})) continue;
     for (const double theta_d : {0.15, -0.1}) {
       CAPTURE(theta_d);
       zc::Rig rig(name, zc::single_link_model(), Environment{});
@@ -105,6 +107,7 @@ TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four 
       RobotModel::from_file(test::source_path("configs/robots/biped5_xf07.json").string());
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"unilateral", "welded", "slope"})) continue;
     for (const ContactMode mode : {ContactMode::unilateral, ContactMode::welded}) {
       for (const double alpha : {0.0, 0.2}) {
         const std::string mode_name = zc::str(mode);

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,9 +19,9 @@ namespace zmpctl::conformance {
 inline std::string str(Status s) { return to_string(s); }
 inline std::string str(ContactMode m) { return to_string(m); }
 
-/// The backends the suite runs against (add "simbody" when its plugin is built).
+/// The backends the suite runs against.
 inline const std::vector<std::string>& backends() {
-  static const std::vector<std::string> names = {"ode"};
+  static const std::vector<std::string> names = {"ode", "simbody"};
   return names;
 }
 
@@ -31,8 +32,25 @@ inline nlohmann::json backend_params(const std::string& name) {
   return nlohmann::json::object();
 }
 
+/// True if backend @p name declares every capability in @p needed (describe().capabilities);
+/// otherwise the test is skipped for it with the reason printed, never passed silently.
+inline bool has_capabilities(const std::string& name, std::initializer_list<const char*> needed);
+
 inline PluginPtr<Backend> make_backend(const std::string& name) {
   return test::registry().create<Backend>(name, backend_params(name), "conformance", "/backends/" + name);
+}
+
+inline bool has_capabilities(const std::string& name, std::initializer_list<const char*> needed) {
+  const BackendInfo info = make_backend(name)->describe();
+  for (const char* cap : needed) {
+    bool found = false;
+    for (const auto& c : info.capabilities) found = found || c == cap;
+    if (!found) {
+      MESSAGE(name << ": skipped: no capability '" << cap << "'");
+      return false;
+    }
+  }
+  return true;
 }
 
 inline RobotModel single_link_model() {
@@ -82,7 +100,8 @@ struct Rig {
   /// step() that fails the test (with the status) unless it returns ok.
   void step_ok(double tau0) {
     const Status s = step(tau0);
-    if (s != Status::ok) FAIL("step returned status " << str(s) << " at t = " << frame.t_s << " s");
+    if (s != Status::ok)
+      FAIL("step returned status " << str(s) << " at t = " << frame.t_s << " s: " << std::string(backend->fault_message()));
   }
 
   double total_cell_force() const {

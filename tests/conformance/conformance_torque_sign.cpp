@@ -13,6 +13,7 @@ constexpr double kHalfFoot = 0.10;                                        // ℓ
 TEST_CASE("conformance: a positive ankle torque accelerates θ positively by tau / I") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded", "ground_truth"})) continue;
     Environment env = zc::environment(ContactMode::welded);
     env.gravity_mps2 = 0.0;  // torque alone
     zc::Rig rig(name, zc::single_link_model(), env);
@@ -39,6 +40,7 @@ TEST_CASE("conformance: a positive ankle torque accelerates θ positively by tau
 TEST_CASE("conformance: welded, the ankle torque shows as F_H - F_T = tau / l (eqs (10)-(11))") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded"})) continue;
     for (const double g : {0.0, 9.81}) {
       CAPTURE(g);
       Environment env = zc::environment(ContactMode::welded);

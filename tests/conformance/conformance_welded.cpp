@@ -51,6 +51,7 @@ RobotModel heavy_foot_model() {
 TEST_CASE("conformance: welded load cells match statics and the released foot's contacts") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded", "unilateral"})) continue;
     for (const bool heavy_foot : {false, true}) {
       CAPTURE(heavy_foot);
       zc::Rig rig(name, heavy_foot ? heavy_foot_model() : zc::single_link_model(),
@@ -91,6 +92,7 @@ TEST_CASE("conformance: welded load cells match statics and the released foot's 
 TEST_CASE("conformance: a welded foot can carry tension (reported as negative cell force)") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
+    if (!zc::has_capabilities(name, {"welded"})) continue;
     zc::Rig rig(name, zc::single_link_model(), zc::environment(ContactMode::welded));
     rig.reset(zc::initial(0.0));
     // τ = 5 N m ≫ ℓ·(M + m) g = 2.5 N m: with real contacts the foot would roll onto the heel.
