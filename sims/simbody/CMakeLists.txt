@@ -17,6 +17,11 @@ target_include_directories(zmpctl_simbody_engine PRIVATE ${PROJECT_SOURCE_DIR}/c
 target_include_directories(zmpctl_simbody_engine SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(zmpctl_simbody_engine PRIVATE nlohmann_json::nlohmann_json)
 zmpctl_warnings(zmpctl_simbody_engine)
+# Debian's libSimTKcommon is built without NDEBUG, and the layout of SimTK's StateImpl cache
+# entries depends on it (StateImpl.h: debug-only version members): code that inlines
+# StateImpl (State::updU, invalidateAllCacheAtOrAbove ...) must see the same layout, or it
+# corrupts the state. So NDEBUG stays undefined where Simbody's headers are included.
+target_compile_options(zmpctl_simbody_engine PRIVATE -UNDEBUG)
 
 zmpctl_add_plugin(simbody
   SOURCES

@@ -151,8 +151,9 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
   d.anchored.fill(false);
   welded_.fill(false);
   if (weld_feet) {
+    // Targets first: enabling a constraint drops the state to Stage::Model.
+    for (std::size_t f = 0; f < m.feet().size(); ++f) e.weld_impl[f]->set_target_from(s, e.mobod(m.feet()[f].link));
     for (std::size_t f = 0; f < m.feet().size(); ++f) {
-      e.weld_impl[f]->set_target_from(s, e.mobod(m.feet()[f].link));
       e.matter.getConstraint(e.weld[f]).enable(s);
       welded_[f] = true;
       d.cell_disabled[m.feet()[f].inner_cell] = true;
@@ -215,9 +216,10 @@ void Engine::set_weld(std::size_t foot, bool on) {
   using namespace SimTK;
   Impl& e = *impl_;
   const Foot& f = model_.feet()[foot];
-  // A copy of the current state, changed at Instance stage and handed back to the integrator
-  // (this allocates; it happens only at touchdown and lift-off).
-  State s = e.state();
+  // The integrator's own state, changed at Instance stage (this allocates; it happens only at
+  // touchdown and lift-off), then the integrator is told so (reinitialize).
+  State& s = e.integrator->updAdvancedState();
+  e.system.realize(s, Stage::Velocity);
   const Constraint& weld = e.matter.getConstraint(e.weld[foot]);
   if (on) {
     e.weld_impl[foot]->set_target_from(s, e.mobod(f.link));  // weld the foot where it is now
@@ -241,7 +243,8 @@ void Engine::set_weld(std::size_t foot, bool on) {
     e.system.realize(s, Stage::Velocity);
   }
   welded_[foot] = on;
-  e.integrator->initialize(s);  // a new continuous interval from the changed state
+  e.system.realize(s, Stage::Acceleration);
+  e.integrator->reinitialize(Stage::Instance, false);  // a new continuous interval from here
   after_step();
 }
 

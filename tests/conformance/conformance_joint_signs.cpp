@@ -86,7 +86,7 @@ TEST_CASE("conformance: 5-link joint angles and torques have the signs of MODEL.
         const double d_theta = rig.frame.theta_rad[j] - theta0[j];
         const double d_rel = (end[child].angle_rad - end[parent].angle_rad) -
                              (start[child].angle_rad - start[parent].angle_rad);
-        MESSAGE(name << ": " << base << " welded, tau_" << row.joint << " = +" << tau << " N m: d theta = " << d_theta
+        MESSAGE(name << ": " << std::string(base) << " welded, tau_" << std::string(row.joint) << " = +" << tau << " N m: d theta = " << d_theta
                      << " rad, theta' = " << rig.frame.theta_dot_radps[j] << " rad/s, d(child - parent) = " << d_rel);
         CHECK(d_theta > 0.0);                       // θ'' = (M⁻¹)_jj τ_j > 0
         CHECK(rig.frame.theta_dot_radps[j] > 0.0);
