@@ -249,6 +249,28 @@ void Engine::set_weld(std::size_t foot, bool on) {
 }
 
 void Engine::advance(double dt_s) {
+  if (params_.integrator != IntegratorKind::cpodes) {
+    integrate(dt_s);
+    return;
+  }
+  // CPodes (BDF) carries a multistep history across steps; at a contact switch (a foot
+  // touching down with N jumping to c·v) its error test can fail down to h_min. Then restart
+  // it once from the state at the start of the interval (a fresh BDF start at order 1 steps
+  // over the kink). The copy allocates; Simbody's step allocates far more anyway (README).
+  const SimTK::State start = impl_->integrator->getState();
+  try {
+    integrate(dt_s);
+  } catch (const std::exception& first) {
+    impl_->integrator->initialize(start);
+    try {
+      integrate(dt_s);
+    } catch (const std::exception& second) {
+      throw std::runtime_error(std::string(second.what()) + " (after a restart; first failure: " + first.what() + ")");
+    }
+  }
+}
+
+void Engine::integrate(double dt_s) {
   SimTK::Integrator& in = *impl_->integrator;
   const double t1 = in.getTime() + dt_s;
   // The torques and friction anchors changed since the last step: the advanced state's force

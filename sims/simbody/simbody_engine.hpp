@@ -66,6 +66,7 @@ class Engine {
 
  private:
   struct Impl;
+  void integrate(double dt_s);  // one lockstep interval, no retry
   void after_step();
 
   const RobotModel& model_;
