@@ -73,9 +73,13 @@ void LoopStats::add(const LoopSample& s) noexcept {
   if (s.period_s > 0.0) period_error_.add(std::abs(s.period_s - nominal_));
   if (ticks_ == 0 || s.slack_s < min_slack_) min_slack_ = s.slack_s;
   ++ticks_;
-  if (s.slack_s < 0.0) {
-    ++missed_;
-    longest_run_ = std::max(longest_run_, ++run_);
+  // A tick that wrote its command after the deadline is a miss; so is every deadline that
+  // passed while the loop was not running at all (woken more than a period late).
+  const std::uint64_t misses = (s.slack_s < 0.0 ? 1u : 0u) + s.skipped_periods;
+  if (misses > 0) {
+    missed_ += misses;
+    run_ += misses;
+    longest_run_ = std::max(longest_run_, run_);
   } else {
     run_ = 0;
   }

@@ -206,10 +206,13 @@ void Runner::end_tick_timing(std::int64_t written_ns) noexcept {
     wake_ns_ = monotonic_ns();
     smp.wake_latency_s = 1e-9 * static_cast<double>(wake_ns_ - deadline);
     smp.period_s = 1e-9 * static_cast<double>(wake_ns_ - prev_wake_ns_);
-    // Keep the grid: the next deadline is one period later; after an overrun longer than a
-    // period the missed slots are skipped (counted as misses through the negative slack).
+    // Keep the grid: the next deadline is one period later; after waking more than a period
+    // late the slots that passed without a tick are skipped and counted as missed deadlines.
     deadline_ns_ = deadline + period_ns_;
-    while (deadline_ns_ <= wake_ns_) deadline_ns_ += period_ns_;
+    while (deadline_ns_ <= wake_ns_) {
+      deadline_ns_ += period_ns_;
+      ++smp.skipped_periods;
+    }
   } else {
     // Simulated time: no sleeping; the "deadline" is one control period of wall time per
     // tick, i.e. slack < 0 means this run could not have kept up in real time.

@@ -58,3 +58,19 @@ TEST_CASE("loop stats: misses and the longest run of consecutive misses") {
   CHECK(j["period_error_us"]["max"].get<double>() == doctest::Approx(10.0).epsilon(1e-6));
   CHECK(s.to_json(false)["wake_latency_us"].is_null());
 }
+
+TEST_CASE("loop stats: deadlines that passed without a tick are misses and extend the run") {
+  LoopStats s(1e-3);
+  LoopSample ok;
+  ok.slack_s = 0.5e-3;
+  LoopSample stalled = ok;
+  stalled.skipped_periods = 31;  // woke 32 ms late on a 1 ms grid: 31 deadlines had no tick
+  LoopSample late = ok;
+  late.slack_s = -0.1e-3;
+  s.add(ok);
+  s.add(stalled);  // 31 misses
+  s.add(late);     // 1 more, directly after: a run of 32
+  s.add(ok);
+  CHECK(s.missed() == 32);
+  CHECK(s.longest_miss_run() == 32);
+}

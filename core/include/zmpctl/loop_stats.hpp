@@ -37,6 +37,9 @@ struct LoopSample {
   double compute_s = 0.0;       ///< wake-up → command written
   double slack_s = 0.0;         ///< deadline − command written (< 0: missed)
   double period_s = 0.0;        ///< this wake-up − previous wake-up (0 on the first tick)
+  /// Deadlines that passed with no tick at all (the loop woke more than a period late): each is
+  /// a missed deadline, and they extend the current run of misses.
+  std::uint32_t skipped_periods = 0;
 };
 
 class LoopStats {
