@@ -198,15 +198,6 @@ void OdeBackend::reset(const InitialState& initial) {
   try {
     build_world();
     place(initial);
-    // Welded feet only: a weld's reaction is exact after one step, whereas soft unilateral
-    // contacts at zero penetration take a few steps to load (their onset is real behaviour
-    // and stays visible as unloaded cells in the first frame).
-    hinge_torque_nm_.fill(0.0);
-    in_contact_.fill(false);
-    cell_force_n_.fill(0.0);
-    contact_feedback_ = {};
-    weld_feedback_ = {};
-    if (environment_.contact == ContactMode::welded) probe_initial_forces();
   } catch (const EngineError& e) {
     destroy_world();
     throw std::runtime_error(std::string("ode: reset failed: ") + e.what());
@@ -214,38 +205,12 @@ void OdeBackend::reset(const InitialState& initial) {
   t_s_ = 0.0;
   sequence_ = 0;
   hinge_torque_nm_.fill(0.0);
+  in_contact_.fill(false);
+  cell_force_n_.fill(0.0);
+  contact_feedback_ = {};
+  weld_feedback_ = {};
   fault_ = Status::ok;
   ready_ = true;
-}
-
-void OdeBackend::probe_initial_forces() {
-  // ODE computes weld forces only inside a step, so a frame read right after reset would show
-  // unloaded cells. Take one probe step from the initial state (at rest, zero
-  // torques), keep the cell forces it found (the loads of the initial posture, as a real robot's
-  // cells and Simbody's contacts report them at t = 0), then put every body back exactly.
-  const std::size_t n = model_->links().size();
-  std::array<std::array<dReal, 13>, kMaxLinks> saved{};
-  for (std::size_t i = 0; i < n; ++i) {
-    const dReal* p = dBodyGetPosition(bodies_[i]);
-    const dReal* q = dBodyGetQuaternion(bodies_[i]);
-    const dReal* v = dBodyGetLinearVel(bodies_[i]);
-    const dReal* w = dBodyGetAngularVel(bodies_[i]);
-    for (int k = 0; k < 3; ++k) saved[i][k] = p[k];
-    for (int k = 0; k < 4; ++k) saved[i][3 + k] = q[k];
-    for (int k = 0; k < 3; ++k) saved[i][7 + k] = v[k];
-    for (int k = 0; k < 3; ++k) saved[i][10 + k] = w[k];
-  }
-  step_once(params_.physics_step_s);  // fills cell_force_n_
-  dJointGroupEmpty(contact_group_);
-  in_contact_.fill(false);
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& s = saved[i];
-    dBodySetPosition(bodies_[i], s[0], s[1], s[2]);
-    const dQuaternion q = {s[3], s[4], s[5], s[6]};
-    dBodySetQuaternion(bodies_[i], q);
-    dBodySetLinearVel(bodies_[i], s[7], s[8], s[9]);
-    dBodySetAngularVel(bodies_[i], s[10], s[11], s[12]);
-  }
 }
 
 void OdeBackend::place(const InitialState& initial) {

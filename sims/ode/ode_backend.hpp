@@ -35,7 +35,6 @@ class OdeBackend final : public Backend {
   void destroy_world() noexcept;
   void place(const InitialState& initial);  // move bodies to the initial posture, at rest
   void set_weld(std::size_t foot, bool on);
-  void probe_initial_forces();  // the first frame's cell loads, state restored
   // The helpers below call ODE and may throw EngineError (from ODE's handlers); the per-tick
   // entry points catch it.
   void step_once(double h);
