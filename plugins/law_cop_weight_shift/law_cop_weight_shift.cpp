@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -135,6 +136,11 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     read_geometry(ctx, at);
     check_reference_angles(ctx, at);
     check_closure(ctx, at);
+    // For the start from rest (below): the model and the loads that act on it.
+    model_.emplace(model);
+    gravity_ = ctx.environment.gravity_vector();
+    external_force_ = ctx.environment.external_force_n;
+    external_link_ = model.link_index(ctx.environment.external_force_link);
     configured_ = true;
   }
 
@@ -151,6 +157,13 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
       if (std::isfinite(t)) tau_phi_prev += jac[k] * t;
     }
     if (!std::isfinite(tau_phi_prev)) tau_phi_prev = 0.0;
+    // Start of a run: no law has applied a torque to these joints yet, and the robot stands at
+    // rest in its initial posture. Continue from the generalised force that holds it there,
+    // τ_φ = −Q_φ(φ0) = dV/dφ (MODEL.md §3.3: τ_f0 = −Q_φ(φ0)/K_f), instead of from zero.
+    bool any_applied = false;
+    for (std::size_t k = 0; k < 4; ++k)
+      any_applied = any_applied || previous.driven[joint_[k]] || previous.tau_nm[joint_[k]] != 0.0;
+    if (!any_applied) tau_phi_prev = holding_tau_phi(state, jac);
     const double phi = std::isfinite(state.phi_rad) ? state.phi_rad : 0.0;
     const double phi_dot = std::isfinite(state.phi_dot_radps) ? state.phi_dot_radps : 0.0;
     // Bumpless start (MODEL.md §3.1 REC): φ_d = φ, so the K_p term vanishes and
@@ -335,7 +348,47 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
                         : "angle_sign of \"" + culprit + "\" looks inverted (MODEL.md 2.2 hinge table)"});
   }
 
+  /// Potential energy of gravity and the constant external force at the angles @p theta, with
+  /// the right foot as base (its pose does not matter for differences). No allocation.
+  double potential(const std::array<double, zmpctl::kMaxJoints>& theta) const noexcept {
+    const RobotModel& m = *model_;
+    zmpctl::LinkPoses poses{};
+    zmpctl::forward_kinematics(m, foot_link_[0], zmpctl::Pose2{},
+                               std::span<const double>(theta.data(), m.joints().size()), poses);
+    double v = 0.0;
+    for (std::size_t i = 0; i < m.links().size(); ++i)
+      v -= m.links()[i].mass_kg * zmpctl::dot(gravity_, poses[i].apply(m.links()[i].com_m));
+    if (external_link_ != RobotModel::npos)
+      v -= zmpctl::dot(external_force_, poses[external_link_].apply(m.links()[external_link_].com_m));
+    return v;
+  }
+
+  /// τ_φ that holds the robot at rest: by virtual work along the closed chain (eq. (37)),
+  /// τ_φ = dV/dφ = Σ_k ∂V/∂θ_k · J_k, the partials by central differences of the open chain
+  /// rooted at the right foot (the welded left foot does not move along J, so its own terms
+  /// cancel in the sum).
+  double holding_tau_phi(const zmpctl::State& state, const ws::Vec4& jac) const noexcept {
+    if (!model_) return 0.0;
+    std::array<double, zmpctl::kMaxJoints> th = state.theta_rad;
+    constexpr double kH = 1e-6;
+    double dv = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const std::size_t j = joint_[k];
+      const double t0 = th[j];
+      th[j] = t0 + kH;
+      const double vp = potential(th);
+      th[j] = t0 - kH;
+      const double vm = potential(th);
+      th[j] = t0;
+      dv += (vp - vm) / (2.0 * kH) * jac[k];
+    }
+    return std::isfinite(dv) ? dv : 0.0;
+  }
+
   Params params_;
+  std::optional<RobotModel> model_;
+  Vec2 gravity_{}, external_force_{};
+  std::size_t external_link_ = RobotModel::npos;
   ws::Geometry geometry_{};
   std::array<std::size_t, 4> joint_{};      // model joint indices of [RA, RH, LH, LA]
   std::array<std::size_t, 2> foot_link_{};  // right, left foot links

@@ -10,8 +10,10 @@
 // 4, 5, 6, 7.5 s. Tolerances: φ 2e-4 rad and P 0.03 mm, i.e. the samples' rounding (5e-5 rad,
 // 5e-3 mm) plus the zero-order hold of the 0.1 ms control loop (a ~50 µs delay on the
 // 1.7 rad/s sway mode: 1e-4 rad of phase, MODEL.md §3.3's slow mode at up to 0.4 rad/s of
-// φ' gives ≤ 2e-5 rad; 0.02 mm of P). D1 and D2 start exactly in equilibrium (parallelogram,
-// Q_φ(φ0) = 0); D3/D4 are left to `zmpctl compare` (D4 starts 1 mm off, README).
+// φ' gives ≤ 2e-5 rad; 0.02 mm of P). D1 and D2 start in equilibrium with τ_f0 = 0 (parallelogram,
+// Q_φ(φ0) = 0); D4 (x_f = 0.10 on the slope) needs τ_f0 = −Q_φ(φ0)/K_f = −5.256e-4, which
+// cop_weight_shift now takes from the model at the start of a run — without it P starts 1 mm
+// out of balance and the samples below miss by up to 1.6 mm.
 #include <doctest/doctest.h>
 
 #include <array>
@@ -44,10 +46,18 @@ const std::array<Sample, 6> kD2 = {{{1.0, 0.2253, 3.62},
                                     {6.0, 0.5682, 55.35},
                                     {7.5, 0.5170, 47.55}}};
 
-void check_against(const std::string& backend, double slope, const std::array<Sample, 6>& ref) {
+const std::array<Sample, 6> kD4 = {{{1.0, 0.2255, 3.61},
+                                    {2.5, 0.3745, 26.37},
+                                    {4.0, 0.4497, 37.15},
+                                    {5.0, 0.5171, 46.83},
+                                    {6.0, 0.5851, 56.57},
+                                    {7.5, 0.5143, 46.30}}};
+
+void check_against(const std::string& backend, double slope, const std::array<Sample, 6>& ref,
+                   const char* robot = "biped5_xf07_light_feet") {
   LoadOptions o;
   o.backend = backend;
-  o.set = {"environment.contact=welded", "robot=../robots/biped5_xf07_light_feet.json",
+  o.set = {"environment.contact=welded", std::string("robot=../robots/") + robot + ".json",
            "environment.slope_rad=" + std::to_string(slope), "run.duration_s=7.6", "run.log_every=10"};
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/weight_shift.json").string(), o);
   Runner runner(sc, test::registry());
@@ -83,4 +93,14 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follo
     CAPTURE(b);
     check_against(b, 0.2, kD2);
   }
+}
+
+// ODE only: the CoP ramp starts from the CoP measured at phase entry. ODE's first frame has no
+// cell loads yet (it computes constraint forces in a step), so the ramp starts from 0 as
+// MODEL.md's does; Simbody's first frame carries the loads of the posture under zero joint
+// torques, P(0) = −1.04 mm here (the robot not yet held), and its ramp starts there — a real
+// difference of the engines' first frames that `zmpctl compare` shows (README), not an error of
+// either integration. In D1–D3 that zero-torque P(0) is 0 and both engines start alike.
+TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE follows MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
+  check_against("ode", 0.2, kD4, "biped5_xf10_light_feet");
 }

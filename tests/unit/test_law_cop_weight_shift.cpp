@@ -617,3 +617,37 @@ TEST_CASE("cop_weight_shift: the mirrored joint list [LA, LH, RH, RA] drives the
     }
   }
 }
+
+TEST_CASE("cop_weight_shift: a run starts from the generalised force that holds the robot at rest (MODEL.md 3.3 D4)") {
+  // D4 (x_f = 0.10, α = 0.2) at t = 0: φ0 = α, the balanced posture of ds_timeseries_xf10_a2.csv
+  // row 0, and τ_f0 = −Q_φ(φ0)/K_f = −5.256272e-4 with K_f = 100, i.e. τ_φ0 = −0.05256272 N·m.
+  // With nothing applied before (zero previous torques, no joint driven), the law's first τ_φ
+  // (K_p = K_d = 0 so that τ_φ = K_f τ_f) must be that holding value, by eq. (37) Jᵀτ = τ_φ.
+  // The robot's 20 g feet do not change it: the welded left foot does not move along J.
+  const auto model = robot("biped5_xf10");
+  zmpctl::Environment env;
+  env.slope_rad = 0.2;
+  const auto j = chain_joints(model);
+  const Vec4 th = {0.3550458970765825, 2.013610865701998, 1.438073582040960, -0.04495410292341742};
+  auto law = make_law({{"kd", 0.0}, {"kp", 0.0}, {"kf", 100.0}});
+  law->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, j);
+  zmpctl::State s = state_at(j, th, Vec4{}, 0.0);
+  zmpctl::JointTorques previous{}, out{};
+  law->start(s, previous);
+  const std::array<zmpctl::RefSample, 1> ref{{{0.0, 0.0}}};
+  REQUIRE(law->update(s, ref, out) == zmpctl::Status::ok);
+  const Vec4 tau = out4(out, j);
+  const Vec4 jac = ws::jacobian(ws::Geometry{kLB, kL, 0.10}, th);
+  double tau_phi = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) tau_phi += jac[k] * tau[k];
+  MESSAGE("tau_phi at the start: " << tau_phi << " N m (MODEL.md: " << 100.0 * -5.256272024242117e-4 << ")");
+  CHECK(tau_phi == doctest::Approx(100.0 * -5.256272024242117e-4).epsilon(1e-4));
+  // And a later phase entry (something applied before) continues from what was applied.
+  zmpctl::JointTorques applied{};
+  applied.tau_nm[j[0]] = 0.3;
+  applied.driven[j[0]] = true;
+  law->start(s, applied);
+  REQUIRE(law->update(s, ref, out) == zmpctl::Status::ok);
+  CHECK(out4(out, j)[0] * jac[0] + out4(out, j)[1] * jac[1] + out4(out, j)[2] * jac[2] + out4(out, j)[3] * jac[3] ==
+        doctest::Approx(jac[0] * 0.3).epsilon(1e-9));
+}
