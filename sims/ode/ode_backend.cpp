@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "ode_runtime.hpp"
-#include "weld_split.hpp"
+#include "zmpctl/weld_split.hpp"
 #include "zmpctl/error.hpp"
 
 #ifndef ZMPCTL_ODE_VERSION

@@ -9,7 +9,7 @@
 
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
-#include "weld_split.hpp"
+#include "zmpctl/weld_split.hpp"
 
 namespace zmpctl::simbody {
 

@@ -1,11 +1,10 @@
 #pragma once
-// (A copy of sims/ode/weld_split.hpp: the backends share no code but core.)
 // Load-cell forces of a welded foot from the weld reaction (MODEL.md §2.5, generalised to a
 // foot with mass): the ground wrench on the foot is replaced by two vertical forces at the
 // foot's cells plus a horizontal force along the line through them.
 #include "zmpctl/types/vec2.hpp"
 
-namespace zmpctl::simbody {
+namespace zmpctl {
 
 struct CellPair {
   double a = 0.0;
@@ -38,4 +37,4 @@ inline CellPair split_vertical_load(Vec2 force_n, double torque_nm, Vec2 point, 
   return f;
 }
 
-}  // namespace zmpctl::simbody
+}  // namespace zmpctl
