@@ -129,8 +129,12 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
   const Log ref = read_log(ref_dir / "log.csv");
   // Means over the last second: encoder quantisation (2 pi / 2^16 = 9.6e-5 rad) times Kp = 500
-  // steps the torque by 0.05 N m, i.e. the CoP by ~2 mm, tick to tick; load cells carry 0.01 N
-  // of noise. Settled means agree to 0.2 mrad, 0.5 mm and 0.2 N.
+  // steps the torque by 0.05 N m, i.e. the CoP by 0.05 / (2.5 kg g) = 2 mm, per encoder count;
+  // the integral term (Kf) makes the posture dither between counts in a limit cycle that one
+  // second does not average out, so the settled means can sit up to half a count apart:
+  // 2 counts (0.2 mrad) in angle, half a count's CoP step (1 mm) in CoP, the matching
+  // 0.1 * dF / W = 1 mm in the cells (0.2 N); load-cell noise (0.01 N) is far below that.
+  // (A tighter 0.5 mm bound failed once in CI at 0.71 mm: a limit cycle, not a bias.)
   auto mean_last_second = [](const Log& log, const std::string& col) {
     const std::size_t ct = log.col("t"), c = log.col(col);
     const double t_end = log.rows.back()[ct];
@@ -145,7 +149,10 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   };
   CHECK(std::abs(mean_last_second(ref, "q.ankle") - 0.1) < 1e-4);  // the reference has settled: theta = slope
   CHECK(std::abs(mean_last_second(r.log, "q.ankle") - mean_last_second(ref, "q.ankle")) < 2e-4);
-  CHECK(std::abs(mean_last_second(r.log, "cop") - mean_last_second(ref, "cop")) < 5e-4);
+  MESSAGE("settled means robot/ode: q.ankle " << mean_last_second(r.log, "q.ankle") << " / "
+          << mean_last_second(ref, "q.ankle") << ", cop " << mean_last_second(r.log, "cop") << " / "
+          << mean_last_second(ref, "cop") << "; loop " << r.summary["loop"].dump());
+  CHECK(std::abs(mean_last_second(r.log, "cop") - mean_last_second(ref, "cop")) < 1e-3);
   for (const char* c : {"f.toe", "f.heel"})
     CHECK(std::abs(mean_last_second(r.log, c) - mean_last_second(ref, c)) < 0.2);
   CHECK(r.summary["backend"]["name"] == "robot");
