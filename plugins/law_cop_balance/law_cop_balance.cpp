@@ -22,6 +22,7 @@ namespace {
 
 using zmpctl::params::bad;
 using zmpctl::params::number;
+using zmpctl::params::text;
 using zmpctl::params::num;
 
 using zmpctl::ConfigError;
@@ -68,13 +69,6 @@ struct Params {
   bool allow_unstable = false;
   zmpctl::cop_balance::Plant plant_override;  // 0 = from the model
 };
-
-std::string text(const nlohmann::json& j, const char* key) {
-  if (!j.contains(key)) return "";
-  const auto& v = j.at(key);
-  if (!v.is_string()) bad(std::string("/") + key, "bad value", "a load-cell name (string)", v);
-  return v.get<std::string>();
-}
 
 Params parse(const nlohmann::json& j) {
   if (!j.is_object()) bad("", "parameters must be an object", "object", j);

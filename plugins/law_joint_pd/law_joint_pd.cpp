@@ -41,9 +41,11 @@ constexpr const char* kSchema = R"json({
     "kd": {"type": "number", "minimum": 0, "maximum": 100000, "default": 100,
            "description": "K_d, damping on theta_ref' - theta' (or on -theta' without feed-forward), N m s/rad"},
     "bumpless": {"type": "boolean", "default": false,
-                 "description": "true: at phase entry the torque continues from the last applied one - the difference to the PD torque at entry is kept as a constant bias for the phase (it carries e.g. the gravity load into a hold); false: plain PD"},
+                 "description": "true: at phase entry the torque continues from the last applied one. The difference to the PD torque at entry splits in two: the part the damping on the measured rate makes (Kd theta'(t0)) fades out with bumpless_rate_tau_s, so a joint moving at entry is braked smoothly, not pushed for the whole phase; the rest is kept as a bias (it carries e.g. the gravity load into a hold). false: plain PD"},
     "bumpless_tau_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0,
                        "description": "time constant with which the bumpless bias decays to zero, s; 0 = the bias is held for the whole phase"},
+    "bumpless_rate_tau_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0.05,
+                            "description": "time constant with which the rate part of the bumpless bias, Kd theta'(t0), fades, s; 0 = braking at once"},
     "feedforward": {"type": "boolean", "default": true,
                     "description": "true: the D term acts on the rate error theta_ref' - theta' (MODEL.md 4.1); false: tau = Kp e - Kd theta'"},
     "gravity_compensation": {
@@ -72,6 +74,7 @@ struct Params {
   bool feedforward = true;
   bool bumpless = false;
   double bumpless_tau_s = 0.0;
+  double bumpless_rate_tau_s = 0.05;
   GravityCompensation gravity;
 };
 
@@ -83,6 +86,7 @@ Params parse(const nlohmann::json& j) {
   p.feedforward = boolean(j, "feedforward", p.feedforward, "");
   p.bumpless = boolean(j, "bumpless", p.bumpless, "");
   p.bumpless_tau_s = number(j, "bumpless_tau_s", p.bumpless_tau_s);
+  p.bumpless_rate_tau_s = number(j, "bumpless_rate_tau_s", p.bumpless_rate_tau_s);
   if (j.contains("gravity_compensation")) {
     const auto& g = j.at("gravity_compensation");
     if (!g.is_object()) bad("/gravity_compensation", "bad value", "an object {enabled, base_link}", g);
@@ -132,6 +136,7 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     previous_tau_ = previous.tau_nm[joint_];
     t0_s_ = state.t_s;
     bias_ = 0.0;
+    rate_bias_ = 0.0;
     first_tick_ = true;
     started_ = true;
   }
@@ -147,12 +152,23 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     double tau = params_.kp * (ref.value - theta) +
                  (params_.feedforward ? params_.kd * (ref.rate - theta_dot) : -params_.kd * theta_dot);
     if (params_.gravity.enabled) tau += gravity_torque(state);
-    // Bumpless transfer: the first tick continues from the torque applied last tick.
+    // Bumpless transfer: the first tick continues from the torque applied last tick. The part
+    // of the difference that the damping on the measured rate makes, Kd θ'(t0), fades out
+    // (bumpless_rate_tau_s): held for the phase it would push the joint on by Kd θ'(t0)/Kp
+    // (the swing hip enters a hold at the seek rate, 0.1 rad/s: 10 N m, 20 mrad, pressing
+    // the landed foot); dropped at once it would kick the leg off the ground.
     if (first_tick_) {
-      if (params_.bumpless && std::isfinite(previous_tau_)) bias_ = previous_tau_ - tau;
+      if (params_.bumpless && std::isfinite(previous_tau_)) {
+        rate_bias_ = params_.kd * theta_dot;
+        bias_ = previous_tau_ - tau - rate_bias_;
+      }
       first_tick_ = false;
     }
-    tau += params_.bumpless_tau_s > 0.0 ? bias_ * std::exp(-(state.t_s - t0_s_) / params_.bumpless_tau_s) : bias_;
+    const double age = state.t_s - t0_s_;
+    tau += params_.bumpless_tau_s > 0.0 ? bias_ * std::exp(-age / params_.bumpless_tau_s) : bias_;
+    if (rate_bias_ != 0.0)
+      tau += params_.bumpless_rate_tau_s > 0.0 ? rate_bias_ * std::exp(-age / params_.bumpless_rate_tau_s)
+                                               : (age > 0.0 ? 0.0 : rate_bias_);  // 0: only the first tick
     out.driven[joint_] = true;
     if (!std::isfinite(tau)) {
       out.tau_nm[joint_] = 0.0;
@@ -232,6 +248,7 @@ class JointPdLaw final : public zmpctl::ControlLaw {
   bool first_tick_ = false;
   double previous_tau_ = 0.0;
   double bias_ = 0.0;
+  double rate_bias_ = 0.0;  // Kd θ'(t0), fading
   double t0_s_ = 0.0;
 };
 

@@ -3,6 +3,7 @@
 // slope with the same file; the paper's central claim; the composition claim; no allocation.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -14,7 +15,8 @@ using namespace zmpctl;
 namespace {
 
 struct Run {
-  std::vector<double> t, cop, phi;
+  std::vector<double> t, cop, phi, com_x, force_total;
+  std::map<std::string, std::vector<double>> f;  // load cells by name
   std::vector<std::string> phase, support;
   std::vector<std::pair<std::string, double>> phases;  // entered, time
   RunResult result;
@@ -31,8 +33,15 @@ Run run_stepping(std::vector<std::string> set) {
   const std::size_t ct = rec.column("t"), cc = rec.column("cop"), cp = rec.column("phi"), cph = rec.column("phase"),
                     cs = rec.column("support");
   const char* supports[] = {"none", "double", "left", "right", "single"};
+  const std::size_t cx = rec.column("com_x"), cf = rec.column("force_total");
+  std::map<std::string, std::size_t> cells;
+  for (const char* c : {"right_outer", "right_inner", "left_inner", "left_outer"})
+    cells[c] = rec.column(std::string("f.") + c);
   for (std::size_t i = 0; i < rec.rows(); ++i) {
     r.t.push_back(rec.row(i)[ct]);
+    r.com_x.push_back(rec.row(i)[cx]);
+    r.force_total.push_back(rec.row(i)[cf]);
+    for (const auto& [name, col] : cells) r.f[name].push_back(rec.row(i)[col]);
     r.cop.push_back(rec.row(i)[cc]);
     r.phi.push_back(rec.row(i)[cp]);
     r.phase.push_back(runner.phases().phase_name(static_cast<std::uint32_t>(rec.row(i)[cph])));
@@ -86,11 +95,48 @@ void check_run(const Run& r) {
   CHECK(n_single > r.t.size() / 3);  // most of the run is single support (4 × ~11 s of 78 s)
 }
 
+// The HOLD after each touchdown (law landed_load): the landed foot stays loaded near its 2 N
+// target and the stance foot keeps both cells loaded (the plain position hold this replaced
+// settled at 5.6 N on the landed foot with the stance foot on its outer edge). On flat ground
+// the last sample of each hold also obeys the closed-chain statics the law is built on:
+// moments about the stance ankle, F_L D = (F_out - F_in) l_f + W d, with D = 2 x_f = 0.14 m,
+// l_f = 0.02 m and d the CoM's distance inward of the stance ankle.
+void check_holds(const Run& r, bool flat) {
+  int holds = 0;
+  double min_stance = 1e9;
+  for (std::size_t i = 0; i + 1 < r.t.size(); ++i) {
+    const bool left = r.phase[i] == "hold_left";
+    if (!left && r.phase[i] != "hold_right") continue;
+    const std::string st = left ? "left" : "right", other = left ? "right" : "left";
+    const double f_in = r.f.at(st + "_inner")[i], f_out = r.f.at(st + "_outer")[i];
+    min_stance = std::min({min_stance, f_in, f_out});
+    if (r.phase[i + 1] == r.phase[i]) continue;
+    ++holds;  // last sample of this hold
+    const double f_l = r.f.at(other + "_inner")[i] + r.f.at(other + "_outer")[i];
+    CAPTURE(r.t[i]);
+    CHECK(f_l > 1.0);
+    CHECK(f_l < 3.0);
+    if (flat) {
+      const double ankle = left ? 0.07 : -0.07;
+      const double d = left ? ankle - r.com_x[i] : r.com_x[i] - ankle;
+      const double lhs = f_l * 0.14, rhs = (f_out - f_in) * 0.02 + r.force_total[i] * d;
+      MESSAGE("hold ending " << r.t[i] << " s: F_L = " << f_l << " N, F_L D = " << lhs << " N m, (F_out - F_in) l_f + W d = " << rhs);
+      // Exact for a static robot (it is Σ F_i x_i = W x_CoM rearranged); 0.02 N m = 0.4 mm of CoM
+      // covers the residual motion and the estimator's kinematic CoM.
+      CHECK(std::abs(lhs - rhs) < 0.02);
+    }
+  }
+  CHECK(holds == 4);
+  MESSAGE("smallest stance cell in any hold: " << min_stance << " N");
+  CHECK(min_stance > 5.0);
+}
+
 }  // namespace
 
 TEST_CASE("stepping.json on flat ground: four steps, no fall, CoP inside the stance foot, MODEL.md 4.3 events") {
   const Run& r = flat();
   check_run(r);
+  check_holds(r, true);
   // MODEL.md §4.3 "physical (60/55 mm, 0.3 rad), α=0": lift-off 4.951 s, touchdown 16.323 s
   // (indicative: they depend on the profile and seek choices, which this file shares).
   CHECK(entry(r, "stance_left") == doctest::Approx(4.951).epsilon(0.02));
@@ -100,6 +146,7 @@ TEST_CASE("stepping.json on flat ground: four steps, no fall, CoP inside the sta
 TEST_CASE("stepping.json on a 0.2 rad slope, same file: four steps, no fall, MODEL.md 4.3 events") {
   const Run& r = slope();
   check_run(r);
+  check_holds(r, false);
   CHECK(entry(r, "stance_left") == doctest::Approx(4.938).epsilon(0.02));
   CHECK(entry(r, "hold_left") == doctest::Approx(16.372).epsilon(0.02));
 }

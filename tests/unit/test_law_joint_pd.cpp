@@ -350,3 +350,40 @@ TEST_CASE("joint_pd and joint_position: update() allocates nothing") {
   CHECK(alloc.count() == 0);
   CHECK(std::isfinite(sum));
 }
+
+TEST_CASE("joint_pd bumpless: continuous at entry, the rate part Kd theta'(t0) fades, the rest is held") {
+  const auto model = biped();
+  const zmpctl::Environment env;
+  const std::size_t j = model.joint_index("right_hip");
+  const std::array<std::size_t, 1> joints{j};
+  auto law = make("joint_pd", {{"bumpless", true}, {"bumpless_rate_tau_s", 0.05}});  // kp 500, kd 100
+  law->configure(zmpctl::SetupContext{model, env, 1e-4, "test", "/law"}, joints);
+  zmpctl::State s;
+  s.t_s = 16.0;
+  s.theta_rad[j] = 2.04;
+  s.theta_dot_radps[j] = 0.094;  // the seek rate at a touchdown
+  zmpctl::JointTorques previous;
+  previous.tau_nm[j] = 0.58;  // what the swing hip applied: the leg's gravity load
+  law->start(s, previous);
+  const zmpctl::RefSample hold{2.04, 0.0};
+  // First tick: the torque continues.
+  CHECK(tau_of(*law, s, hold, j) == doctest::Approx(0.58).epsilon(1e-12));
+  // PD at entry = 500*0 + 100*(0 - 0.094) = -9.4: rate part 9.4 fades, static bias 0.58 stays.
+  s.t_s = 16.05;
+  s.theta_rad[j] = 2.041;
+  s.theta_dot_radps[j] = 0.0;
+  const double expected = 500.0 * (2.04 - 2.041) + 0.58 + 9.4 * std::exp(-1.0);
+  CHECK(tau_of(*law, s, hold, j) == doctest::Approx(expected).epsilon(1e-9));
+  s.t_s = 18.0;  // long after: only the static bias remains
+  CHECK(tau_of(*law, s, hold, j) == doctest::Approx(500.0 * (2.04 - 2.041) + 0.58).epsilon(1e-9));
+  // bumpless_rate_tau_s = 0: the damping brakes from the second tick on.
+  auto at_once = make("joint_pd", {{"bumpless", true}, {"bumpless_rate_tau_s", 0.0}});
+  at_once->configure(zmpctl::SetupContext{model, env, 1e-4, "test", "/law"}, joints);
+  s.t_s = 16.0;
+  s.theta_rad[j] = 2.04;
+  s.theta_dot_radps[j] = 0.094;
+  at_once->start(s, previous);
+  CHECK(tau_of(*at_once, s, hold, j) == doctest::Approx(0.58).epsilon(1e-12));
+  s.t_s = 16.0001;
+  CHECK(tau_of(*at_once, s, hold, j) == doctest::Approx(0.58 - 9.4).epsilon(1e-9));
+}

@@ -33,6 +33,14 @@ inline bool boolean(const nlohmann::json& j, const char* key, bool fallback, con
   return j.at(key).get<bool>();
 }
 
+/// A string at @p at/@p key, or "" when absent (a name: a load cell, a foot, a link).
+inline std::string text(const nlohmann::json& j, const char* key, const std::string& at = "") {
+  if (!j.contains(key)) return "";
+  const auto& v = j.at(key);
+  if (!v.is_string()) bad(at + "/" + key, "bad value", "a name (string)", v);
+  return v.get<std::string>();
+}
+
 /// A number for a message ("%.6g").
 inline std::string num(double v) {
   char buf[32];
