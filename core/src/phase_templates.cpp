@@ -80,7 +80,7 @@ void mirror_reference(const std::string& channel, nlohmann::json& ref) {
 }  // namespace
 
 bool is_lateral_signal(const std::string& s) {
-  if (s == "cop" || s == "com_x" || s == "phi" || s == "phi_dot") return true;
+  if (s == "cop" || s == "cop_static" || s == "com_x" || s == "phi" || s == "phi_dot") return true;
   return s.rfind("foot.", 0) == 0 && s.size() > 4 && s.compare(s.size() - 4, 4, ".cop") == 0;
 }
 

@@ -4,7 +4,7 @@ namespace zmpctl {
 
 bool SignalRef::resolve(const std::string& name, const RobotModel& model, SignalRef& out) {
   static const std::pair<const char*, Kind> plain[] = {
-      {"cop", Kind::cop},     {"cop_valid", Kind::cop_valid}, {"phi", Kind::phi},
+      {"cop", Kind::cop},     {"cop_valid", Kind::cop_valid}, {"cop_static", Kind::cop_static}, {"phi", Kind::phi},
       {"phi_dot", Kind::phi_dot}, {"com_x", Kind::com_x},   {"com_y", Kind::com_y},
       {"force_total", Kind::force_total}};
   for (const auto& [n, k] : plain)
@@ -47,7 +47,7 @@ bool SignalRef::resolve(const std::string& name, const RobotModel& model, Signal
 }
 
 std::vector<std::string> SignalRef::all_names(const RobotModel& model) {
-  std::vector<std::string> n = {"cop", "cop_valid", "phi", "phi_dot", "com_x", "com_y", "force_total"};
+  std::vector<std::string> n = {"cop", "cop_valid", "cop_static", "phi", "phi_dot", "com_x", "com_y", "force_total"};
   for (const auto& j : model.joints()) {
     n.push_back("theta." + j.name);
     n.push_back("theta_dot." + j.name);

@@ -124,6 +124,8 @@ class CopEstimator final : public zmpctl::StateEstimator {
 
   void configure(const zmpctl::SetupContext& ctx) override {
     const RobotModel& model = ctx.model;
+    gravity_ = ctx.environment.gravity_vector();
+    if (!(gravity_.y < 0.0)) gravity_ = {0.0, -1.0};  // no downward gravity: project straight down
     const std::string at = ctx.pointer + "/params";
     auto too_many = [&](const char* what, std::size_t n, std::size_t cap) {
       if (n > cap)
@@ -296,6 +298,9 @@ class CopEstimator final : public zmpctl::StateEstimator {
     const zmpctl::Vec2 com = zmpctl::center_of_mass(*model_, poses_);
     out.com_x_m = com.x;
     out.com_y_m = com.y;
+    // Static CoP: where the line of gravity through the CoM meets the ground (y = 0); the total
+    // CoP of any held posture at rest, whatever the internal torques (eq. (14) in statics).
+    out.cop_static_m = com.x - com.y * gravity_.x / gravity_.y;
     for (std::size_t f = 0; f < n_feet_; ++f) {
       const zmpctl::Pose2& pose = poses_[foot_link_[f]];
       double lowest = pose.position.y;  // a foot without cells: its frame origin
@@ -377,6 +382,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
   double sway_scale_ = 0.0;
   std::size_t base_link_ = 0;
   std::size_t active_base_ = 0;  // the foot assumed flat this tick
+  zmpctl::Vec2 gravity_{0.0, -9.81};  // in the ground frame (tilted on a slope)
   std::array<double, zmpctl::kMaxCells> cell_x_{};
   std::array<zmpctl::Vec2, zmpctl::kMaxCells> cell_local_{};
   std::array<std::size_t, zmpctl::kMaxCells> cell_foot_{};

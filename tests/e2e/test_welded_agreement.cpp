@@ -95,12 +95,14 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follo
   }
 }
 
-// ODE only: the CoP ramp starts from the CoP measured at phase entry. ODE's first frame has no
-// cell loads yet (it computes constraint forces in a step), so the ramp starts from 0 as
-// MODEL.md's does; Simbody's first frame carries the loads of the posture under zero joint
-// torques, P(0) = −1.04 mm here (the robot not yet held), and its ramp starts there — a real
-// difference of the engines' first frames that `zmpctl compare` shows (README), not an error of
-// either integration. In D1–D3 that zero-torque P(0) is 0 and both engines start alike.
-TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE follows MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
-  check_against("ode", 0.2, kD4, "biped5_xf10_light_feet");
+// Both engines. The CoP ramp starts from the static CoP (weight_shift.json: "from": "cop_static",
+// the CoM projected along gravity onto the ground, 0 for this balanced posture), not from the
+// first frame's measured CoP: Simbody's first frame carries the loads of the posture under zero
+// joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
+// measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
+TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE and Simbody follow MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
+  for (const char* b : {"ode", "simbody"}) {
+    CAPTURE(b);
+    check_against(b, 0.2, kD4, "biped5_xf10_light_feet");
+  }
 }

@@ -131,6 +131,33 @@ TEST_CASE("cop_estimator: single-link CoP equals eq. (14), support is single, ph
   CHECK(s2.phi_rad == doctest::Approx(0.123));
 }
 
+TEST_CASE("cop_estimator: static CoP = the CoM projected along gravity; 0 for the rod balanced on a slope") {
+  // Single-link robot (rod M = 2.5 at L = 0.2 above the ankle plus the foot): on a slope α the
+  // rod balances with θ = α (Sec. II), and then its line of gravity passes through the ankle,
+  // so the static CoP is 0; at θ = 0 it lies L_c tan(α) downhill, L_c the CoM height.
+  const auto model = zmpctl::RobotModel::from_file(
+      zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
+  for (const double alpha : {0.0, 0.1, 0.2}) {
+    CAPTURE(alpha);
+    zmpctl::Environment env;
+    env.slope_rad = alpha;
+    auto est = zmpctl::test::registry().create<zmpctl::StateEstimator>(
+        "cop_estimator", {{"sway", {{"plus", {"ankle"}}}}}, "test.json", "/estimator");
+    est->configure(zmpctl::SetupContext{model, env, 1e-3, "test.json", "/estimator"});
+    zmpctl::SensorFrame f;
+    f.cell_force_n[model.cell_index("toe")] = 12.0;
+    f.cell_force_n[model.cell_index("heel")] = 12.0;
+    f.theta_rad[0] = alpha;
+    est->reset(f);
+    zmpctl::State s;
+    REQUIRE(est->update(f, s) == zmpctl::Status::ok);
+    CHECK(s.cop_static_m == doctest::Approx(0.0).scale(1.0).epsilon(1e-12));
+    f.theta_rad[0] = 0.0;
+    REQUIRE(est->update(f, s) == zmpctl::Status::ok);
+    CHECK(s.cop_static_m == doctest::Approx(-s.com_y_m * std::tan(alpha)).scale(1.0).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("cop_estimator: contact hysteresis per foot and the support flag") {
   Rig rig(nlohmann::json{{"contact_on_n", 2.0}, {"contact_off_n", 1.0}});
   zmpctl::State s;

@@ -138,10 +138,11 @@ double update_torque(ControlLaw& law, double theta_rad, double theta_dot_radps) 
 
 // Every broken file in the directory, and the fact its message must contain.
 const std::vector<std::pair<std::string, std::string>> kBrokenFiles = {
-    {"abi_mismatch", "plugin ABI version 99, host expects 3"},
+    {"abi_mismatch", "plugin ABI version 99, host expects " + std::to_string(zmpctl::kPluginAbiVersion)},
     {"bad_capabilities", "capabilities must be a JSON array of strings"},
     {"bad_schema", "params_schema is not valid JSON"},
-    {"descriptor_abi", "descriptor abi_version 4, host expects 3"},
+    {"descriptor_abi", "descriptor abi_version " + std::to_string(zmpctl::kPluginAbiVersion + 1) +
+                           ", host expects " + std::to_string(zmpctl::kPluginAbiVersion)},
     {"descriptor_size", "descriptor size 24 bytes"},
     {"invalid_schema", "params_schema is not a valid JSON Schema"},
     {"missing_create", "missing symbol zmpctl_plugin_create"},
@@ -212,13 +213,15 @@ TEST_CASE("inspect refuses an ABI mismatch before it reads the descriptor") {
   // The plugin's describe() calls abort(): reaching this line at all shows it was not called.
   const std::string text = inspect_error("abi_mismatch");
   CHECK(text == broken("abi_mismatch").string() +
-                    ": plugin ABI version 99, host expects 3; rebuild the plugin against this zmpctl");
+                    ": plugin ABI version 99, host expects " + std::to_string(zmpctl::kPluginAbiVersion) +
+                        "; rebuild the plugin against this zmpctl");
 }
 
 TEST_CASE("inspect refuses a descriptor of another layout") {
   CHECK(inspect_error("descriptor_abi") ==
         broken("descriptor_abi").string() +
-            ": descriptor abi_version 4, host expects 3; rebuild the plugin against this zmpctl");
+            ": descriptor abi_version " + std::to_string(zmpctl::kPluginAbiVersion + 1) + ", host expects " +
+                        std::to_string(zmpctl::kPluginAbiVersion) + "; rebuild the plugin against this zmpctl");
   CHECK(inspect_error("descriptor_size") ==
         broken("descriptor_size").string() + ": descriptor size 24 bytes, host expects " +
             std::to_string(sizeof(zmpctl_plugin_descriptor)) +

@@ -21,7 +21,7 @@
 
 namespace zmpctl {
 /// Bumped whenever an interface header or the descriptor layout changes.
-inline constexpr std::uint32_t kPluginAbiVersion = 3;  // 2: Backend::fault_message; 3: BackendInfo cells/mass/CoM/counters
+inline constexpr std::uint32_t kPluginAbiVersion = 4;  // 2: Backend::fault_message; 3: BackendInfo cells/mass/CoM/counters; 4: State::cop_static_m
 }  // namespace zmpctl
 
 extern "C" {

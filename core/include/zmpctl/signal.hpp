@@ -15,7 +15,7 @@ namespace zmpctl {
 class SignalRef {
  public:
   enum class Kind : std::uint8_t {
-    cop, cop_valid, phi, phi_dot, com_x, com_y, force_total, theta, theta_dot, cell,
+    cop, cop_valid, cop_static, phi, phi_dot, com_x, com_y, force_total, theta, theta_dot, cell,
     foot_force, foot_cop, foot_height, foot_loaded
   };
   SignalRef() = default;
@@ -30,6 +30,7 @@ class SignalRef {
     switch (kind_) {
       case Kind::cop: return s.cop_m;
       case Kind::cop_valid: return s.cop_valid ? 1.0 : 0.0;
+      case Kind::cop_static: return s.cop_static_m;
       case Kind::phi: return s.phi_rad;
       case Kind::phi_dot: return s.phi_dot_radps;
       case Kind::com_x: return s.com_x_m;

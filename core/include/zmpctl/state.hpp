@@ -31,6 +31,7 @@ struct State {
   double phi_dot_radps = 0.0;
   double com_x_m = 0.0;        ///< CoM x from kinematics (estimate, from encoders)
   double com_y_m = 0.0;
+  double cop_static_m = 0.0;   ///< the CoP of the robot at rest: CoM projected along gravity onto the ground (y = 0)
   std::array<FootState, kMaxFeet> feet{};
   Support support = Support::none;
 };
