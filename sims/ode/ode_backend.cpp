@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ode_runtime.hpp"
+#include "zmpctl/sim_io.hpp"
 #include "zmpctl/weld_split.hpp"
 #include "zmpctl/error.hpp"
 
@@ -412,45 +413,15 @@ Status OdeBackend::advance(double dt_s) noexcept {
 
 Status OdeBackend::read(SensorFrame& frame) noexcept {
   if (!ready_) return Status::not_configured;
-  const RobotModel& m = *model_;
-  Status s = fault_;
-  frame.t_s = t_s_;
-  frame.sequence = ++sequence_;
-  frame.theta_rad.fill(0.0);
-  frame.theta_dot_radps.fill(0.0);
-  frame.cell_force_n.fill(0.0);
-  try {
-    const auto& joints = m.joints();
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      frame.theta_rad[j] = joints[j].theta_from_q(dJointGetHingeAngle(hinges_[j]));
-      frame.theta_dot_radps[j] = joints[j].angle_sign * dJointGetHingeAngleRate(hinges_[j]);
-      if (s == Status::ok && !(std::isfinite(frame.theta_rad[j]) && std::isfinite(frame.theta_dot_radps[j])))
-        s = Status::not_finite;
-    }
-  } catch (...) {
-    s = Status::engine_error;
-  }
-  for (std::size_t c = 0; c < m.load_cells().size(); ++c) {
-    frame.cell_force_n[c] = cell_force_n_[c];
-    if (s == Status::ok && !std::isfinite(cell_force_n_[c])) s = Status::not_finite;
-  }
-  frame.status = kSensorSimulated;
-  return s;
+  return fill_sim_frame(
+      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return dJointGetHingeAngle(hinges_[j]); },
+      [this](std::size_t j) { return dJointGetHingeAngleRate(hinges_[j]); }, cell_force_n_, frame);
 }
 
 Status OdeBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
   if (!ready_) return Status::not_configured;
   const RobotModel& m = *model_;
-  Status s = Status::ok;
-  const bool torque_mode = command.mode == ActuatorMode::torque;
-  for (std::size_t j = 0; j < m.joints().size(); ++j) {
-    double tau = torque_mode ? command.tau_nm[j] : 0.0;
-    if (!std::isfinite(tau)) {  // never let a NaN into the engine state
-      s = Status::not_finite;
-      tau = 0.0;
-    }
-    hinge_torque_nm_[j] = m.joints()[j].hinge_torque(tau);
-  }
+  const Status s = hinge_torques_from(m, command, hinge_torque_nm_);
   if (environment_.contact == ContactMode::welded && fault_ == Status::ok) {
     try {
       for (std::size_t f = 0; f < m.feet().size(); ++f)

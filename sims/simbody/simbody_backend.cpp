@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "simbody_engine.hpp"
+#include "zmpctl/sim_io.hpp"
 #include "zmpctl/error.hpp"
 
 namespace zmpctl::simbody {
@@ -142,46 +143,16 @@ Status SimbodyBackend::advance(double dt_s) noexcept {
 
 Status SimbodyBackend::read(SensorFrame& frame) noexcept {
   if (!ready_) return Status::not_configured;
-  const RobotModel& m = *model_;
-  Status s = fault_;
-  frame.t_s = t_s_;
-  frame.sequence = ++sequence_;
-  frame.theta_rad.fill(0.0);
-  frame.theta_dot_radps.fill(0.0);
-  frame.cell_force_n.fill(0.0);
-  try {
-    const auto& joints = m.joints();
-    for (std::size_t j = 0; j < joints.size(); ++j) {
-      frame.theta_rad[j] = joints[j].theta_from_q(engine_->q(j));
-      frame.theta_dot_radps[j] = joints[j].angle_sign * engine_->u(j);
-      if (s == Status::ok && !(std::isfinite(frame.theta_rad[j]) && std::isfinite(frame.theta_dot_radps[j])))
-        s = Status::not_finite;
-    }
-  } catch (...) {
-    s = Status::engine_error;
-  }
-  const auto& cells = engine_->cell_forces_n();
-  for (std::size_t c = 0; c < m.load_cells().size(); ++c) {
-    frame.cell_force_n[c] = cells[c];
-    if (s == Status::ok && !std::isfinite(cells[c])) s = Status::not_finite;
-  }
-  frame.status = kSensorSimulated;
-  return s;
+  // q(j), u(j) may throw a SimTK exception: fill_sim_frame reports it as engine_error.
+  return fill_sim_frame(
+      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return engine_->q(j); },
+      [this](std::size_t j) { return engine_->u(j); }, engine_->cell_forces_n(), frame);
 }
 
 Status SimbodyBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
   if (!ready_) return Status::not_configured;
   const RobotModel& m = *model_;
-  Status s = Status::ok;
-  const bool torque_mode = command.mode == ActuatorMode::torque;
-  for (std::size_t j = 0; j < m.joints().size(); ++j) {
-    double tau = torque_mode ? command.tau_nm[j] : 0.0;
-    if (!std::isfinite(tau)) {  // never let a NaN into the engine state
-      s = Status::not_finite;
-      tau = 0.0;
-    }
-    hinge_torque_nm_[j] = m.joints()[j].hinge_torque(tau);
-  }
+  const Status s = hinge_torques_from(m, command, hinge_torque_nm_);
   engine_->set_hinge_torques(hinge_torque_nm_);
   if (environment_.contact == ContactMode::welded && fault_ == Status::ok) {
     try {

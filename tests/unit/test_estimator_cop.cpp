@@ -154,7 +154,11 @@ TEST_CASE("cop_estimator: static CoP = the CoM projected along gravity; 0 for th
     CHECK(s.cop_static_m == doctest::Approx(0.0).scale(1.0).epsilon(1e-12));
     f.theta_rad[0] = 0.0;
     REQUIRE(est->update(f, s) == zmpctl::Status::ok);
-    CHECK(s.cop_static_m == doctest::Approx(-s.com_y_m * std::tan(alpha)).scale(1.0).epsilon(1e-12));
+    // Upright rod: CoM height y_c = M·0.2 m / (M + m_foot) (rod CoM 0.2 m above the ankle, foot CoM
+    // on the sole, as in the eq. (14) case above), so the gravity line meets the ground y_c·tan α downhill.
+    const double m_foot = model.links()[model.link_index("foot")].mass_kg;
+    const double y_c = 2.5 * 0.2 / (2.5 + m_foot);
+    CHECK(s.cop_static_m == doctest::Approx(-y_c * std::tan(alpha)).scale(1.0).epsilon(1e-12));
   }
 }
 
