@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(zmpctl VERSION 0.1.0 LANGUAGES CXX)
+project(zmpctl VERSION 1.0.0 LANGUAGES CXX)
 
 option(ZMPCTL_BUILD_TESTS "Build the doctest suite" ON)
 option(ZMPCTL_BUILD_BENCH "Build the Google Benchmark executable zmpctl-bench" ON)
@@ -24,13 +24,16 @@ set(ZMPCTL_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/zmpctl)
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(GNUInstallDirs)
 include(ZmpctlWarnings)
 include(ZmpctlDependencies)
 include(ZmpctlAddPlugin)
+include(ZmpctlSdkVersion)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
 add_subdirectory(sims)
+include(ZmpctlInstall)
 
 if(ZMPCTL_BUILD_TESTS)
   enable_testing()

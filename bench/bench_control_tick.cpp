@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "zmpctl/actuator.hpp"
+#include "zmpctl/host/actuator.hpp"
 #include "zmpctl/estimator.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/model.hpp"
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace {
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "zmpctl/backend.hpp"
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace {
 

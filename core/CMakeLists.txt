@@ -1,23 +1,29 @@
-# libzmpctl_core.so: interfaces, model, loader, config, phase machine, runner, recorder.
+# libzmpctl_core.so: the framework only -- the SDK's model, kinematics and errors that plugins
+# use, and the host: config reader, plugin loader, phase machine, runner, recorder.
+# Tools (comparison, emulator, wire protocol) are libraries of their own that plugins never load.
 file(GLOB ZMPCTL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(zmpctl_core SHARED ${ZMPCTL_CORE_SOURCES})
 add_library(zmpctl::core ALIAS zmpctl_core)
 target_include_directories(zmpctl_core PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(zmpctl_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
   PRIVATE Boost::boost zmpctl_valijson ${CMAKE_DL_LIBS} Threads::Threads)
-target_compile_definitions(zmpctl_core PRIVATE BOOST_DLL_USE_STD_FS)
-set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core VERSION ${PROJECT_VERSION})
+target_compile_definitions(zmpctl_core PRIVATE BOOST_DLL_USE_STD_FS
+  ZMPCTL_INSTALL_PLUGIN_RELDIR="${CMAKE_INSTALL_LIBDIR}/zmpctl")
+set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core EXPORT_NAME core
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 zmpctl_warnings(zmpctl_core)
-install(TARGETS zmpctl_core EXPORT zmpctlTargets LIBRARY DESTINATION lib)
-install(DIRECTORY include/ DESTINATION include)
-install(EXPORT zmpctlTargets NAMESPACE zmpctl:: DESTINATION lib/cmake/zmpctl)
 
-# The command line.
+# The comparison library (signals, alignment, verdicts, report) behind `zmpctl compare`.
+add_subdirectory(compare)
+
+# The command line, one file per subcommand.
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
-target_link_libraries(zmpctl PRIVATE zmpctl::core CLI11::CLI11)
-set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")
+target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_emulator CLI11::CLI11)
+set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 zmpctl_warnings(zmpctl)
-install(TARGETS zmpctl RUNTIME DESTINATION bin)

@@ -17,13 +17,13 @@ endif()
 get_filename_component(ZMPCTL_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
 # The decoder is compiled into the target itself (not linked from libzmpctl_core) so that all
 # of it is instrumented for coverage and the sanitizers.
-add_executable(fuzz_robot_protocol fuzz_robot_protocol.cpp ${ZMPCTL_ROOT}/core/src/robot_protocol.cpp)
-target_include_directories(fuzz_robot_protocol PRIVATE ${ZMPCTL_ROOT}/core/include)
+add_executable(fuzz_robot_protocol fuzz_robot_protocol.cpp ${ZMPCTL_ROOT}/sims/robot/wire/protocol.cpp)
+target_include_directories(fuzz_robot_protocol PRIVATE ${ZMPCTL_ROOT}/core/include ${ZMPCTL_ROOT}/sims/robot/wire/include)
 target_link_libraries(fuzz_robot_protocol PRIVATE Boost::boost)
 target_compile_options(fuzz_robot_protocol PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 target_link_options(fuzz_robot_protocol PRIVATE -fsanitize=fuzzer,address,undefined)
 
 # Seed corpus: one valid frame of each kind, so that the fuzzer starts past the CRC.
-add_executable(fuzz_robot_protocol_seeds make_seeds.cpp ${ZMPCTL_ROOT}/core/src/robot_protocol.cpp)
-target_include_directories(fuzz_robot_protocol_seeds PRIVATE ${ZMPCTL_ROOT}/core/include)
+add_executable(fuzz_robot_protocol_seeds make_seeds.cpp ${ZMPCTL_ROOT}/sims/robot/wire/protocol.cpp)
+target_include_directories(fuzz_robot_protocol_seeds PRIVATE ${ZMPCTL_ROOT}/core/include ${ZMPCTL_ROOT}/sims/robot/wire/include)
 target_link_libraries(fuzz_robot_protocol_seeds PRIVATE Boost::boost)

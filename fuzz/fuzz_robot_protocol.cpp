@@ -7,7 +7,7 @@
 #include <cstring>
 #include <span>
 
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 using namespace zmpctl::wire;
 

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <string>
 
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 using namespace zmpctl::wire;
 

@@ -14,8 +14,8 @@
 #include "child_process.hpp"
 #include "commands.hpp"
 #include "compare_plots.hpp"
-#include "zmpctl/compare.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/compare/compare.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

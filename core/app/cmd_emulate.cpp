@@ -5,9 +5,9 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "zmpctl/emulator.hpp"
-#include "zmpctl/robot_protocol.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/robot/emulator.hpp"
+#include "zmpctl/robot/protocol.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

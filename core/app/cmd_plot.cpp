@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

@@ -1,12 +1,34 @@
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "commands.hpp"
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::app {
 
-int cmd_plugins(bool json) {
+int cmd_plugins(bool json, const std::string& schemas_dir) {
   const PluginRegistry registry;
+  if (!schemas_dir.empty()) {
+    // One file per plugin, <name>.schema.json: the parameter schema the host validates against.
+    std::error_code ec;
+    std::filesystem::create_directories(schemas_dir, ec);
+    if (ec || !std::filesystem::is_directory(schemas_dir)) {
+      std::cerr << "error: " << schemas_dir << ": cannot create the folder for the schemas (" << ec.message() << ")\n";
+      return 2;
+    }
+    for (const auto& p : registry.plugins()) {
+      const auto path = std::filesystem::path(schemas_dir) / (p.name + ".schema.json");
+      std::ofstream out(path);
+      out << p.params_schema.dump(2) << '\n';
+      if (!out) {
+        std::cerr << "error: " << path.string() << ": cannot write the schema\n";
+        return 2;
+      }
+    }
+    std::cout << "wrote " << registry.plugins().size() << " schemas to " << schemas_dir << '\n';
+    return 0;
+  }
   if (json) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& p : registry.plugins())

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

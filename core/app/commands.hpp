@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/emulator.hpp"
+#include "zmpctl/robot/emulator.hpp"
 
 namespace zmpctl::app {
 
@@ -44,7 +44,7 @@ struct EmulateOptions {
 int cmd_emulate(const EmulateOptions& options);
 
 int cmd_validate(const RunOptions& options);
-int cmd_plugins(bool json);
+int cmd_plugins(bool json, const std::string& schemas_dir);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
 
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 namespace zmpctl::app {
 

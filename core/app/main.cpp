@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace {
 extern "C" void on_signal(int) { zmpctl::Runner::stop_flag().store(true); }
@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
 
   auto* plugins = app.add_subcommand("plugins", "list every plugin found, with kind, version and parameters");
   plugins->add_flag("--json", plugins_json, "print as JSON");
+  std::string schemas_dir;
+  plugins->add_option("--schemas", schemas_dir, "write each plugin's parameter schema to DIR/<name>.schema.json");
 
   std::vector<std::string> plot_runs;
   std::string plot_out, plot_title;
@@ -94,7 +96,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   if (*run) return zmpctl::app::cmd_run(run_opts);
   if (*validate) return zmpctl::app::cmd_validate(validate_opts);
-  if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
+  if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
   if (*describe) return zmpctl::app::cmd_describe(describe_opts);
   if (*compare) return zmpctl::app::cmd_compare(cmp);
   if (*emulate) {

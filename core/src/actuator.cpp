@@ -1,4 +1,4 @@
-#include "zmpctl/actuator.hpp"
+#include "zmpctl/host/actuator.hpp"
 
 #include <algorithm>
 #include <cmath>

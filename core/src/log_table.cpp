@@ -1,4 +1,4 @@
-#include "zmpctl/log_table.hpp"
+#include "zmpctl/host/log_table.hpp"
 
 #include <cerrno>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "zmpctl/loop_stats.hpp"
+#include "zmpctl/host/loop_stats.hpp"
 
 #include <algorithm>
 #include <cmath>

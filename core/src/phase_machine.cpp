@@ -1,4 +1,4 @@
-#include "zmpctl/phase_machine.hpp"
+#include "zmpctl/host/phase_machine.hpp"
 
 #include <algorithm>
 #include <cmath>

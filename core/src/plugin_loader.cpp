@@ -8,7 +8,7 @@
 // handle, and the library stays mapped exactly as long as some object (or a concurrent
 // inspect) holds it, independently of any PluginRegistry. The cache holds weak references
 // only, and is leaked on purpose so that objects destroyed during static destruction are safe.
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
@@ -31,6 +31,7 @@
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <set>
@@ -38,6 +39,7 @@
 #include <system_error>
 #include <utility>
 
+#include "zmpctl/backend.hpp"
 #include "zmpctl/plugin.hpp"
 
 namespace zmpctl {
@@ -48,11 +50,13 @@ namespace {
 
 using Library = boost::dll::shared_library;
 using AbiVersionFn = std::uint32_t();
+using AbiInfoFn = const zmpctl_plugin_abi_info*();
 using DescribeFn = const zmpctl_plugin_descriptor*();
 using CreateFn = void*(const char*, char*, std::size_t);
 using DestroyFn = void(void*);
 
 constexpr const char* kSymAbiVersion = "zmpctl_plugin_abi_version";
+constexpr const char* kSymAbiInfo = "zmpctl_plugin_abi";
 constexpr const char* kSymDescribe = "zmpctl_plugin_describe";
 constexpr const char* kSymCreate = "zmpctl_plugin_create";
 constexpr const char* kSymDestroy = "zmpctl_plugin_destroy";
@@ -139,16 +143,61 @@ std::shared_ptr<Library> open_library(const fs::path& file) {
   return library;
 }
 
-// The handshake, in the only safe order: the ABI version function, then the other symbols,
-// and only when the version matches is the descriptor read (the ABI version defines its
-// layout, and descriptor_size double-checks it).
+std::string sdk_text(std::uint32_t major, std::uint32_t minor, const char* hash) {
+  return "SDK " + std::to_string(major) + "." + std::to_string(minor) + " (interface " +
+         (hash ? std::string(hash) : std::string("null")) + ")";
+}
+
+// Everything in the plugin's ABI info that differs from the host's, each naming both sides;
+// empty when they match.
+std::vector<std::string> abi_mismatches(const zmpctl_plugin_abi_info& plugin) {
+  const zmpctl_plugin_abi_info host = plugin_abi_info();
+  std::vector<std::string> out;
+  if (plugin.info_size != host.info_size) {
+    out.push_back("ABI info size " + std::to_string(plugin.info_size) + " bytes, host " +
+                  std::to_string(host.info_size));
+    return out;  // the rest of the struct cannot be read safely
+  }
+  const bool same_hash = plugin.interface_hash && std::strcmp(plugin.interface_hash, host.interface_hash) == 0;
+  if (plugin.sdk_major != host.sdk_major || plugin.sdk_minor > host.sdk_minor || !same_hash) {
+    out.push_back("plugin built against zmpctl " + sdk_text(plugin.sdk_major, plugin.sdk_minor, plugin.interface_hash) +
+                  ", host is zmpctl " + sdk_text(host.sdk_major, host.sdk_minor, host.interface_hash));
+  }
+  if (!plugin.abi_tag || std::strcmp(plugin.abi_tag, host.abi_tag) != 0) {
+    out.push_back(std::string("plugin compiled for C++ ABI \"") + (plugin.abi_tag ? plugin.abi_tag : "null") +
+                  "\", host for \"" + host.abi_tag + "\"");
+  }
+  if (plugin.type_count != host.type_count || !plugin.types) {
+    out.push_back("plugin lists " + std::to_string(plugin.type_count) + " crossing types, host " +
+                  std::to_string(host.type_count));
+    return out;
+  }
+  for (std::uint32_t i = 0; i < host.type_count; ++i) {
+    const auto& p = plugin.types[i];
+    const auto& h = host.types[i];
+    const std::string name = h.name;
+    if (!p.name || name != p.name) {
+      out.push_back("crossing type " + std::to_string(i) + " is " + (p.name ? std::string(p.name) : "null") +
+                    " in the plugin, " + name + " in the host");
+    } else if (p.size != h.size || p.align != h.align) {
+      out.push_back(name + ": plugin " + std::to_string(p.size) + " bytes (align " + std::to_string(p.align) +
+                    "), host " + std::to_string(h.size) + " bytes (align " + std::to_string(h.align) + ")");
+    }
+  }
+  return out;
+}
+
+// The handshake, in the only safe order: the ABI version function (the layout of the ABI info
+// and the descriptor), then the ABI info (SDK version, interface hash, C++ ABI tag, crossing
+// type sizes), then the other symbols, and only when all match is the descriptor read
+// (descriptor_size double-checks its layout).
 Loaded load_plugin(const fs::path& file) {
   Loaded loaded;
   loaded.library = open_library(file);
   const Library& lib = *loaded.library;
 
   std::vector<std::string> missing;
-  for (const char* symbol : {kSymAbiVersion, kSymDescribe, kSymCreate, kSymDestroy}) {
+  for (const char* symbol : {kSymAbiVersion, kSymAbiInfo, kSymDescribe, kSymCreate, kSymDestroy}) {
     if (!lib.has(symbol)) missing.emplace_back(symbol);
   }
   auto fail_missing = [&] {
@@ -161,6 +210,15 @@ Loaded load_plugin(const fs::path& file) {
   if (abi != kPluginAbiVersion) {
     fail(file, "plugin ABI version " + std::to_string(abi) + ", host expects " +
                    std::to_string(kPluginAbiVersion) + "; " + kRebuild);
+  }
+  if (!lib.has(kSymAbiInfo)) {
+    fail(file, std::string("missing symbol ") + kSymAbiInfo + ": built against a zmpctl SDK older than 1.0; " +
+                   kRebuild);
+  }
+  const zmpctl_plugin_abi_info* abi_info = lib.get<AbiInfoFn>(kSymAbiInfo)();
+  if (!abi_info) fail(file, std::string(kSymAbiInfo) + "() returned null");
+  if (const auto mismatches = abi_mismatches(*abi_info); !mismatches.empty()) {
+    fail(file, "ABI mismatch: " + join(mismatches, "; ") + "; " + kRebuild);
   }
   if (!missing.empty()) fail_missing();
   const zmpctl_plugin_descriptor* d = lib.get<DescribeFn>(kSymDescribe)();
@@ -510,7 +568,10 @@ std::vector<fs::path> PluginRegistry::default_search_path() {
   boost::dll::fs::error_code ec;
   const fs::path exe = boost::dll::program_location(ec);  // /proc/self/exe
   if (!ec && !exe.empty()) {
+    // The build tree's layout (bin/, lib/zmpctl/) and the install tree's (GNUInstallDirs).
     add(exe.parent_path() / ".." / "lib" / "zmpctl");
+    if (fs::path(ZMPCTL_INSTALL_PLUGIN_RELDIR) != fs::path("lib/zmpctl"))
+      add(exe.parent_path() / ".." / ZMPCTL_INSTALL_PLUGIN_RELDIR);
     add(exe.parent_path());
   }
   return dirs;
@@ -684,6 +745,22 @@ void* PluginRegistry::create_raw(const PluginInfo& info, const json& params,
   deleter.destroy = loaded.destroy;
   deleter.library = loaded.library;
   return object;
+}
+
+void check_created(const PluginInfo& info, const Backend& backend) {
+  std::vector<std::string> described = backend.describe().capabilities;
+  std::vector<std::string> declared = info.capabilities;
+  std::sort(described.begin(), described.end());
+  std::sort(declared.begin(), declared.end());
+  if (described != declared)
+    fail(info.path, "describe() reports capabilities [" + join(described, ", ") + "] but the descriptor declares [" +
+                        join(declared, ", ") + "]; the plugin must read both from one list");
+}
+
+std::vector<std::string> string_list(const char* json_array) {
+  std::vector<std::string> out;
+  for (const auto& item : json::parse(json_array)) out.push_back(item.get<std::string>());
+  return out;
 }
 
 }  // namespace zmpctl

@@ -1,4 +1,4 @@
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 #include <Eigen/Dense>
 

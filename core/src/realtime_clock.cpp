@@ -1,4 +1,4 @@
-#include "zmpctl/realtime_clock.hpp"
+#include "zmpctl/host/realtime_clock.hpp"
 
 #include <pthread.h>
 #include <sched.h>

@@ -1,4 +1,4 @@
-#include "zmpctl/recorder.hpp"
+#include "zmpctl/host/recorder.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,10 +1,10 @@
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
 
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 namespace zmpctl {
 

@@ -1,4 +1,4 @@
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 #include <cmath>
 #include <filesystem>

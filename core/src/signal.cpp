@@ -1,4 +1,4 @@
-#include "zmpctl/signal.hpp"
+#include "zmpctl/host/signal.hpp"
 
 namespace zmpctl {
 

@@ -1,1 +1,1 @@
-zmpctl_add_plugin(cop_estimator SOURCES estimator_cop.cpp)
+zmpctl_add_plugin(cop_estimator KIND estimator SOURCES estimator_cop.cpp)

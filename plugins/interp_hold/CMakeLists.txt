@@ -1,1 +1,1 @@
-zmpctl_add_plugin(hold SOURCES interp_hold.cpp)
+zmpctl_add_plugin(hold KIND interpolator SOURCES interp_hold.cpp)

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "zmpctl/plugin.hpp"
-#include "zmpctl/profile.hpp"
+#include "zmpctl/plugins/profile.hpp"
 
 namespace {
 

@@ -1,1 +1,1 @@
-zmpctl_add_plugin(minimum_jerk SOURCES interp_minimum_jerk.cpp)
+zmpctl_add_plugin(minimum_jerk KIND interpolator SOURCES interp_minimum_jerk.cpp LIBS zmpctl_plugin_common)

@@ -1,1 +1,1 @@
-zmpctl_add_plugin(raised_cosine SOURCES interp_raised_cosine.cpp)
+zmpctl_add_plugin(raised_cosine KIND interpolator SOURCES interp_raised_cosine.cpp LIBS zmpctl_plugin_common)

@@ -1,1 +1,1 @@
-zmpctl_add_plugin(joint_pd SOURCES law_joint_pd.cpp)
+zmpctl_add_plugin(joint_pd KIND law SOURCES law_joint_pd.cpp)

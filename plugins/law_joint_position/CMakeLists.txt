@@ -1,1 +1,1 @@
-zmpctl_add_plugin(joint_position SOURCES law_joint_position.cpp)
+zmpctl_add_plugin(joint_position KIND law SOURCES law_joint_position.cpp)

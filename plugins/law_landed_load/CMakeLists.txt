@@ -1,1 +1,1 @@
-zmpctl_add_plugin(landed_load SOURCES law_landed_load.cpp)
+zmpctl_add_plugin(landed_load KIND law SOURCES law_landed_load.cpp)

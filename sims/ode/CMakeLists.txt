@@ -1,12 +1,12 @@
 # ODE backend: zmpctl_ode.so (MODEL.md §5). ODE headers stay inside this folder: they must
 # never meet Simbody's headers in one translation unit (DESIGN.md).
-zmpctl_add_plugin(ode
+zmpctl_add_plugin(ode KIND backend
   SOURCES
     ode_backend.cpp
     ode_params.cpp
     ode_runtime.cpp
     ode_plugin.cpp
-  LIBS ode::ode)
+  LIBS ode::ode zmpctl_sim_common)
 
 # Version of the ODE we compile against, from pkg-config (ZmpctlDependencies.cmake).
 if(NOT ODE_VERSION)

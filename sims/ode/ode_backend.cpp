@@ -10,8 +10,9 @@
 #include <vector>
 
 #include "ode_runtime.hpp"
-#include "zmpctl/sim_io.hpp"
-#include "zmpctl/weld_split.hpp"
+#include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/sim_io.hpp"
+#include "zmpctl/sim/weld_split.hpp"
 #include "zmpctl/error.hpp"
 
 #ifndef ZMPCTL_ODE_VERSION
@@ -47,29 +48,7 @@ OdeBackend::~OdeBackend() { destroy_world(); }
 
 void OdeBackend::load(const RobotModel& model, const Environment& environment) {
   ensure_ode_thread_data();
-  const Vec2 g = environment.gravity_vector();
-  if (!std::isfinite(g.x) || !std::isfinite(g.y))
-    throw ConfigError(ConfigIssue{"", "/environment", "gravity is not finite",
-                                  "finite slope_rad and gravity_mps2", "", ""});
-  if (!(environment.friction >= 0.0))
-    throw ConfigError(ConfigIssue{"", "/environment/friction", "invalid friction", "a number >= 0",
-                                  std::to_string(environment.friction), ""});
-  if (!std::isfinite(environment.external_force_n.x) || !std::isfinite(environment.external_force_n.y))
-    throw ConfigError(ConfigIssue{"", "/environment/external_force_n", "external force is not finite",
-                                  "finite [x, y] in N", "", ""});
-  external_link_ = RobotModel::npos;
-  if (environment.external_force_n.x != 0.0 || environment.external_force_n.y != 0.0) {
-    external_link_ = model.link_index(environment.external_force_link);
-    if (external_link_ == RobotModel::npos) {
-      std::vector<std::string> names;
-      for (const Link& l : model.links()) names.push_back(l.name);
-      const std::string near = did_you_mean(environment.external_force_link, names);
-      throw ConfigError(ConfigIssue{"", "/environment/external_force_link", "unknown link",
-                                    "a link of robot \"" + model.name() + "\"",
-                                    "\"" + environment.external_force_link + "\"",
-                                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
-    }
-  }
+  external_link_ = sim::check_environment(model, environment);
   model_.emplace(model);
   environment_ = environment;
 
@@ -448,7 +427,7 @@ BackendInfo OdeBackend::describe() const {
   info.name = "ode";
   info.engine = "ODE";
   info.engine_version = ZMPCTL_ODE_VERSION;
-  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  info.capabilities = string_list(kCapabilities);
   if (warning_count() > 0)
     info.warnings.push_back(std::to_string(warning_count()) + " ODE warnings (the solver went on); last: " +
                             last_warning());
@@ -472,10 +451,8 @@ BackendInfo OdeBackend::describe() const {
         b.com_m = links[i].com_m;
       }
       info.links.push_back(b);
-      info.total_mass_kg += b.mass_kg;
-      info.com_m = info.com_m + b.mass_kg * b.com_m;
     }
-    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    summarise_mass(info);
     // Contact points as the engine holds them: the lowest point of each sphere (its centre
     // minus r along the link's own -y), read back from the geom's world pose.
     const auto& cells = model_->load_cells();

@@ -20,7 +20,7 @@ zmpctl_plugin_descriptor ode_descriptor() {
       "0.1.0",
       "ODE " ZMPCTL_ODE_VERSION " rigid-body simulation (dWorldStep, planar, sphere contacts or welded feet)",
       zmpctl::ode::kParamsSchema,
-      R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])",
+      zmpctl::ode::kCapabilities,
   };
 }
 

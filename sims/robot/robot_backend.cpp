@@ -9,17 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "zmpctl/clock.hpp"
 #include "zmpctl/error.hpp"
 
 namespace zmpctl::robot {
 
 namespace {
-
-std::int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -238,22 +233,22 @@ void RobotBackend::reset(const InitialState& initial) {
   std::vector<SensorFrame> frames;
   frames.reserve(need);
   const std::array<double, kMaxJoints> zero{};
-  const std::int64_t t0 = now_ns();
+  const std::int64_t t0 = monotonic_ns();
   const auto deadline = t0 + static_cast<std::int64_t>(params_.dry_read_timeout_s * 1e9);
   std::int64_t last_send = 0;
   std::string problem;
-  while (frames.size() < need && now_ns() < deadline) {
+  while (frames.size() < need && monotonic_ns() < deadline) {
     // `disabled` keeps the robot's drives off and tells the I/O computer where to stream to;
     // one per frame received, and every 5 ms while nothing comes.
-    const std::int64_t t = now_ns();
+    const std::int64_t t = monotonic_ns();
     if (t - last_send > 5'000'000) {
       send_command(wire::CommandMode::disabled, zero);
       last_send = t;
     }
     (void)socket_.wait_readable(0.005);
-    if (!drain(now_ns())) continue;
+    if (!drain(monotonic_ns())) continue;
     send_command(wire::CommandMode::disabled, zero);
-    last_send = now_ns();
+    last_send = monotonic_ns();
     frames.push_back(latest_);
     if (rx_.faults != 0) {
       char hex[16];
@@ -328,7 +323,7 @@ void RobotBackend::reset(const InitialState& initial) {
 
 Status RobotBackend::read(SensorFrame& frame) noexcept {
   if (!ready_) return Status::not_configured;
-  const std::int64_t t = now_ns();
+  const std::int64_t t = monotonic_ns();
   const bool fresh = drain(t);
   frame = latest_;
   if (!fresh) {
@@ -390,7 +385,7 @@ Status RobotBackend::advance(double dt_s) noexcept {
   if (!ready_) return Status::not_configured;
   // Look at the socket first: the watchdog is about frames received, and the runner may have
   // been busy (e.g. mlockall at start) while they queued up.
-  const std::int64_t t = now_ns();
+  const std::int64_t t = monotonic_ns();
   (void)drain(t);
   (void)watchdog_expired(t);
   return fault_;
@@ -430,7 +425,7 @@ BackendInfo RobotBackend::describe() const {
   info.name = "robot";
   info.engine = "robot over UDP";
   info.engine_version = "protocol " + std::to_string(wire::kProtocolVersion) + ", " + robot_.text;
-  info.capabilities = {"unilateral", "realtime"};
+  info.capabilities = string_list(kCapabilities);
   // The environment is the floor the robot stands on (or the world `zmpctl emulate` builds from
   // the same scenario): accepted, never set by this backend, and flagged below when not default.
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction"};
@@ -438,10 +433,8 @@ BackendInfo RobotBackend::describe() const {
   if (model_) {
     for (const Link& l : model_->links()) {
       info.links.push_back({l.name, l.mass_kg, l.inertia_kgm2, l.com_m});
-      info.total_mass_kg += l.mass_kg;
-      info.com_m = info.com_m + l.mass_kg * l.com_m;
     }
-    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    summarise_mass(info);
     for (const LoadCell& c : model_->load_cells()) info.cells.push_back({c.name, c.position_m});
     if (environment_.slope_rad != 0.0)
       info.warnings.push_back("environment.slope_rad = " + fmt("%.4g", environment_.slope_rad) +

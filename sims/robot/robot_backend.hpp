@@ -12,7 +12,7 @@
 
 #include "robot_params.hpp"
 #include "zmpctl/backend.hpp"
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 namespace zmpctl::robot {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "zmpctl/plugin_params.hpp"
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 namespace zmpctl::robot {
 

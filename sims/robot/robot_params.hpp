@@ -42,5 +42,7 @@ struct RobotParams {
 RobotParams parse_params(const nlohmann::json& params);
 
 extern const char* const kParamsSchema;
+/// The backend's capabilities, for its descriptor and its describe() alike.
+inline constexpr const char* kCapabilities = R"(["unilateral", "realtime"])";
 
 }  // namespace zmpctl::robot

@@ -16,7 +16,7 @@ zmpctl_plugin_descriptor robot_descriptor() {
       "0.1.0",
       "the real robot over UDP (docs/robot_protocol.md): calibration, start-up dry read, limits, watchdog",
       zmpctl::robot::kParamsSchema,
-      R"(["unilateral", "realtime"])",
+      zmpctl::robot::kCapabilities,
   };
 }
 

@@ -12,7 +12,8 @@ endif()
 add_library(zmpctl_simbody_engine OBJECT simbody_engine.cpp robot_forces.cpp planar_weld.cpp)
 set_target_properties(zmpctl_simbody_engine PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden
                                                        VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
-target_include_directories(zmpctl_simbody_engine PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+target_include_directories(zmpctl_simbody_engine PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_BINARY_DIR}/include
+  ${PROJECT_SOURCE_DIR}/sims/common/include)
 # Simbody's own headers are not warning-clean under our flags: include them as system headers.
 target_include_directories(zmpctl_simbody_engine SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
 target_link_libraries(zmpctl_simbody_engine PRIVATE nlohmann_json::nlohmann_json)
@@ -23,13 +24,13 @@ zmpctl_warnings(zmpctl_simbody_engine)
 # corrupts the state. So NDEBUG stays undefined where Simbody's headers are included.
 target_compile_options(zmpctl_simbody_engine PRIVATE -UNDEBUG)
 
-zmpctl_add_plugin(simbody
+zmpctl_add_plugin(simbody KIND backend
   SOURCES
     simbody_backend.cpp
     simbody_params.cpp
     simbody_plugin.cpp
     $<TARGET_OBJECTS:zmpctl_simbody_engine>
-  LIBS ${Simbody_LIBRARIES})
+  LIBS ${Simbody_LIBRARIES} zmpctl_sim_common)
 
 # Version of the Simbody we compile against (its CMake package); describe() reports the
 # run-time version from SimTK_version_simbody().

@@ -10,7 +10,8 @@
 #include <vector>
 
 #include "simbody_engine.hpp"
-#include "zmpctl/sim_io.hpp"
+#include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/error.hpp"
 
 namespace zmpctl::simbody {
@@ -20,29 +21,7 @@ SimbodyBackend::SimbodyBackend(const nlohmann::json& params) : params_(parse_par
 SimbodyBackend::~SimbodyBackend() = default;
 
 void SimbodyBackend::load(const RobotModel& model, const Environment& environment) {
-  const Vec2 g = environment.gravity_vector();
-  if (!std::isfinite(g.x) || !std::isfinite(g.y))
-    throw ConfigError(ConfigIssue{"", "/environment", "gravity is not finite", "finite slope_rad and gravity_mps2",
-                                  "", ""});
-  if (!(environment.friction >= 0.0))
-    throw ConfigError(ConfigIssue{"", "/environment/friction", "invalid friction", "a number >= 0",
-                                  std::to_string(environment.friction), ""});
-  if (!std::isfinite(environment.external_force_n.x) || !std::isfinite(environment.external_force_n.y))
-    throw ConfigError(ConfigIssue{"", "/environment/external_force_n", "external force is not finite",
-                                  "finite [x, y] in N", "", ""});
-  external_link_ = RobotModel::npos;
-  if (environment.external_force_n.x != 0.0 || environment.external_force_n.y != 0.0) {
-    external_link_ = model.link_index(environment.external_force_link);
-    if (external_link_ == RobotModel::npos) {
-      std::vector<std::string> names;
-      for (const Link& l : model.links()) names.push_back(l.name);
-      const std::string near = did_you_mean(environment.external_force_link, names);
-      throw ConfigError(ConfigIssue{"", "/environment/external_force_link", "unknown link",
-                                    "a link of robot \"" + model.name() + "\"",
-                                    "\"" + environment.external_force_link + "\"",
-                                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
-    }
-  }
+  external_link_ = sim::check_environment(model, environment);
   ready_ = false;
   engine_.reset();
   model_.emplace(model);
@@ -182,7 +161,7 @@ BackendInfo SimbodyBackend::describe() const {
   info.name = "simbody";
   info.engine = "Simbody";
   info.engine_version = Engine::version();
-  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"};
+  info.capabilities = string_list(kCapabilities);
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
   info.physics_step_s = params_.physics_step_s;
   if (model_ && engine_) {
@@ -195,10 +174,8 @@ BackendInfo SimbodyBackend::describe() const {
       b.inertia_kgm2 = engine_->built_inertia_kgm2(i);
       b.com_m = engine_->built_com_m(i);
       info.links.push_back(b);
-      info.total_mass_kg += b.mass_kg;
-      info.com_m = info.com_m + b.mass_kg * b.com_m;
     }
-    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    summarise_mass(info);
     const auto& cells = model_->load_cells();
     for (std::size_t c = 0; c < cells.size(); ++c) info.cells.push_back(BuiltCell{cells[c].name, engine_->built_cell_m(c)});
     if (std::string w = engine_->warnings(); !w.empty()) info.warnings.push_back(std::move(w));

@@ -9,7 +9,7 @@
 
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
-#include "zmpctl/weld_split.hpp"
+#include "zmpctl/sim/weld_split.hpp"
 
 namespace zmpctl::simbody {
 

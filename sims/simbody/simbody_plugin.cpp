@@ -21,7 +21,7 @@ zmpctl_plugin_descriptor simbody_descriptor() {
       "Simbody " ZMPCTL_SIMBODY_VERSION " multibody simulation (Planar/Pin tree, compliant point contacts or "
       "planar welds, SimTK integrators in lockstep)",
       zmpctl::simbody::kParamsSchema,
-      R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"])",
+      zmpctl::simbody::kCapabilities,
   };
 }
 

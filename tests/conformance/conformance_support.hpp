@@ -11,7 +11,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/backend.hpp"
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::conformance {
 

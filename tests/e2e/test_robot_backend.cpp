@@ -14,7 +14,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/backend.hpp"
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 using namespace zmpctl;
 

@@ -14,9 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
-#include "zmpctl/emulator.hpp"
-#include "zmpctl/robot_protocol.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/robot/emulator.hpp"
+#include "zmpctl/robot/protocol.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 using namespace zmpctl;
 

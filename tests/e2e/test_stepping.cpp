@@ -8,7 +8,7 @@
 #include <map>
 
 #include "test_support.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
 

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "test_support.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
 

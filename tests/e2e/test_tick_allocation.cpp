@@ -4,7 +4,7 @@
 #include <doctest/doctest.h>
 
 #include "test_support.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
 

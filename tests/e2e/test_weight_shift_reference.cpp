@@ -63,7 +63,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/kinematics.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
 

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "test_support.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
 

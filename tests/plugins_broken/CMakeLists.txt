@@ -23,7 +23,7 @@ function(zmpctl_broken_plugin name source)
     LIBRARY_OUTPUT_DIRECTORY ${ZMPCTL_BROKEN_PLUGIN_DIR}
     CXX_VISIBILITY_PRESET hidden
     VISIBILITY_INLINES_HIDDEN ON)
-  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/include)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_BINARY_DIR}/include)
   target_link_libraries(${target} PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen)
   target_compile_options(${target} PRIVATE -fno-gnu-unique)
   if(NOT ARG_ALLOW_UNDEFINED)
@@ -46,6 +46,17 @@ zmpctl_broken_plugin(unknown_kind unknown_kind.cpp)        # kind "controller"
 zmpctl_broken_plugin(bad_capabilities bad_capabilities.cpp)  # capabilities ["torque", 2]
 zmpctl_broken_plugin(no_symbols no_symbols.cpp)            # a library without ABI symbols
 zmpctl_broken_plugin(undefined_symbol undefined_symbol.cpp ALLOW_UNDEFINED)  # unresolvable
+zmpctl_broken_plugin(old_sdk old_sdk.cpp)                  # ABI-4 plugin: no zmpctl_plugin_abi
+# The ABI info disagrees with the host's in one field each (abi_info_mismatch.cpp).
+foreach(pair "sdk_major;1" "sdk_minor;2" "interface_hash;3" "abi_tag;4" "type_size;5")
+  list(GET pair 0 case)
+  list(GET pair 1 number)
+  zmpctl_broken_plugin(abi_${case} abi_info_mismatch.cpp)
+  target_compile_definitions(zmpctl_broken_abi_${case} PRIVATE ZMPCTL_TEST_MISMATCH=${number})
+endforeach()
+# A real compile-flag mismatch: libstdc++ debug containers (tag and BackendInfo's size differ).
+zmpctl_broken_plugin(glibcxx_debug glibcxx_debug.cpp)
+target_compile_definitions(zmpctl_broken_glibcxx_debug PRIVATE _GLIBCXX_DEBUG)
 
 # Files that are not ELF at all, and files the scan must ignore (wrong name pattern).
 configure_file(not_a_plugin.txt ${ZMPCTL_BROKEN_PLUGIN_DIR}/zmpctl_not_a_plugin.so COPYONLY)

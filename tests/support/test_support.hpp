@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <string>
 
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::test {
 

@@ -1,7 +1,7 @@
 // compare library: phase and support switches side by side, and the model check.
 #include <doctest/doctest.h>
 
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 using namespace zmpctl;
 using namespace zmpctl::compare;

@@ -3,7 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "test_support.hpp"
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 using namespace zmpctl;
 using namespace zmpctl::compare;

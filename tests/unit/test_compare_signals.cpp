@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 using namespace zmpctl;
 using namespace zmpctl::compare;

@@ -3,7 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "zmpctl/loop_stats.hpp"
+#include "zmpctl/host/loop_stats.hpp"
 
 using namespace zmpctl;
 

@@ -17,7 +17,7 @@
 #include "test_support.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace {
 
@@ -139,6 +139,13 @@ double update_torque(ControlLaw& law, double theta_rad, double theta_dot_radps) 
 // Every broken file in the directory, and the fact its message must contain.
 const std::vector<std::pair<std::string, std::string>> kBrokenFiles = {
     {"abi_mismatch", "plugin ABI version 99, host expects " + std::to_string(zmpctl::kPluginAbiVersion)},
+    {"abi_sdk_major", "plugin built against zmpctl SDK 2."},
+    {"abi_sdk_minor", "plugin built against zmpctl SDK 1."},
+    {"abi_interface_hash", "(interface 0000000000000000)"},
+    {"abi_abi_tag", "plugin compiled for C++ ABI \"libc++ abi 1 itanium 1002 x86_64\""},
+    {"abi_type_size", "State: plugin "},
+    {"glibcxx_debug", "debug-containers"},
+    {"old_sdk", "missing symbol zmpctl_plugin_abi: built against a zmpctl SDK older than 1.0"},
     {"bad_capabilities", "capabilities must be a JSON array of strings"},
     {"bad_schema", "params_schema is not valid JSON"},
     {"descriptor_abi", "descriptor abi_version " + std::to_string(zmpctl::kPluginAbiVersion + 1) +
@@ -198,7 +205,7 @@ TEST_CASE("inspect refuses a file that is not a loadable shared library") {
 TEST_CASE("inspect names the missing ABI symbols") {
   const std::string none = inspect_error("no_symbols");
   CHECK(contains(none, broken("no_symbols").string() + ": missing symbols "));
-  for (const char* symbol : {"zmpctl_plugin_abi_version", "zmpctl_plugin_describe",
+  for (const char* symbol : {"zmpctl_plugin_abi_version", "zmpctl_plugin_abi", "zmpctl_plugin_describe",
                              "zmpctl_plugin_create", "zmpctl_plugin_destroy"}) {
     CHECK_MESSAGE(contains(none, symbol), none);
   }
@@ -215,6 +222,59 @@ TEST_CASE("inspect refuses an ABI mismatch before it reads the descriptor") {
   CHECK(text == broken("abi_mismatch").string() +
                     ": plugin ABI version 99, host expects " + std::to_string(zmpctl::kPluginAbiVersion) +
                         "; rebuild the plugin against this zmpctl");
+}
+
+TEST_CASE("inspect refuses a plugin whose ABI info differs, naming both sides") {
+  // Each of these plugins' describe() aborts: the refusal comes from the ABI info alone.
+  const zmpctl_plugin_abi_info host = zmpctl::plugin_abi_info();
+  const std::string host_sdk = "host is zmpctl SDK " + std::to_string(host.sdk_major) + "." +
+                               std::to_string(host.sdk_minor) + " (interface " + host.interface_hash + ")";
+  const std::string rebuild = "; rebuild the plugin against this zmpctl";
+  CHECK(inspect_error("abi_sdk_major") ==
+        broken("abi_sdk_major").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+            std::to_string(host.sdk_major + 1) + "." + std::to_string(host.sdk_minor) + " (interface " +
+            host.interface_hash + "), " + host_sdk + rebuild);
+  CHECK(inspect_error("abi_sdk_minor") ==
+        broken("abi_sdk_minor").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+            std::to_string(host.sdk_major) + "." + std::to_string(host.sdk_minor + 1) + " (interface " +
+            host.interface_hash + "), " + host_sdk + rebuild);
+  CHECK(inspect_error("abi_interface_hash") ==
+        broken("abi_interface_hash").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+            std::to_string(host.sdk_major) + "." + std::to_string(host.sdk_minor) +
+            " (interface 0000000000000000), " + host_sdk + rebuild);
+  CHECK(inspect_error("abi_abi_tag") ==
+        broken("abi_abi_tag").string() +
+            ": ABI mismatch: plugin compiled for C++ ABI \"libc++ abi 1 itanium 1002 x86_64\", host for \"" +
+            host.abi_tag + "\"" + rebuild);
+  std::size_t state_size = 0;
+  for (std::uint32_t i = 0; i < host.type_count; ++i)
+    if (std::string(host.types[i].name) == "State") state_size = host.types[i].size;
+  REQUIRE(state_size == sizeof(zmpctl::State));
+  const std::string align = " (align " + std::to_string(alignof(zmpctl::State)) + ")";
+  CHECK(inspect_error("abi_type_size") ==
+        broken("abi_type_size").string() + ": ABI mismatch: State: plugin " + std::to_string(state_size + 8) +
+            " bytes" + align + ", host " + std::to_string(state_size) + " bytes" + align + rebuild);
+  // A real flag mismatch: libstdc++'s debug containers change the tag and BackendInfo's layout.
+  const std::string debug = inspect_error("glibcxx_debug");
+  CHECK_MESSAGE(contains(debug, "debug-containers"), debug);
+  CHECK_MESSAGE(contains(debug, "BackendInfo: plugin "), debug);
+  CHECK(inspect_error("old_sdk") ==
+        broken("old_sdk").string() +
+            ": missing symbol zmpctl_plugin_abi: built against a zmpctl SDK older than 1.0" + rebuild);
+}
+
+TEST_CASE("the interface hash is the SDK's, and the crossing types are listed as compiled") {
+  // version.hpp is generated from the SDK headers (cmake/ZmpctlSdkVersion.cmake).
+  CHECK(std::string(zmpctl::kSdkInterfaceHash).size() == 16);
+  const zmpctl_plugin_abi_info host = zmpctl::plugin_abi_info();
+  CHECK(host.info_size == sizeof(zmpctl_plugin_abi_info));
+  bool found_backend_info = false;
+  for (std::uint32_t i = 0; i < host.type_count; ++i)
+    if (std::string(host.types[i].name) == "BackendInfo") {
+      found_backend_info = true;
+      CHECK(host.types[i].size == sizeof(zmpctl::BackendInfo));
+    }
+  CHECK(found_backend_info);
 }
 
 TEST_CASE("inspect refuses a descriptor of another layout") {

@@ -5,7 +5,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/kinematics.hpp"
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 using namespace zmpctl;
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "zmpctl/robot_protocol.hpp"
+#include "zmpctl/robot/protocol.hpp"
 
 using namespace zmpctl::wire;
 

@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "test_support.hpp"
-#include "zmpctl/runner.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/runner.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 using namespace zmpctl;
 using nlohmann::json;

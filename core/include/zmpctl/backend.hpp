@@ -57,6 +57,21 @@ struct BackendInfo {
   std::vector<std::pair<std::string, std::uint64_t>> counters;
 };
 
+/// Fills @p info's total_mass_kg and com_m (mass-weighted) from its links as built.
+inline void summarise_mass(BackendInfo& info) noexcept {
+  info.total_mass_kg = 0.0;
+  info.com_m = Vec2{};
+  for (const BuiltLink& l : info.links) {
+    info.total_mass_kg += l.mass_kg;
+    info.com_m = info.com_m + l.mass_kg * l.com_m;
+  }
+  if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+}
+
+/// The strings of a JSON array of strings such as a descriptor's capabilities, so that a
+/// backend's describe() and its descriptor read one constant. Setup only (allocates).
+std::vector<std::string> string_list(const char* json_array);
+
 class Backend {
  public:
   virtual ~Backend() = default;
@@ -80,6 +95,8 @@ class Backend {
     (void)poses;
     return false;
   }
+  /// What the backend is and how it built the model. Its capabilities must be those of the
+  /// plugin's descriptor (the host checks when it creates the backend).
   virtual BackendInfo describe() const = 0;
   /// The engine's own message for the last fault (static or member storage), "" if none.
   virtual const char* fault_message() const noexcept { return ""; }

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# The installed SDK, tried as a plugin author would: install the build to a temporary prefix,
+# copy each example project out of the source tree (so nothing can reach the tree's headers),
+# build it against the prefix alone with find_package(zmpctl 1), and run its test: a scenario
+# run by the installed zmpctl with the example plugin on ZMPCTL_PLUGIN_PATH, checked against a
+# closed form (examples/*/README.md).
+#   bash scripts/check-sdk.sh [BUILD_DIR]      (default: build)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+work=$(mktemp -d /tmp/zmpctl-sdk.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+prefix="$work/prefix"
+cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+echo "check-sdk: installed to $prefix"
+test -x "$prefix/bin/zmpctl"
+test -f "$prefix/lib/cmake/zmpctl/zmpctlConfig.cmake"
+test -f "$prefix/share/zmpctl/configs/scenarios/stepping.json"
+if [ -d "$prefix/include/zmpctl/host" ]; then echo "check-sdk: host headers were installed" >&2; exit 1; fi
+for example in examples/*/; do
+  name=$(basename "$example")
+  cp -r "$example" "$work/$name"
+  echo "check-sdk: building $name against the installed SDK"
+  cmake -S "$work/$name" -B "$work/$name/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/$name.configure.log"
+  cmake --build "$work/$name/build" -j2 > "$work/$name.build.log" || { cat "$work/$name.build.log"; exit 1; }
+  # The installed zmpctl lists the example plugin once it is on ZMPCTL_PLUGIN_PATH.
+  ZMPCTL_PLUGIN_PATH="$work/$name/build/zmpctl_plugins" "$prefix/bin/zmpctl" plugins | grep -q "zmpctl_plugins/zmpctl_" \
+    || { echo "check-sdk: zmpctl plugins does not list the $name plugin" >&2; exit 1; }
+  ctest --test-dir "$work/$name/build" --output-on-failure
+done
+echo "check-sdk: every example builds against the installed SDK and passes its check"
