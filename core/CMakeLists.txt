@@ -17,6 +17,9 @@ set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core EXPORT_NAME
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 zmpctl_warnings(zmpctl_core)
 
+# Header-only law math shared by the law plugins and the analysis (core/laws).
+add_subdirectory(laws)
+
 # The comparison library (signals, alignment, verdicts, report) behind `zmpctl compare`.
 add_subdirectory(compare)
 
@@ -24,6 +27,7 @@ add_subdirectory(compare)
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
 target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_emulator CLI11::CLI11)
+# (sims/robot/CMakeLists.txt adds the emulate subcommand's source.)
 set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 zmpctl_warnings(zmpctl)

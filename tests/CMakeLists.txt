@@ -32,6 +32,6 @@ function(zmpctl_test_suite name dir)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "${ZMPCTL_TEST_ENV}" TIMEOUT 1200)
 endfunction()
 
-zmpctl_test_suite(zmpctl-unit-tests unit zmpctl_compare zmpctl_robot_wire)
+zmpctl_test_suite(zmpctl-unit-tests unit zmpctl_compare zmpctl_robot_wire zmpctl_law_math)
 zmpctl_test_suite(zmpctl-conformance-tests conformance)
 zmpctl_test_suite(zmpctl-e2e-tests e2e zmpctl_compare zmpctl_emulator)

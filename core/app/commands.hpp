@@ -1,9 +1,11 @@
 #pragma once
 // The zmpctl subcommands. Each returns the process exit code (0 ok, 1 fell/fault, 2 bad input).
+#include <CLI/CLI.hpp>
+
+#include <functional>
 #include <string>
 #include <vector>
 
-#include "zmpctl/robot/emulator.hpp"
 
 namespace zmpctl::app {
 
@@ -33,15 +35,15 @@ int cmd_describe(const RunOptions& options);
 /// Run a scenario on several backends (child processes) and compare them.
 int cmd_compare(const CompareOptions& options);
 
-struct EmulateOptions {
-  std::string config;
-  std::string backend;  ///< the simulator ("" = the scenario's backend)
-  std::vector<std::string> set;
-  EmulatorOptions emulator;  ///< listen "" = the scenario's backends.robot.address
+/// A subcommand defined outside core/app: its CLI11 node and what runs it once parsed.
+struct Subcommand {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;
 };
 
-/// Play the robot's I/O computer until SIGINT/SIGTERM or --die-after-s; exit 0, 2 on bad input.
-int cmd_emulate(const EmulateOptions& options);
+/// `zmpctl emulate CONFIG --listen HOST:PORT [faults]`: plays the robot's I/O computer until
+/// SIGINT/SIGTERM or --die-after-s; exit 0, 2 on bad input (sims/robot/emulator/cmd_emulate.cpp).
+Subcommand add_emulate(CLI::App& app);
 
 int cmd_validate(const RunOptions& options);
 int cmd_plugins(bool json, const std::string& schemas_dir);

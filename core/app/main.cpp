@@ -65,26 +65,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare->add_option("--jobs", cmp.jobs, "child processes at a time (default: one per core)")->check(CLI::PositiveNumber);
 
-  zmpctl::app::EmulateOptions emu;
-  emu.emulator.listen.clear();
-  double delay_ms = 0.0, jitter_ms = 0.0, command_timeout_ms = emu.emulator.command_timeout_s * 1e3;
-  auto* emulate = app.add_subcommand("emulate", "play the robot's I/O computer over UDP, backed by a simulator");
-  emulate->add_option("config", emu.config, "scenario file")->required();
-  emulate->add_option("--listen", emu.emulator.listen, "HOST:PORT to listen on (default: backends.robot.address; port 0: any)");
-  emulate->add_option("--backend", emu.backend, "the simulator (default: the scenario's backend, e.g. ode)");
-  emulate->add_option("--set", emu.set, "override a value: KEY=VALUE")->take_all();
-  emulate->add_option("--drop", emu.emulator.drop, "probability that a sensor frame is lost, e.g. 0.05");
-  emulate->add_option("--delay-ms", delay_ms, "delay of every sensor frame in ms");
-  emulate->add_option("--jitter-ms", jitter_ms, "plus a uniform delay in [-J, +J] ms (frames may reorder)");
-  emulate->add_option("--corrupt", emu.emulator.corrupt, "probability that a bit of a sensor frame is flipped");
-  emulate->add_option("--duplicate", emu.emulator.duplicate, "probability that a sensor frame is sent twice");
-  emulate->add_option("--die-after-s", emu.emulator.die_after_s, "the I/O computer dies at this robot time in s");
-  emulate->add_option("--seed", emu.emulator.seed, "seed of the fault draws (same seed: same frames hit)");
-  emulate->add_option("--encoder-counts", emu.emulator.encoder_counts_per_rev, "encoder counts per revolution (0: no quantisation)");
-  emulate->add_option("--cell-noise-n", emu.emulator.cell_noise_n, "load-cell noise sigma in N");
-  emulate->add_option("--dead-cell", emu.emulator.dead_cells, "a load cell that reads raw 0 (repeatable)");
-  emulate->add_option("--command-timeout-ms", command_timeout_ms, "no valid command this long: zero torque");
-  emulate->add_option("--rt-priority", emu.emulator.realtime_priority, "SCHED_FIFO priority when permitted (0: normal scheduling)");
+  // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
+  const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
 
   try {
     app.parse(argc, argv);
@@ -99,14 +81,7 @@ int main(int argc, char** argv) {
   if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
   if (*describe) return zmpctl::app::cmd_describe(describe_opts);
   if (*compare) return zmpctl::app::cmd_compare(cmp);
-  if (*emulate) {
-    emu.emulator.delay_s = delay_ms * 1e-3;
-    emu.emulator.jitter_s = jitter_ms * 1e-3;
-    emu.emulator.command_timeout_s = command_timeout_ms * 1e-3;
-    // Given but not > 0: let the option check report it (negative means "never" only by default).
-    if (emulate->count("--die-after-s") > 0 && !(emu.emulator.die_after_s > 0.0)) emu.emulator.die_after_s = 0.0;
-    return zmpctl::app::cmd_emulate(emu);
-  }
+  if (*emulate.cli) return emulate.run();
   if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
   return zmpctl::kExitBadInput;
 }

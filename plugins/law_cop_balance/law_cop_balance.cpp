@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cop_balance_math.hpp"
+#include "zmpctl/laws/cop_balance_math.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/law.hpp"

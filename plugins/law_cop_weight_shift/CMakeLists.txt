@@ -1,1 +1,1 @@
-zmpctl_add_plugin(cop_weight_shift KIND law SOURCES law_cop_weight_shift.cpp)
+zmpctl_add_plugin(cop_weight_shift KIND law SOURCES law_cop_weight_shift.cpp LIBS zmpctl_law_math)

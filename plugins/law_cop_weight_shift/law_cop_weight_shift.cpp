@@ -23,7 +23,7 @@
 #include <utility>
 #include <vector>
 
-#include "weight_shift_math.hpp"
+#include "zmpctl/laws/weight_shift_math.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/law.hpp"

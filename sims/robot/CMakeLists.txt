@@ -22,3 +22,8 @@ zmpctl_add_plugin(robot KIND backend
     robot_params.cpp
     robot_plugin.cpp
   LIBS zmpctl_robot_wire)
+
+# `zmpctl emulate` lives beside the emulator; it is compiled into the zmpctl executable
+# (core/app/commands.hpp declares add_emulate), so nothing under core/ includes sims/.
+target_sources(zmpctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/emulator/cmd_emulate.cpp)
+target_include_directories(zmpctl PRIVATE ${PROJECT_SOURCE_DIR}/core/app)

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "../../plugins/law_cop_balance/cop_balance_math.hpp"
+#include "zmpctl/laws/cop_balance_math.hpp"
 #include "five_link_model.hpp"
 #include "plugin_schema_check.hpp"
 #include "test_support.hpp"

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "../../plugins/law_cop_weight_shift/weight_shift_math.hpp"
+#include "zmpctl/laws/weight_shift_math.hpp"
 #include "five_link_model.hpp"
 #include "plugin_schema_check.hpp"
 #include "test_support.hpp"
