@@ -16,6 +16,7 @@ target_compile_definitions(zmpctl_core PRIVATE BOOST_DLL_USE_STD_FS
 set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core EXPORT_NAME core
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 zmpctl_warnings(zmpctl_core)
+add_dependencies(zmpctl_core zmpctl_sdk_version)  # zmpctl/version.hpp
 
 # Header-only law math shared by the law plugins and the analysis (core/laws).
 add_subdirectory(laws)

@@ -218,7 +218,7 @@ Loaded load_plugin(const fs::path& file) {
   const zmpctl_plugin_abi_info* abi_info = lib.get<AbiInfoFn>(kSymAbiInfo)();
   if (!abi_info) fail(file, std::string(kSymAbiInfo) + "() returned null");
   if (const auto mismatches = abi_mismatches(*abi_info); !mismatches.empty()) {
-    fail(file, "ABI mismatch: " + join(mismatches, "; ") + "; " + kRebuild);
+    fail(file, "incompatible with this host: " + join(mismatches, "; ") + "; " + kRebuild);
   }
   if (!missing.empty()) fail_missing();
   const zmpctl_plugin_descriptor* d = lib.get<DescribeFn>(kSymDescribe)();

@@ -31,6 +31,7 @@ function(zmpctl_broken_plugin name source)
   endif()
   zmpctl_warnings(${target})
   add_dependencies(zmpctl_broken_plugins ${target})
+  add_dependencies(${target} zmpctl_sdk_version)  # zmpctl/version.hpp
 endfunction()
 
 zmpctl_broken_plugin(test_ok test_ok.cpp)                  # good law "test_ok"

@@ -231,20 +231,20 @@ TEST_CASE("inspect refuses a plugin whose ABI info differs, naming both sides") 
                                std::to_string(host.sdk_minor) + " (interface " + host.interface_hash + ")";
   const std::string rebuild = "; rebuild the plugin against this zmpctl";
   CHECK(inspect_error("abi_sdk_major") ==
-        broken("abi_sdk_major").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+        broken("abi_sdk_major").string() + ": incompatible with this host: plugin built against zmpctl SDK " +
             std::to_string(host.sdk_major + 1) + "." + std::to_string(host.sdk_minor) + " (interface " +
             host.interface_hash + "), " + host_sdk + rebuild);
   CHECK(inspect_error("abi_sdk_minor") ==
-        broken("abi_sdk_minor").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+        broken("abi_sdk_minor").string() + ": incompatible with this host: plugin built against zmpctl SDK " +
             std::to_string(host.sdk_major) + "." + std::to_string(host.sdk_minor + 1) + " (interface " +
             host.interface_hash + "), " + host_sdk + rebuild);
   CHECK(inspect_error("abi_interface_hash") ==
-        broken("abi_interface_hash").string() + ": ABI mismatch: plugin built against zmpctl SDK " +
+        broken("abi_interface_hash").string() + ": incompatible with this host: plugin built against zmpctl SDK " +
             std::to_string(host.sdk_major) + "." + std::to_string(host.sdk_minor) +
             " (interface 0000000000000000), " + host_sdk + rebuild);
   CHECK(inspect_error("abi_abi_tag") ==
         broken("abi_abi_tag").string() +
-            ": ABI mismatch: plugin compiled for C++ ABI \"libc++ abi 1 itanium 1002 x86_64\", host for \"" +
+            ": incompatible with this host: plugin compiled for C++ ABI \"libc++ abi 1 itanium 1002 x86_64\", host for \"" +
             host.abi_tag + "\"" + rebuild);
   std::size_t state_size = 0;
   for (std::uint32_t i = 0; i < host.type_count; ++i)
@@ -252,7 +252,7 @@ TEST_CASE("inspect refuses a plugin whose ABI info differs, naming both sides") 
   REQUIRE(state_size == sizeof(zmpctl::State));
   const std::string align = " (align " + std::to_string(alignof(zmpctl::State)) + ")";
   CHECK(inspect_error("abi_type_size") ==
-        broken("abi_type_size").string() + ": ABI mismatch: State: plugin " + std::to_string(state_size + 8) +
+        broken("abi_type_size").string() + ": incompatible with this host: State: plugin " + std::to_string(state_size + 8) +
             " bytes" + align + ", host " + std::to_string(state_size) + " bytes" + align + rebuild);
   // A real flag mismatch: libstdc++'s debug containers change the tag and BackendInfo's layout.
   const std::string debug = inspect_error("glibcxx_debug");

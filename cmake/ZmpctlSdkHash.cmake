@@ -1,0 +1,21 @@
+# cmake -DSOURCE_DIR=... -DOUTPUT=... -DVERSION=... -DMAJOR=... -DMINOR=... -DPATCH=... -P ZmpctlSdkHash.cmake
+# Writes zmpctl/version.hpp with the interface hash of the SDK headers (ZmpctlSdkVersion.cmake);
+# the file is rewritten only when its content changes, so an edit of a comment rebuilds nothing.
+file(GLOB_RECURSE headers ${SOURCE_DIR}/core/include/zmpctl/*.hpp)
+list(FILTER headers EXCLUDE REGEX "/zmpctl/host/")
+list(SORT headers)
+set(all "")
+foreach(header ${headers})
+  file(READ ${header} text)
+  string(REGEX REPLACE "//[^\n]*" "" text "${text}")
+  string(REGEX REPLACE "[ \t\r\n]+" "" text "${text}")
+  file(RELATIVE_PATH rel ${SOURCE_DIR}/core/include ${header})
+  string(APPEND all "${rel}:${text}\n")
+endforeach()
+string(SHA256 hash "${all}")
+string(SUBSTRING ${hash} 0 16 ZMPCTL_INTERFACE_HASH)
+set(PROJECT_VERSION ${VERSION})
+set(PROJECT_VERSION_MAJOR ${MAJOR})
+set(PROJECT_VERSION_MINOR ${MINOR})
+set(PROJECT_VERSION_PATCH ${PATCH})
+configure_file(${SOURCE_DIR}/cmake/version.hpp.in ${OUTPUT} @ONLY)
