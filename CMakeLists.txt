@@ -4,8 +4,8 @@ project(zmpctl VERSION 0.1.0 LANGUAGES CXX)
 option(ZMPCTL_BUILD_TESTS "Build the doctest suite" ON)
 option(ZMPCTL_BUILD_BENCH "Build the Google Benchmark executable zmpctl-bench" ON)
 option(ZMPCTL_WITH_SIMBODY "Build the Simbody backend (skipped with a message if Simbody is not found)" ON)
-option(ZMPCTL_WERROR "Treat warnings in our own code as errors" ON)
-option(ZMPCTL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(ZMPCTL_WERROR "Treat warnings in our own code as errors (CI turns it on: .ci/run)" OFF)
+option(ZMPCTL_SANITIZE "Build everything with AddressSanitizer and UBSan (cmake/ZmpctlSanitizers.cmake)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +25,7 @@ set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(ZmpctlWarnings)
+include(ZmpctlSanitizers)
 include(ZmpctlDependencies)
 include(ZmpctlAddPlugin)
 

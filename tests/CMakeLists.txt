@@ -1,11 +1,21 @@
 # doctest suites, run by ctest. Each folder is one executable; plugins under test are the
-# real shared libraries, loaded through the real loader from the build tree.
+# real shared libraries, loaded through the real loader from the build tree. Every doctest case
+# is its own ctest test (cmake/ZmpctlDiscoverTests.cmake), labelled by its folder (unit,
+# conformance, e2e) and by its doctest test suite (slow: more than ~20 s; realtime: needs
+# real-time scheduling or UDP timing): `ctest -L unit`, `ctest -LE slow`, `ctest -N -V`.
+include(ZmpctlDiscoverTests)
 set(ZMPCTL_TEST_ENV
   "ZMPCTL_PLUGIN_PATH=${ZMPCTL_PLUGIN_OUTPUT_DIR}"
   "ZMPCTL_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "ZMPCTL_BROKEN_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/broken_plugins"
   "ZMPCTL_FAKE_PLUGIN_DIR=${PROJECT_BINARY_DIR}/tests/fake_plugins"
   "ZMPCTL_BIN=${PROJECT_BINARY_DIR}/bin/zmpctl")
+if(ZMPCTL_SANITIZE)
+  # Inherited by the zmpctl processes the e2e tests spawn. Any finding fails the test.
+  list(APPEND ZMPCTL_TEST_ENV
+    "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+endif()
 
 add_library(zmpctl_test_main STATIC support/test_main.cpp support/test_support.cpp)
 target_link_libraries(zmpctl_test_main PUBLIC zmpctl_doctest zmpctl::core)
@@ -15,6 +25,13 @@ target_compile_definitions(zmpctl_test_main PUBLIC
 
 add_subdirectory(plugins_broken)
 add_subdirectory(plugins_fake)
+
+# The simulated backends this build produced: the conformance suite runs each case once per
+# backend, as its own ctest test "<case> [<backend>]" (ZMPCTL_CONFORMANCE_BACKEND selects it).
+set(ZMPCTL_CONFORMANCE_BACKENDS ode)
+if(ZMPCTL_SIMBODY_FOUND)
+  list(APPEND ZMPCTL_CONFORMANCE_BACKENDS simbody)
+endif()
 
 function(zmpctl_test_suite name dir)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -28,10 +45,23 @@ function(zmpctl_test_suite name dir)
   # The suites load the real plugin libraries and run the real command line.
   get_property(plugin_targets GLOBAL PROPERTY ZMPCTL_PLUGIN_TARGETS)
   add_dependencies(${name} zmpctl ${plugin_targets})
-  add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES ENVIRONMENT "${ZMPCTL_TEST_ENV}" TIMEOUT 1200)
 endfunction()
 
 zmpctl_test_suite(zmpctl-unit-tests unit)
 zmpctl_test_suite(zmpctl-conformance-tests conformance)
 zmpctl_test_suite(zmpctl-e2e-tests e2e)
+
+zmpctl_discover_tests(zmpctl-unit-tests LABEL unit ENVIRONMENT ${ZMPCTL_TEST_ENV})
+zmpctl_discover_tests(zmpctl-e2e-tests LABEL e2e ENVIRONMENT ${ZMPCTL_TEST_ENV})
+string(REPLACE ";" "," conformance_list "${ZMPCTL_CONFORMANCE_BACKENDS}")
+target_compile_definitions(zmpctl-conformance-tests PRIVATE ZMPCTL_CONFORMANCE_BACKENDS="${conformance_list}")
+foreach(backend IN LISTS ZMPCTL_CONFORMANCE_BACKENDS)
+  zmpctl_discover_tests(zmpctl-conformance-tests LABEL conformance ${backend} SUFFIX " [${backend}]"
+                        ENVIRONMENT ${ZMPCTL_TEST_ENV} "ZMPCTL_CONFORMANCE_BACKEND=${backend}")
+endforeach()
+if(NOT ZMPCTL_SIMBODY_FOUND)
+  # Reported by ctest as skipped, with the reason, rather than silently absent.
+  set(reason "conformance [simbody]: skipped: the simbody backend was not built (Simbody not found or ZMPCTL_WITH_SIMBODY=OFF)")
+  add_test(NAME "conformance [simbody]" COMMAND ${CMAKE_COMMAND} -E echo "${reason}")
+  set_tests_properties("conformance [simbody]" PROPERTIES LABELS "conformance;simbody" SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

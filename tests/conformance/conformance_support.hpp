@@ -3,7 +3,10 @@
 // backends(), created through the real plugin loader (STYLE.md #12).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,9 +22,23 @@ namespace zmpctl::conformance {
 inline std::string str(Status s) { return to_string(s); }
 inline std::string str(ContactMode m) { return to_string(m); }
 
-/// The backends the suite runs against.
+/// The backends the suite runs against: the one named by ZMPCTL_CONFORMANCE_BACKEND (ctest runs
+/// every case once per backend, tests/CMakeLists.txt), else every simulated backend this build
+/// produced (ZMPCTL_CONFORMANCE_BACKENDS, comma-separated, set by CMake).
 inline const std::vector<std::string>& backends() {
-  static const std::vector<std::string> names = {"ode", "simbody"};
+  static const std::vector<std::string> names = [] {
+    const char* one = std::getenv("ZMPCTL_CONFORMANCE_BACKEND");
+    std::string list = (one && *one) ? one : ZMPCTL_CONFORMANCE_BACKENDS;
+    std::vector<std::string> out;
+    for (std::size_t start = 0; start <= list.size();) {
+      const std::size_t end = std::min(list.find(',', start), list.size());
+      if (end > start) out.push_back(list.substr(start, end - start));
+      start = end + 1;
+    }
+    if (!(one && *one) && list.find("simbody") == std::string::npos)
+      std::fprintf(stderr, "conformance: the simbody backend was not built: its cases are skipped\n");
+    return out;
+  }();
   return names;
 }
 
