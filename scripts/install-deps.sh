@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages zmpctl needs to build, test and plot (run as root, or
 # with sudo available). Idempotent: packages already present are skipped by apt.
+# Not needed by the build: python3-scipy, for regenerating tests/data/reference with tools/reference/.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libode-dev libboost-dev nlohmann-json3-dev doctest-dev
   libcli11-dev libvalijson-dev libbenchmark-dev gnuplot-nox libsimbody-dev
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev clang-format
 )
 missing=()
 for p in "${packages[@]}"; do

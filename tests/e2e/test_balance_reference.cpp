@@ -1,9 +1,11 @@
 // End-to-end: the Sec. II balance scenarios, run through the real loader, plugins and ODE,
-// against the independent reference solution of MODEL.md §1.5 (scipy Radau, rtol 1e-11).
+// against the independent reference solution of tools/reference/single_link.py (scipy DOP853, rtol
+// 1e-11; tests/data/reference/single_link_*.csv).
 #include <doctest/doctest.h>
 
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include "test_support.hpp"
 #include "zmpctl/runner.hpp"
@@ -59,11 +61,34 @@ struct Row {
   double slope, theta0, ts2, ts_mrad;
 };
 
+/// The reference rows for foot half-length @p half_length_m (tests/data/reference/
+/// single_link_summary.csv, made by tools/reference/single_link.py): α = 0, 0.1, 0.2.
+std::vector<Row> reference_rows(double half_length_m) {
+  std::vector<Row> rows;
+  for (const auto& r : test::read_reference("single_link_summary.csv"))
+    if (std::abs(r.num("half_length_m") - half_length_m) < 1e-12)
+      rows.push_back({r.num("alpha_rad"), r.num("theta0_rad"), r.num("settle_2pct_s"), r.num("settle_1mrad_s")});
+  REQUIRE(rows.size() == 3);
+  return rows;
+}
+
+/// θ(t) of the reference for (ℓ, α) at the times @p ts.
+std::vector<double> reference_theta(double half_length_m, double slope, const std::vector<double>& ts) {
+  std::vector<double> out;
+  for (double t : ts)
+    for (const auto& r : test::read_reference("single_link_samples.csv"))
+      if (std::abs(r.num("half_length_m") - half_length_m) < 1e-12 && std::abs(r.num("alpha_rad") - slope) < 1e-12 &&
+          std::abs(r.num("t_s") - t) < 1e-9)
+        out.push_back(r.num("theta_rad"));
+  REQUIRE(out.size() == ts.size());
+  return out;
+}
+
 }  // namespace
 
 // ℓ = 0.10 rows of MODEL.md §1.5, real (unilateral) contact: the contacts stay loaded.
-TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as MODEL.md 1.5 (l = 0.10, real contact)") {
-  const Row rows[] = {{0.0, 0.05, 39.43, 39.43}, {0.1, 0.0, 39.43, 46.39}, {0.2, 0.0, 39.46, 53.37}};
+TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the reference (l = 0.10, real contact)") {
+  const std::vector<Row> rows = reference_rows(0.10);
   for (const Row& r : rows) {
     CAPTURE(r.slope);
     const Trace tr = run_balance("balance.json", {"environment.slope_rad=" + std::to_string(r.slope),
@@ -87,8 +112,8 @@ TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as MODEL.md 1.5
 }
 
 // ℓ = 0.02 rows, welded foot: forces from the ankle reaction (MODEL.md §1.6, §2.5).
-TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of MODEL.md 1.5") {
-  const Row rows[] = {{0.0, 0.05, 7.78, 7.78}, {0.1, 0.0, 7.78, 9.15}, {0.2, 0.0, 7.79, 10.52}};
+TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of the reference") {
+  const std::vector<Row> rows = reference_rows(0.02);
   for (const Row& r : rows) {
     CAPTURE(r.slope);
     const Trace tr = run_balance("balance_welded.json", {"environment.slope_rad=" + std::to_string(r.slope),
@@ -103,8 +128,8 @@ TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of MODEL
     CHECK(settling_time(tr, r.slope, 1e-3) == doctest::Approx(r.ts_mrad).epsilon(0.03));
     if (r.slope == 0.2) {
       // θ(t) samples of MODEL.md §1.5 for α = 0.2, ℓ = 0.02 (rod inertia).
-      const double ts[] = {0.5, 1, 2, 5, 10};
-      const double ref[] = {0.03912, 0.07506, 0.12471, 0.18356, 0.19870};
+      const std::vector<double> ts = {0.5, 1, 2, 5, 10};
+      const std::vector<double> ref = reference_theta(0.02, 0.2, ts);
       for (int k = 0; k < 5; ++k) {
         CAPTURE(ts[k]);
         CHECK(std::abs(theta_at(tr, ts[k]) - ref[k]) < 1.5e-3);

@@ -309,7 +309,9 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
 TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog") {
   const auto out = test::temp_dir("robot-emulate-cli");
   std::string output;
-  const std::string port = "47321";
+  const int free_port = test::free_udp_port();
+  REQUIRE(free_port > 0);
+  const std::string port = std::to_string(free_port);
   const int rc = test::run_command(
       "sh -c '" + bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
           " --die-after-s 2 --drop 0.01 --seed 3 > " + (out / "emulate.txt").string() + " 2>&1 & e=$!; sleep 0.5; " +

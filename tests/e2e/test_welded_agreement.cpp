@@ -1,19 +1,19 @@
 // Cross-engine agreement in welded mode (issue 4): weight_shift.json with welded feet on ODE and
-// on Simbody, against MODEL.md §3.3 reference test D (DOP853, rtol 1e-10, welded massless feet).
+// on Simbody, against the double-support reference D1, D2, D4 (tools/reference/weight_shift.py:
+// DOP853, rtol 1e-10, welded massless feet; samples in tests/data/reference/).
 //
-// The robot is biped5_xf07_light_feet / biped5_xf10_light_feet: the 5-link robot of MODEL.md §2.1
-// with 1e-6 kg feet, so that the CoG (and with it φ and the static CoP) is MODEL.md's massless
-// one; welded feet do not move, so their inertia is irrelevant. With the robot's 20 g feet φ
-// would sit 2.8 mrad off (tests/e2e/test_weight_shift_reference.cpp explains that case).
+// The robot is biped5_xf07_light_feet / biped5_xf10_light_feet: the 5-link robot of
+// docs/conventions.md with 1e-6 kg feet, so that the CoG (and with it φ and the static CoP) is the
+// massless reference's; welded feet do not move, so their inertia is irrelevant. With the robot's
+// 20 g feet φ would sit 2.8 mrad off (tests/e2e/test_weight_shift_reference.cpp explains that case).
 //
-// Reference numbers: MODEL.md §3.3's samples (φ [rad] to 1e-4, P [mm] to 0.01 mm) at t = 1, 2.5,
-// 4, 5, 6, 7.5 s. Tolerances: φ 2e-4 rad and P 0.03 mm, i.e. the samples' rounding (5e-5 rad,
-// 5e-3 mm) plus the zero-order hold of the 0.1 ms control loop (a ~50 µs delay on the
-// 1.7 rad/s sway mode: 1e-4 rad of phase, MODEL.md §3.3's slow mode at up to 0.4 rad/s of
-// φ' gives ≤ 2e-5 rad; 0.02 mm of P). D1 and D2 start in equilibrium with τ_f0 = 0 (parallelogram,
-// Q_φ(φ0) = 0); D4 (x_f = 0.10 on the slope) needs τ_f0 = −Q_φ(φ0)/K_f = −5.256e-4, which
-// cop_weight_shift now takes from the model at the start of a run — without it P starts 1 mm
-// out of balance and the samples below miss by up to 1.6 mm.
+// Reference numbers: φ [rad] and P [mm] at t = 1, 2.5, 4, 5, 6, 7.5 s. Tolerances: φ 2e-4 rad and
+// P 0.03 mm: 4-digit rounding of the samples (5e-5 rad, 5e-3 mm) plus the zero-order hold of the
+// 0.1 ms control loop (a ~50 µs delay on the 1.7 rad/s sway mode: 1e-4 rad of phase; the slow mode
+// at up to 0.4 rad/s of φ' gives ≤ 2e-5 rad; 0.02 mm of P). D1 and D2 start in equilibrium with
+// τ_f0 = 0 (parallelogram, Q_φ(φ0) = 0); D4 (x_f = 0.10 on the slope) needs
+// τ_f0 = −Q_φ(φ0)/K_f = −5.256e-4, which cop_weight_shift takes from the model at the start of a
+// run — without it P starts 1 mm out of balance and the samples miss by up to 1.6 mm.
 #include <doctest/doctest.h>
 
 #include <array>
@@ -32,26 +32,19 @@ struct Sample {
   double t, phi, p_mm;
 };
 
-// MODEL.md §3.3 "Samples (φ [rad], P [mm])".
-const std::array<Sample, 6> kD1 = {{{1.0, 0.0254, 3.55},
-                                    {2.5, 0.1722, 25.87},
-                                    {4.0, 0.2496, 36.97},
-                                    {5.0, 0.3159, 46.55},
-                                    {6.0, 0.3754, 55.27},
-                                    {7.5, 0.3252, 47.77}}};
-const std::array<Sample, 6> kD2 = {{{1.0, 0.2253, 3.62},
-                                    {2.5, 0.3694, 25.97},
-                                    {4.0, 0.4439, 36.88},
-                                    {5.0, 0.5104, 46.72},
-                                    {6.0, 0.5682, 55.35},
-                                    {7.5, 0.5170, 47.55}}};
-
-const std::array<Sample, 6> kD4 = {{{1.0, 0.2255, 3.61},
-                                    {2.5, 0.3745, 26.37},
-                                    {4.0, 0.4497, 37.15},
-                                    {5.0, 0.5171, 46.83},
-                                    {6.0, 0.5851, 56.57},
-                                    {7.5, 0.5143, 46.30}}};
+/// The reference samples of case D1, D2 or D4 (tests/data/reference/weight_shift_samples.csv, made
+/// by tools/reference/weight_shift.py) at t = 1, 2.5, 4, 5, 6, 7.5 s.
+std::array<Sample, 6> samples(const std::string& name) {
+  std::array<Sample, 6> out{};
+  std::size_t n = 0;
+  for (const auto& r : test::read_reference("weight_shift_samples.csv"))
+    if (r.text("case") == name && r.num("t_s") <= 7.5) {
+      REQUIRE(n < out.size());
+      out[n++] = {r.num("t_s"), r.num("phi_rad"), r.num("p_mm")};
+    }
+  REQUIRE(n == out.size());
+  return out;
+}
 
 void check_against(const std::string& backend, double slope, const std::array<Sample, 6>& ref,
                    const char* robot = "biped5_xf07_light_feet") {
@@ -81,17 +74,17 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
 
 }  // namespace
 
-TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): ODE and Simbody follow MODEL.md 3.3") {
+TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): ODE and Simbody follow the reference") {
   for (const char* b : {"ode", "simbody"}) {
     CAPTURE(b);
-    check_against(b, 0.0, kD1);
+    check_against(b, 0.0, samples("D1"));
   }
 }
 
-TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follow MODEL.md 3.3") {
+TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follow the reference") {
   for (const char* b : {"ode", "simbody"}) {
     CAPTURE(b);
-    check_against(b, 0.2, kD2);
+    check_against(b, 0.2, samples("D2"));
   }
 }
 
@@ -100,9 +93,9 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follo
 // first frame's measured CoP: Simbody's first frame carries the loads of the posture under zero
 // joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
 // measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
-TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE and Simbody follow MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
+TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE and Simbody follow the reference from tau_f0 = -Q_phi/K_f") {
   for (const char* b : {"ode", "simbody"}) {
     CAPTURE(b);
-    check_against(b, 0.2, kD4, "biped5_xf10_light_feet");
+    check_against(b, 0.2, samples("D4"), "biped5_xf10_light_feet");
   }
 }

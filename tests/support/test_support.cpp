@@ -2,6 +2,12 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -38,6 +44,69 @@ int run_command(const std::string& command, std::string* output) {
   int status = ::pclose(pipe);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+namespace {
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  return out;
+}
+}  // namespace
+
+const std::string& ReferenceRow::text(const std::string& column) const {
+  const auto it = fields.find(column);
+  if (it == fields.end()) throw std::runtime_error("reference row has no column '" + column + "'");
+  return it->second;
+}
+
+double ReferenceRow::num(const std::string& column) const {
+  const std::string& t = text(column);
+  std::size_t used = 0;
+  const double v = std::stod(t, &used);
+  if (used != t.size()) throw std::runtime_error("reference column '" + column + "': not a number: " + t);
+  return v;
+}
+
+std::vector<ReferenceRow> read_reference(const std::string& name) {
+  const auto file = source_path("tests/data/reference/" + name);
+  std::ifstream in(file);
+  if (!in)
+    throw std::runtime_error(file.string() + ": missing; regenerate it with tools/reference/ (docs/conventions.md)");
+  std::string line;
+  if (!std::getline(in, line)) throw std::runtime_error(file.string() + ": empty");
+  const auto header = split_csv(line);
+  std::vector<ReferenceRow> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto cells = split_csv(line);
+    if (cells.size() != header.size())
+      throw std::runtime_error(file.string() + ": row " + std::to_string(rows.size() + 2) + " has " +
+                               std::to_string(cells.size()) + " cells, the header " + std::to_string(header.size()));
+    ReferenceRow r;
+    for (std::size_t i = 0; i < header.size(); ++i) r.fields[header[i]] = cells[i];
+    rows.push_back(std::move(r));
+  }
+  if (rows.empty()) throw std::runtime_error(file.string() + ": no rows");
+  return rows;
+}
+
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return -1;
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof(addr);
+  int port = -1;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0)
+    port = ntohs(addr.sin_port);
+  ::close(fd);
+  return port;
 }
 
 }  // namespace zmpctl::test

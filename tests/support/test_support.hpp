@@ -2,7 +2,9 @@
 // Helpers shared by the test suites.
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "zmpctl/plugin_loader.hpp"
 
@@ -30,5 +32,20 @@ const PluginRegistry& registry();
 std::filesystem::path temp_dir(const std::string& name);
 /// Run a shell command, return its exit code; stdout+stderr go to @p output.
 int run_command(const std::string& command, std::string* output = nullptr);
+/// One row of a reference table: the values by column name.
+struct ReferenceRow {
+  std::map<std::string, std::string> fields;
+  /// The value of @p column as a number; throws naming the column if absent or not a number.
+  double num(const std::string& column) const;
+  const std::string& text(const std::string& column) const;
+};
+/// A reference table made by tools/reference/ (tests/data/reference/<name>, CSV with a header
+/// row). Throws, failing the test, if the file is missing, empty or malformed: a reference that
+/// is not there never lets a test pass.
+std::vector<ReferenceRow> read_reference(const std::string& name);
+
+/// A UDP port on 127.0.0.1 that was free a moment ago (bound to port 0 and released), for a test
+/// that must pass a port to a child process; tests running in parallel never share a fixed one.
+int free_udp_port();
 
 }  // namespace zmpctl::test

@@ -1,4 +1,4 @@
-// compare library: mapping an external reference (MODEL.md's ds_timeseries_*.csv) onto log
+// compare library: mapping an external reference (tests/data/reference/ds_timeseries_*.csv) onto log
 // signals, and analyse() over hand-made runs with a reference.
 #include <doctest/doctest.h>
 
@@ -23,7 +23,7 @@ std::string signal_of(const std::vector<ReferenceColumn>& cols, const std::strin
 
 }  // namespace
 
-TEST_CASE("compare: MODEL.md's reference columns map to the 5-link robot's joints and cells") {
+TEST_CASE("compare: the reference tool's columns map to the 5-link robot's joints and cells") {
   const std::vector<std::string> header = {"t",     "phi",   "P",     "tauf",  "thRA", "thRH", "thLH", "thLA", "tauRA",
                                            "tauRH", "tauLH", "tauLA", "FRO",   "FRI",  "FLI",  "FLO"};
   const auto cols = map_reference(header, "", biped(), "ds.csv");
@@ -39,10 +39,11 @@ TEST_CASE("compare: MODEL.md's reference columns map to the 5-link robot's joint
   CHECK(signal_of(cols, "FLI") == "f.left_inner");
   CHECK(signal_of(cols, "FLO") == "f.left_outer");
   CHECK(signal_of(cols, "tauf") == "");  // not logged: ignored, with the reason
-  // The header above is the one of model/ds_timeseries_*.csv; check against the file where it is.
-  const std::filesystem::path real = "/work/shared/model/ds_timeseries_xf7_a0.csv";
-  if (std::filesystem::exists(real))
-    CHECK(LogTable::read_csv(real).names() == header);
+  // The header above is the one of the reference tool's time series (tools/reference/weight_shift.py);
+  // the committed file must exist and carry it.
+  const std::filesystem::path real = test::source_path("tests/data/reference/ds_timeseries_D1.csv");
+  REQUIRE(std::filesystem::exists(real));
+  CHECK(LogTable::read_csv(real).names() == header);
 }
 
 TEST_CASE("compare: unknown reference columns and bad map entries are errors naming the file, column and fix") {

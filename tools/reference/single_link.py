@@ -1,5 +1,6 @@
 #!/usr/bin/python3
 """Reference solution of the single-link ankle balance (paper Sec. II), massless welded foot.
+Integrated with DOP853 at rtol 1e-11 (the fastest closed-loop pole, about -200 1/s, is not stiff here).
 
     I theta'' = A L sin(theta - theta_f) + tau                           (eq. (1)-(3))
     tau = -K_d theta' + K_p (theta_d - theta) + K_f tau_f,  tau_f' = tau / l   (eq. (4), (8), (12))
@@ -42,7 +43,7 @@ def simulate(ell, alpha, theta0):
         return [y[1], (a * L * math.sin(y[0] - theta_f) + tau) / I, tau / ell]
 
     t_eval = np.round(np.arange(0.0, T_END + 5e-4, 0.001), 10)
-    sol = solve_ivp(rhs, (0.0, T_END), [theta0, 0.0, 0.0], method="Radau", rtol=1e-11, atol=1e-13, t_eval=t_eval)
+    sol = solve_ivp(rhs, (0.0, T_END), [theta0, 0.0, 0.0], method="DOP853", rtol=1e-11, atol=1e-13, t_eval=t_eval)
     if not sol.success:
         raise RuntimeError(sol.message)
     theta, omega = sol.y[0], sol.y[1]

@@ -28,6 +28,7 @@ Outputs (into the directory given, default tests/data/reference):
 Run:  /usr/bin/python3 tools/reference/weight_shift.py [OUT_DIR]   (python3-scipy, python3-numpy)
 """
 import math
+import multiprocessing
 import os
 import sys
 
@@ -187,29 +188,40 @@ def last_outside(t, x, centre, band):
     return float(t[out[-1] + 1]) if len(out) and out[-1] + 1 < len(t) else 0.0
 
 
+def run_case(name):
+    """Integrate one case; returns (time-series rows, sample lines, summary line)."""
+    x_f, alpha = CASES[name]
+    case = Case(x_f, alpha)
+    t, y = case.solve(40.0, 0.001)
+    rows = [case.row(t[i], y[:, i]) for i in range(0, len(t), 10)]
+    p = np.array([case.accel(t[i], y[:, i])[1] for i in range(len(t))])
+    samples = []
+    for ts in SAMPLE_T:
+        i = int(round(ts / 0.001))
+        samples.append(f"{name},{ts:g},{y[0, i]:.6f},{p[i] * 1e3:.4f}")
+    i38 = int(np.argmax(p >= 0.038))
+    imax = int(np.argmax(p))
+    summary = (f"{name},{x_f:g},{alpha:g},{y[0, -1]:.6f},{p[-1] * 1e3:.4f},{case.tau_f0:.6e},{t[i38]:.3f},"
+               f"{p[imax] * 1e3:.3f},{t[imax]:.3f},{last_outside(t, p, P_FINAL, 0.001):.3f}")
+    print(summary, flush=True)
+    return rows, samples, summary
+
+
 def main():
     out_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "../../tests/data/reference")
     os.makedirs(out_dir, exist_ok=True)
     header = "t,phi,P,tauf,thRA,thRH,thLH,thLA,tauRA,tauRH,tauLH,tauLA,FRO,FRI,FLI,FLO"
     samples = ["case,t_s,phi_rad,p_mm"]
     summary = ["case,x_f_m,alpha_rad,phi_end_rad,p_end_mm,tau_f0,t_p38_s,p_max_mm,t_p_max_s,t_settle_1mm_s"]
-    for name, (x_f, alpha) in CASES.items():
-        case = Case(x_f, alpha)
-        t, y = case.solve(40.0, 0.001)
-        rows = [case.row(t[i], y[:, i]) for i in range(0, len(t), 10)]
+    with multiprocessing.Pool(len(CASES)) as pool:  # one process per case
+        results = pool.map(run_case, list(CASES))
+    for name, (rows, case_samples, case_summary) in zip(CASES, results):
         with open(os.path.join(out_dir, f"ds_timeseries_{name}.csv"), "w") as f:
             f.write(header + "\n")
             for r in rows:
                 f.write(",".join(f"{v:.10g}" for v in r) + "\n")
-        p = np.array([case.row(t[i], y[:, i])[2] for i in range(len(t))])
-        for ts in SAMPLE_T:
-            i = int(round(ts / 0.001))
-            samples.append(f"{name},{ts:g},{y[0, i]:.6f},{p[i] * 1e3:.4f}")
-        i38 = int(np.argmax(p >= 0.038))
-        imax = int(np.argmax(p))
-        summary.append(f"{name},{x_f:g},{alpha:g},{y[0, -1]:.6f},{p[-1] * 1e3:.4f},{case.tau_f0:.6e},{t[i38]:.3f},"
-                       f"{p[imax] * 1e3:.3f},{t[imax]:.3f},{last_outside(t, p, P_FINAL, 0.001):.3f}")
-        print(summary[-1], flush=True)
+        samples += case_samples
+        summary.append(case_summary)
     with open(os.path.join(out_dir, "weight_shift_samples.csv"), "w") as f:
         f.write("\n".join(samples) + "\n")
     with open(os.path.join(out_dir, "weight_shift_summary.csv"), "w") as f:
