@@ -1,5 +1,6 @@
 # Run by zmpctl_discover_tests() after each link (cmake -P): lists the doctest cases of
 # TEST_EXECUTABLE with their test suites and writes CTEST_FILE, one add_test() per case.
+cmake_minimum_required(VERSION 3.20)
 if(NOT EXISTS "${TEST_EXECUTABLE}")
   message(FATAL_ERROR "zmpctl_discover_tests: ${TEST_EXECUTABLE} does not exist")
 endif()
@@ -13,20 +14,21 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "zmpctl_discover_tests: '${TEST_EXECUTABLE} --list-test-cases' failed (${rc}):\n${xml}\n${err}")
 endif()
 
+# A ';' would split the CMake list of lines: every ';' (of the XML entities and of the names) is
+# "<semi>" until the entities are undone ('<' cannot occur raw in doctest's XML). A ';' in a case
+# name becomes ',' in the ctest name and '?' (any one character) in the doctest filter.
+string(REPLACE ";" "<semi>" xml "${xml}")
+string(REPLACE "\n" ";" lines "${xml}")
+
 # Undo doctest's XmlEncode for attribute values (&amp; last).
 function(xml_unescape out text)
-  string(REPLACE "&lt;" "<" text "${text}")
-  string(REPLACE "&gt;" ">" text "${text}")
-  string(REPLACE "&quot;" "\"" text "${text}")
-  string(REPLACE "&amp;" "&" text "${text}")
+  string(REPLACE "&lt<semi>" "<" text "${text}")
+  string(REPLACE "&gt<semi>" ">" text "${text}")
+  string(REPLACE "&quot<semi>" "\"" text "${text}")
+  string(REPLACE "&amp<semi>" "&" text "${text}")
   set(${out} "${text}" PARENT_SCOPE)
 endfunction()
 
-# A list separator inside a name would split it: the ctest file gets ';' as-is inside a
-# bracket argument, the doctest filter a '?' (any one character); ',' separates doctest
-# filters and is escaped.
-string(REPLACE ";" "&#59;" xml "${xml}")
-string(REPLACE "\n" ";" lines "${xml}")
 set(script "")
 set(names "")
 set(count 0)
@@ -36,9 +38,9 @@ foreach(line IN LISTS lines)
   endif()
   xml_unescape(name "${CMAKE_MATCH_1}")
   xml_unescape(suite "${CMAKE_MATCH_2}")
-  string(REPLACE "&#59;" ";" test_name "${name}${TEST_SUFFIX}")
-  string(REPLACE "&#59;" "?" filter "${name}")
-  string(REPLACE "," "\\," filter "${filter}")
+  string(REPLACE "<semi>" "," test_name "${name}${TEST_SUFFIX}")
+  string(REPLACE "<semi>" "?" filter "${name}")
+  string(REPLACE "," "\\," filter "${filter}")  # ',' separates doctest filters
   string(REPLACE "+" ";" labels "${TEST_LABEL}")
   if(NOT suite STREQUAL "")
     string(REPLACE "+" ";" words "${suite}")
