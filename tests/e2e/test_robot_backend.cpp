@@ -143,7 +143,7 @@ std::string refusal(FakeRobot& robot, const nlohmann::json& params, double initi
 
 }  // namespace
 
-TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, limits, no allocation") {
+TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, limits, no allocation" * doctest::test_suite("realtime")) {
   FakeRobot robot;
   auto b = make(calibrated_params(robot));
   CHECK(b->realtime());
@@ -272,7 +272,7 @@ TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, 
   for (const auto& c : robot.commands) CHECK(c.mode == wire::CommandMode::safe);
 }
 
-TEST_CASE("robot backend: the watchdog commands safe mode and names the last good frame") {
+TEST_CASE("robot backend: the watchdog commands safe mode and names the last good frame" * doctest::test_suite("realtime")) {
   FakeRobot robot;
   auto b = make({{"address", robot.address()}, {"watchdog_s", 0.02}});
   b->load(single_link(), Environment{});
@@ -317,7 +317,7 @@ TEST_CASE("robot backend: the watchdog commands safe mode and names the last goo
   CHECK(robot.commands[0].mode == wire::CommandMode::safe);
 }
 
-TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a wrong weight or posture, no robot") {
+TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a wrong weight or posture, no robot" * doctest::test_suite("realtime")) {
   FakeRobot robot;
   const nlohmann::json p = {{"address", robot.address()}};
   robot.cells = {25.0, 0.0};

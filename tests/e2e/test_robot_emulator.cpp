@@ -119,7 +119,7 @@ const std::vector<std::string> kSettle = {
 
 }  // namespace
 
-TEST_CASE("robot backend + emulator: the balance scenario settles like the direct ODE run") {
+TEST_CASE("robot backend + emulator: the balance scenario settles like the direct ODE run" * doctest::test_suite("realtime")) {
   const RobotRun r = run_robot("robot-settle", kSettle, {});
   INFO(r.output);
   REQUIRE(r.rc == 0);
@@ -164,7 +164,7 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   CHECK(r.emu.commands_by_mode[1] > 9000);  // torque commands reached the robot
 }
 
-TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reordered frames are counted, never used") {
+TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reordered frames are counted, never used" * doctest::test_suite("realtime")) {
   EmulatorOptions o;
   o.drop = 0.05;
   o.corrupt = 0.02;
@@ -216,7 +216,7 @@ TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reorde
   CHECK(std::abs(r.summary["final"]["theta_rad"]["ankle"].get<double>() - 0.1) < 0.01);
 }
 
-TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run in safe mode within the watchdog") {
+TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run in safe mode within the watchdog" * doctest::test_suite("realtime")) {
   EmulatorOptions o;
   o.die_after_s = 3.0;            // robot time
   o.listen_after_death = true;    // keep listening: record when the safe command arrives
@@ -246,7 +246,7 @@ TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run
   CHECK(r.log.rows.size() >= r.summary["ticks"].get<std::size_t>());
 }
 
-TEST_CASE("robot backend + emulator: commands never exceed the limits, even when the law saturates") {
+TEST_CASE("robot backend + emulator: commands never exceed the limits, even when the law saturates" * doctest::test_suite("realtime")) {
   // 0.2 N m cannot hold the 2.5 kg body at 0.05 rad (m g L sin 0.05 = 0.245 N m): the law
   // saturates, the robot tips over to the backend's angle limit, which commands safe mode.
   std::vector<std::string> set = {"initial.joint_angles_rad.ankle=0.05", "run.duration_s=10", "run.log_every=1",
@@ -269,7 +269,7 @@ TEST_CASE("robot backend + emulator: commands never exceed the limits, even when
   CHECK(counter(r, "torque_clamps") > 100);
 }
 
-TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused before any torque") {
+TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused before any torque" * doctest::test_suite("realtime")) {
   EmulatorOptions o;
   o.dead_cells = {"heel"};
   const RobotRun r = run_robot("robot-dead-cell", {"run.duration_s=5"}, o);
@@ -279,7 +279,7 @@ TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused
   CHECK(r.emu.commands_by_mode[1] == 0);   // never torque
 }
 
-TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robot in safe mode") {
+TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robot in safe mode" * doctest::test_suite("realtime")) {
   Emulator emulator(scenario({}), test::registry(), [] {
     EmulatorOptions o;
     o.listen = "127.0.0.1:0";
@@ -306,7 +306,7 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
   CHECK(s.commands_by_mode[2] >= 1);  // the last word was safe
 }
 
-TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog") {
+TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog" * doctest::test_suite("realtime")) {
   const auto out = test::temp_dir("robot-emulate-cli");
   std::string output;
   const int free_port = test::free_udp_port();
@@ -353,7 +353,7 @@ TEST_CASE("zmpctl emulate and the robot backend: bad input exits 2 naming the op
   CHECK(output.find("only 0 of 50 sensor frames within 0.3 s") != std::string::npos);
 }
 
-TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until torque, obeys the modes") {
+TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until torque, obeys the modes" * doctest::test_suite("realtime")) {
   const Scenario sc = scenario({});
   EmulatorOptions o;
   o.listen = "127.0.0.1:0";

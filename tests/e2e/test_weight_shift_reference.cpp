@@ -265,12 +265,34 @@ struct Case {
   double phi_inf_massless;  // MODEL.md §3.3 φ(∞)
   std::array<double, 4> theta_inf_massless;  // RA, RH, LH, LA
   double tau_phi_inf_massless;
-  double t38, p_max_mm, t_p_max, t_settle_1mm;
-  std::vector<Sample> samples;  // MODEL.md §3.3 (t, φ, P) at 1 … 15 s
+  double t38, p_max_mm, t_p_max, t_settle_1mm;  // from the reference (with_reference)
+  std::vector<Sample> samples;  // the reference's (t, φ, P) at 1 … 15 s
   double min_force_n;           // the contact-force floor asserted for HIPW
 };
 
 const std::vector<std::string> kXf10 = {"robot=../robots/biped5_xf10.json"};
+
+/// Fills the transient of case @p c (P ≥ 38 mm, P_max and when, settling within 1 mm) and, with
+/// @p samples, its (t, φ, P) samples at 1 … 15 s from the reference tool's output
+/// (tests/data/reference/weight_shift_{summary,samples}.csv, tools/reference/weight_shift.py).
+Case with_reference(Case c, bool samples) {
+  bool found = false;
+  for (const auto& r : test::read_reference("weight_shift_summary.csv"))
+    if (r.text("case") == c.name) {
+      c.t38 = r.num("t_p38_s");
+      c.p_max_mm = r.num("p_max_mm");
+      c.t_p_max = r.num("t_p_max_s");
+      c.t_settle_1mm = r.num("t_settle_1mm_s");
+      found = true;
+    }
+  REQUIRE(found);
+  if (samples) {
+    for (const auto& r : test::read_reference("weight_shift_samples.csv"))
+      if (r.text("case") == c.name && r.num("t_s") <= 15.0) c.samples.push_back({r.num("t_s"), r.num("phi_rad"), r.num("p_mm")});
+    REQUIRE(c.samples.size() == 8);
+  }
+  return c;
+}
 
 void check_case(const Case& c) {
   CAPTURE(c.name);
@@ -369,31 +391,25 @@ void check_case(const Case& c) {
 // D1: parallelogram, flat ground. MODEL.md's minimum contact force with HIPW is 2.57 N (right
 // foot, at the overshoot); > 1 N asserts that all four cells stay clearly loaded.
 TEST_CASE("weight_shift.json D1 (x_f = 0.07, alpha = 0) matches MODEL.md 3.3 on ODE with real contacts") {
-  check_case({"D1", {}, 0.0, 0.07, 30.0, 0.339837, {0.339837, 1.910633, 1.230959, -0.339837}, -2.4525,
-              4.150, 55.35, 6.10, 11.89,
-              {{1, 0.0254, 3.55}, {2.5, 0.1722, 25.87}, {4, 0.2496, 36.97}, {5, 0.3159, 46.55},
-               {6, 0.3754, 55.27}, {7.5, 0.3252, 47.77}, {10, 0.3517, 51.74}, {15, 0.3375, 49.65}},
-              1.0});
+  check_case(with_reference({"D1", {}, 0.0, 0.07, 30.0, 0.339837, {0.339837, 1.910633, 1.230959, -0.339837}, -2.4525,
+                             0, 0, 0, 0, {}, 1.0},
+                            true));
 }
 
 // D2: parallelogram on the 0.2 rad slope (MODEL.md: min contact force 2.51 N).
 TEST_CASE("weight_shift.json D2 (x_f = 0.07, alpha = 0.2) matches MODEL.md 3.3 on ODE with real contacts") {
-  check_case({"D2", {"environment.slope_rad=0.2"}, 0.2, 0.07, 30.0, 0.532798, {0.532798, 2.103594, 1.037998, -0.532798},
-              -2.4036, 4.160, 55.40, 6.08, 11.85,
-              {{1, 0.2253, 3.62}, {2.5, 0.3694, 25.97}, {4, 0.4439, 36.88}, {5, 0.5104, 46.72},
-               {6, 0.5682, 55.35}, {7.5, 0.5170, 47.55}, {10, 0.5442, 51.71}, {15, 0.5301, 49.59}},
-              1.0});
+  check_case(with_reference({"D2", {"environment.slope_rad=0.2"}, 0.2, 0.07, 30.0, 0.532798,
+                             {0.532798, 2.103594, 1.037998, -0.532798}, -2.4036, 0, 0, 0, 0, {}, 1.0},
+                            true));
 }
 
 // D3: trapezoid (x_f = 0.10), flat ground. MODEL.md gives no minimum force for D3/D4; the feet
 // span [80, 120] mm, far from the 50 mm CoP, so only "loaded" (> 0.5 N, well above contact
 // noise) is asserted.
 TEST_CASE("weight_shift.json D3 (x_f = 0.10, alpha = 0) matches MODEL.md 3.3 on ODE with real contacts") {
-  check_case({"D3", kXf10, 0.0, 0.10, 30.0, 0.344698, {0.509513, 2.239383, 1.231840, -0.179883}, -2.5567,
-              4.140, 55.63, 6.12, 12.16,
-              {{1, 0.0255, 3.54}, {2.5, 0.1755, 26.05}, {4, 0.2535, 37.08}, {5, 0.3199, 46.49},
-               {6, 0.3829, 55.51}, {7.5, 0.3290, 47.67}, {10, 0.3596, 52.14}, {15, 0.3418, 49.57}},
-              0.5});
+  check_case(with_reference({"D3", kXf10, 0.0, 0.10, 30.0, 0.344698, {0.509513, 2.239383, 1.231840, -0.179883}, -2.5567,
+                             0, 0, 0, 0, {}, 0.5},
+                            true));
 }
 
 // D4: trapezoid on the slope. The slowest case (|P−50| < 1 mm only after 19.24 s), so 45 s. No
@@ -402,8 +418,9 @@ TEST_CASE("weight_shift.json D3 (x_f = 0.10, alpha = 0) matches MODEL.md 3.3 on 
 TEST_CASE("weight_shift.json D4 (x_f = 0.10, alpha = 0.2) matches MODEL.md 3.3 on ODE with real contacts") {
   std::vector<std::string> set = kXf10;
   set.push_back("environment.slope_rad=0.2");
-  check_case({"D4", set, 0.2, 0.10, 45.0, 0.539301, {0.731675, 2.586809, 0.939531, -0.346928}, -2.6825,
-              4.130, 56.74, 6.13, 19.24, {}, 0.5});
+  check_case(with_reference(
+      {"D4", set, 0.2, 0.10, 45.0, 0.539301, {0.731675, 2.586809, 0.939531, -0.346928}, -2.6825, 0, 0, 0, 0, {}, 0.5},
+      false));
 }
 
 // Paper-literal eq. (38) with p = 0 (MODEL.md §3.2): τ = τ_φ/4·[1, 1, −1, −1] for the
