@@ -73,7 +73,9 @@ foreach(line IN LISTS lines)
   string(APPEND script
     "add_test([==[${test_name}]==] [==[${TEST_EXECUTABLE}]==] [==[--test-case=${filter}]==])\n"
     "set_tests_properties([==[${test_name}]==] PROPERTIES WORKING_DIRECTORY [==[${work_dir}]==]"
-    " LABELS [==[${labels}]==] TIMEOUT ${timeout}${serial} ENVIRONMENT \"\${${TEST_ENV_VAR}}\")\n")
+    " LABELS [==[${labels}]==] TIMEOUT ${timeout}${serial} ENVIRONMENT \"\${${TEST_ENV_VAR}}\""
+    # A filter that matches no case makes doctest exit 0: that must fail, not pass.
+    " FAIL_REGULAR_EXPRESSION [==[test cases: +0 +[|]]==])\n")
   math(EXPR count "${count} + 1")
 endforeach()
 if(count EQUAL 0)
