@@ -68,7 +68,7 @@ foreach(line IN LISTS lines)
   string(SUBSTRING "${dir}" 0 60 dir)
   string(SHA1 hash "${test_name}")
   string(SUBSTRING "${hash}" 0 8 hash)
-  set(work_dir "${TEST_WORKING_DIR}/work/${dir}-${hash}")
+  set(work_dir "${TEST_WORKING_DIR}/cases/${dir}-${hash}")
   file(MAKE_DIRECTORY "${work_dir}")
   string(APPEND script
     "add_test([==[${test_name}]==] [==[${TEST_EXECUTABLE}]==] [==[--test-case=${filter}]==])\n"

@@ -47,9 +47,9 @@ function(zmpctl_test_suite name dir)
   add_dependencies(${name} zmpctl ${plugin_targets})
 endfunction()
 
-zmpctl_test_suite(zmpctl-unit-tests unit)
+zmpctl_test_suite(zmpctl-unit-tests unit zmpctl_compare zmpctl_robot_wire zmpctl_law_math)
 zmpctl_test_suite(zmpctl-conformance-tests conformance)
-zmpctl_test_suite(zmpctl-e2e-tests e2e)
+zmpctl_test_suite(zmpctl-e2e-tests e2e zmpctl_compare zmpctl_emulator)
 
 zmpctl_discover_tests(zmpctl-unit-tests LABEL unit ENVIRONMENT ${ZMPCTL_TEST_ENV})
 zmpctl_discover_tests(zmpctl-e2e-tests LABEL e2e ENVIRONMENT ${ZMPCTL_TEST_ENV})
