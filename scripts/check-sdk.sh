@@ -24,7 +24,8 @@ for example in examples/*/; do
   cmake -S "$work/$name" -B "$work/$name/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/$name.configure.log"
   cmake --build "$work/$name/build" -j2 > "$work/$name.build.log" || { cat "$work/$name.build.log"; exit 1; }
   # The installed zmpctl lists the example plugin once it is on ZMPCTL_PLUGIN_PATH.
-  ZMPCTL_PLUGIN_PATH="$work/$name/build/zmpctl_plugins" "$prefix/bin/zmpctl" plugins | grep -q "zmpctl_plugins/zmpctl_" \
+  listing=$(ZMPCTL_PLUGIN_PATH="$work/$name/build/zmpctl_plugins" "$prefix/bin/zmpctl" plugins)
+  grep -q "$work/$name/build/zmpctl_plugins/zmpctl_" <<< "$listing" \
     || { echo "check-sdk: zmpctl plugins does not list the $name plugin" >&2; exit 1; }
   ctest --test-dir "$work/$name/build" --output-on-failure
 done

@@ -18,3 +18,9 @@ add_test(NAME cop_track_settles_to_closed_form
   COMMAND ${CMAKE_COMMAND} -E env ZMPCTL_PLUGIN_PATH=${CMAKE_BINARY_DIR}/zmpctl_plugins
           ${CMAKE_CURRENT_SOURCE_DIR}/run_check.sh ${ZMPCTL_EXE} $<TARGET_FILE:check_settled>
           ${CMAKE_CURRENT_SOURCE_DIR}/scenario.json ${CMAKE_BINARY_DIR}/run)
+# The same with the integral term clamped at 5 N m: the anti-windup rest state, also in closed form.
+add_test(NAME cop_track_saturated_settles_to_closed_form
+  COMMAND ${CMAKE_COMMAND} -E env ZMPCTL_PLUGIN_PATH=${CMAKE_BINARY_DIR}/zmpctl_plugins
+          ${CMAKE_CURRENT_SOURCE_DIR}/run_check.sh ${ZMPCTL_EXE} $<TARGET_FILE:check_settled>
+          ${CMAKE_CURRENT_SOURCE_DIR}/scenario.json ${CMAKE_BINARY_DIR}/run_saturated
+          --set phases.track.laws.ankle.params.u_max_nm=5)

@@ -5,8 +5,12 @@
 // ankle) is at rest where gravity balances that torque; with the slope as tilted gravity the
 // link stands at theta = alpha when tau = 0 (paper Sec. II, eq. (1)-(3)), so in general
 //     M g L sin(theta - alpha) = P_d F_n,      F_n = (M + m_foot) g cos(alpha).
-// Everything here comes from the resolved config (robot file, slope, the reference's target):
-// nothing from the law under test.
+// The integral term u must then hold tau - K_p (theta_d - theta), theta_d the angle at phase
+// entry (the initial angle). When that exceeds u_max, u stays clamped at u_max and the rest
+// state is instead where M g L sin(theta - alpha) + K_p (theta_d - theta) + u_max = 0, with the
+// CoP at P = M g L sin(theta - alpha) / F_n: the saturated case has its closed form too.
+// Everything here comes from the resolved config (robot file, slope, the reference's target,
+// the gains): nothing from the law under test.
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -35,8 +39,24 @@ int main(int argc, char** argv) {
   }
   const double alpha = config["environment"]["slope_rad"];
   const double p_d = config["phases"]["track"]["laws"]["ankle"]["references"]["cop"]["params"]["segments"].back()["to"];
-  const double ratio = p_d * (body_mass + foot_mass) * std::cos(alpha) / (body_mass * com_distance);
-  const double theta_expected = alpha + std::asin(ratio);
+  const double g = config["environment"].value("gravity_mps2", 9.81);
+  const auto& law = config["phases"]["track"]["laws"]["ankle"]["params"];
+  const double kp = law["kp"], u_max = law["u_max_nm"];
+  const double theta_d = config["initial"]["joint_angles_rad"]["ankle"];
+  const double mgl = body_mass * g * com_distance;                 // A L
+  const double f_n = (body_mass + foot_mass) * g * std::cos(alpha);
+  double theta_expected = alpha + std::asin(p_d * f_n / mgl);
+  double cop_expected = p_d;
+  const double u_needed = -p_d * f_n - kp * (theta_d - theta_expected);
+  if (std::abs(u_needed) > u_max) {
+    const double u = std::copysign(u_max, u_needed);
+    double th = theta_expected;
+    for (int i = 0; i < 50; ++i)  // Newton on mgl sin(th - alpha) + kp (theta_d - th) + u = 0
+      th -= (mgl * std::sin(th - alpha) + kp * (theta_d - th) + u) / (mgl * std::cos(th - alpha) - kp);
+    theta_expected = th;
+    cop_expected = mgl * std::sin(th - alpha) / f_n;
+    std::printf("integral term saturated (needs %.3f N m, u_max %.3f N m)\n", u_needed, u_max);
+  }
 
   // Mean of q.ankle and cop over the last second of the log.
   std::ifstream log(dir + "/log.csv");
@@ -66,10 +86,10 @@ int main(int argc, char** argv) {
   q /= n;
   p /= n;
   std::printf("theta: %.6f rad, closed form %.6f rad (difference %.2e)\n", q, theta_expected, q - theta_expected);
-  std::printf("CoP:   %.6f m,   reference   %.6f m   (difference %.2e)\n", p, p_d, p - p_d);
+  std::printf("CoP:   %.6f m,   closed form %.6f m   (difference %.2e)\n", p, cop_expected, p - cop_expected);
   // Bounds: 1 mrad on the angle and 0.5 mm on the CoP (one load cell's noise-free resolution
   // is far finer; the bound covers the slow pole's remaining decay after 20 s).
-  const bool ok = std::abs(q - theta_expected) < 1e-3 && std::abs(p - p_d) < 5e-4;
+  const bool ok = std::abs(q - theta_expected) < 1e-3 && std::abs(p - cop_expected) < 5e-4;
   std::puts(ok ? "PASS" : "FAIL");
   return ok ? 0 : 1;
 }

@@ -1,5 +1,8 @@
 #!/bin/sh
-# run_check.sh ZMPCTL CHECKER SCENARIO OUT: run the scenario, then check its settled state.
+# run_check.sh ZMPCTL CHECKER SCENARIO OUT [--set K=V]...: run the scenario, then check its
+# settled state.
 set -eu
-"$1" run "$3" --out "$4"
-"$2" "$4"
+zmpctl=$1 checker=$2 scenario=$3 out=$4
+shift 4
+"$zmpctl" run "$scenario" --out "$out" "$@"
+"$checker" "$out"
