@@ -1,4 +1,4 @@
-// libFuzzer target for the robot wire protocol decoders (core/src/robot_protocol.cpp): any byte
+// libFuzzer target for the robot wire protocol decoders (sims/robot/wire/protocol.cpp): any byte
 // string must decode or be rejected with a reason, never crash, read out of bounds or hit
 // undefined behaviour; whatever decodes must re-encode to the same bytes.
 #include <cstddef>

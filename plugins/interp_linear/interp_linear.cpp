@@ -1,4 +1,4 @@
-// Interpolator "linear": the shared piecewise-segment profile of zmpctl/profile.hpp
+// Interpolator "linear": the shared piecewise-segment profile of zmpctl/plugins/profile.hpp (plugins/common)
 // with the linear (σ = s) shape.
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-// Interpolator "minimum_jerk": the shared piecewise-segment profile of zmpctl/profile.hpp
+// Interpolator "minimum_jerk": the shared piecewise-segment profile of zmpctl/plugins/profile.hpp (plugins/common)
 // with the minimum-jerk (σ = 10s³ − 15s⁴ + 6s⁵) shape.
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-// Interpolator "raised_cosine": the shared piecewise-segment profile of zmpctl/profile.hpp
+// Interpolator "raised_cosine": the shared piecewise-segment profile of zmpctl/plugins/profile.hpp (plugins/common)
 // with the raised-cosine (σ = ½(1 − cos πs)) shape.
 #include <nlohmann/json.hpp>
 
