@@ -121,6 +121,7 @@ void BM_OdeStepFramework(benchmark::State& state) {
   const auto model = zmpctl::RobotModel::from_file(
       (std::filesystem::path(ZMPCTL_SOURCE_DIR) / "configs/robots/single_link_l010.json").string());
   backend->load(model, zmpctl::Environment{});
+  backend->activate();
   backend->reset(zmpctl::InitialState{});
   zmpctl::SensorFrame frame{};
   zmpctl::ActuatorCommand command{};

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "zmpctl/host/run_report.hpp"
 #include "zmpctl/runner.hpp"
 
 namespace zmpctl::app {
@@ -24,7 +25,7 @@ int cmd_describe(const RunOptions& options) {
     return report_setup_error(e);
   }
   try {
-    runner->start();  // reset: the model as placed in the initial posture
+    runner->start();  // activate and reset: the model as placed in the initial posture
   } catch (const std::exception& e) {
     std::cerr << "error: " << options.config << ": backend \"" << scenario->backend.plugin
               << "\" failed to reset: " << e.what() << '\n';

@@ -32,7 +32,7 @@ int cmd_run(const RunOptions& options) {
   try {
     scenario = std::make_unique<Scenario>(load(options));
     registry = std::make_unique<PluginRegistry>();
-    runner = std::make_unique<Runner>(*scenario, *registry);
+    runner = std::make_unique<Runner>(std::move(*scenario), *registry);
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }
@@ -69,7 +69,7 @@ int cmd_validate(const RunOptions& options) {
     if (scenario.robot_loaded) {
       const PluginRegistry registry;
       try {
-        const Runner runner(scenario, registry);
+        const Runner runner(scenario, registry);  // configures every plugin; activates nothing
       } catch (const ConfigError& e) {
         for (const auto& i : e.issues()) {
           bool dup = false;

@@ -10,26 +10,13 @@
 #include <thread>
 
 #include "zmpctl/backend.hpp"
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/run_setup.hpp"
+#include "zmpctl/realtime_clock.hpp"
 #include "zmpctl/robot_protocol.hpp"
 
 namespace zmpctl {
 
 namespace {
-
-std::int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleep_until(std::int64_t t_ns) noexcept {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
 
 /// splitmix64: the per-frame random stream is a pure function of (seed, frame, draw), so the
 /// same frames are dropped / corrupted whatever the timing.
@@ -302,13 +289,13 @@ struct Emulator::Impl {
       st.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
     }
     const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period_s * 1e9));
-    const std::int64_t t0 = now_ns();
+    const std::int64_t t0 = monotonic_ns();
     std::uint64_t k = 0;  // periods simulated
     while (!stop_requested.load(std::memory_order_relaxed) &&
            !(external_stop && external_stop->load(std::memory_order_relaxed))) {
       const std::int64_t deadline = t0 + static_cast<std::int64_t>(k + 1) * period_ns;
-      sleep_until(deadline);
-      const std::int64_t t = now_ns();
+      sleep_until_ns(deadline);
+      const std::int64_t t = monotonic_ns();
       st.max_wake_latency_s = std::max(st.max_wake_latency_s, 1e-9 * static_cast<double>(t - deadline));
       drain_commands(t);
       if (!dead_now) {
@@ -327,12 +314,12 @@ struct Emulator::Impl {
           if (options.die_after_s > 0.0 && st.t_s >= options.die_after_s - 1e-12) {
             dead_now = true;
             st.t_died_s = st.t_s;
-            st.died_ns = now_ns();
+            st.died_ns = monotonic_ns();
             break;
           }
           emit(t);
         }
-        flush_due(now_ns());
+        flush_due(monotonic_ns());
       } else {
         ++k;
       }
@@ -362,27 +349,18 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
                                    "\"" + sc.backend.plugin + "\" (a real-time backend)",
                                    "pass --backend ode (the emulator plays the robot, backed by a simulation)"));
   m.sim->load(model, sc.environment);
+  m.sim->activate();
   m.physics_s = m.sim->physics_step_s();
   m.period_s = sc.run.control_period_s;
-  const double ratio = m.period_s / m.physics_s;
-  if (!(m.physics_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
+  m.substeps = physics_substeps(m.period_s, m.physics_s);
+  if (m.substeps == 0)
     throw ConfigError(ConfigIssue{sc.file, "/run/control_period_s", "control period is not an integer multiple of the physics step",
                                   "a multiple of " + std::to_string(m.physics_s) + " s", std::to_string(m.period_s), ""});
-  m.substeps = static_cast<std::size_t>(std::round(ratio));
 
   // The initial posture, as the runner computes it (as written, or balanced from the environment).
-  for (std::size_t j = 0; j < m.nj; ++j) {
-    auto it = sc.initial.joint_angles_rad.find(model.joints()[j].name);
-    m.initial.theta_rad[j] = it == sc.initial.joint_angles_rad.end() ? 0.0 : it->second;
-  }
-  m.initial.base_link = model.link_index(sc.initial.base_link);
-  if (m.initial.base_link == RobotModel::npos) m.initial.base_link = model.root_link();
-  if (sc.initial.balanced) {
-    const PostureResult p = balanced_posture(model, sc.environment, m.initial.base_link, m.initial.theta_rad, sc.initial.cop_m);
-    if (!p.converged)
-      throw ConfigError(ConfigIssue{sc.file, "/initial/balanced", "no balanced posture found near the given joint angles", "", "", ""});
-    m.initial.theta_rad = p.theta_rad;
-  }
+  IssueList posture_issues;
+  m.initial = initial_posture(sc, posture_issues);
+  posture_issues.throw_if_any();
   m.sim->reset(m.initial);
   if (m.sim->read(m.frame) != Status::ok) throw std::runtime_error("emulate: the simulator failed its first read");
 

@@ -76,4 +76,9 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   return "";
 }
 
+std::string did_you_mean_hint(const std::string& word, const std::vector<std::string>& candidates) {
+  const std::string best = did_you_mean(word, candidates);
+  return best.empty() ? "" : "did you mean \"" + best + "\"?";
+}
+
 }  // namespace zmpctl

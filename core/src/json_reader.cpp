@@ -115,9 +115,9 @@ std::string JsonReader::string(const std::string& key, std::optional<std::string
   }
   std::string s = v->get<std::string>();
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-    const std::string near = did_you_mean(s, allowed);
+    const std::string near = did_you_mean_hint(s, allowed);
     error(key, "invalid value", expected(), describe_json(*v),
-          near.empty() ? "" : "did you mean \"" + near + "\"?");
+          near);
     return fallback.value_or(allowed.front());
   }
   return s;

@@ -82,4 +82,14 @@ SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool 
   return s;
 }
 
+bool in_child_subtree(const RobotModel& model, std::size_t joint, std::size_t link) noexcept {
+  for (std::size_t guard = 0; guard <= model.links().size(); ++guard) {
+    const std::size_t pj = model.parent_joint_of(link);
+    if (pj == RobotModel::npos) return false;
+    if (pj == joint) return true;
+    link = model.joints()[pj].parent;
+  }
+  return false;
+}
+
 }  // namespace zmpctl

@@ -36,9 +36,9 @@ std::size_t resolve(JsonReader& r, const std::string& key, const std::vector<T>&
   if (name.empty()) return 0;
   const std::size_t i = index_by_name(items, name);
   if (i == RobotModel::npos) {
-    const std::string near = did_you_mean(name, names_of(items));
+    const std::string near = did_you_mean_hint(name, names_of(items));
     r.error(key, std::string("unknown ") + what, std::string("the name of one of the ") + what + "s",
-            "\"" + name + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?");
+            "\"" + name + "\"", near);
     return 0;
   }
   return i;

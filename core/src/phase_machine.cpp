@@ -83,9 +83,9 @@ struct PhaseMachine::Impl {
       case GuardSpec::Kind::above:
       case GuardSpec::Kind::below:
         if (!SignalRef::resolve(g.signal, model, node.signal)) {
-          const std::string near = did_you_mean(g.signal, SignalRef::all_names(model));
+          const std::string near = did_you_mean_hint(g.signal, SignalRef::all_names(model));
           issues.add({file, g.pointer + "/signal", "unknown signal", "a signal such as cop, phi, theta.<joint>, foot.<foot>.force",
-                      "\"" + g.signal + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                      "\"" + g.signal + "\"", near});
         }
         break;
       case GuardSpec::Kind::touchdown:
@@ -94,10 +94,10 @@ struct PhaseMachine::Impl {
         if (node.foot == RobotModel::npos) {
           std::vector<std::string> feet;
           for (const auto& f : model.feet()) feet.push_back(f.name);
-          const std::string near = did_you_mean(g.signal, feet);
+          const std::string near = did_you_mean_hint(g.signal, feet);
           issues.add({file, g.pointer + (g.kind == GuardSpec::Kind::touchdown ? "/touchdown" : "/liftoff"), "unknown foot",
                       "a foot of robot \"" + model.name() + "\"", "\"" + g.signal + "\"",
-                      near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                      near});
           node.foot = 0;
         }
         break;
@@ -112,9 +112,9 @@ struct PhaseMachine::Impl {
         if (!found) {
           std::vector<std::string> names;
           for (const auto& q : sc.phases) names.push_back(q.name);
-          const std::string near = did_you_mean(g.signal, names);
+          const std::string near = did_you_mean_hint(g.signal, names);
           issues.add({file, g.pointer + "/entered", "unknown phase", "the name of a phase", "\"" + g.signal + "\"",
-                      near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                      near});
         }
         break;
       }
@@ -224,11 +224,11 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
         std::vector<std::string> channel_names(names.begin(), names.end());
         for (const auto& r : ls.references)
           if (std::find(channel_names.begin(), channel_names.end(), r.channel) == channel_names.end()) {
-            const std::string near = did_you_mean(r.channel, channel_names);
+            const std::string near = did_you_mean_hint(r.channel, channel_names);
             std::string list;
             for (const auto& c : channel_names) list += (list.empty() ? "" : ", ") + c;
             issues.add({file, r.pointer, "unknown reference channel", list.empty() ? "none (this law reads no reference)" : "one of: " + list,
-                        "\"" + r.channel + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                        "\"" + r.channel + "\"", near});
           }
         for (std::size_t c = 0; c < names.size() && c < kMaxReferences; ++c) {
           RefRuntime ref;
@@ -251,9 +251,9 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
             }
             if (!from.empty() && SignalRef::resolve(from, model, ref.signal)) ref.has_signal = true;
             else if (!from.empty()) {
-              const std::string near = did_you_mean(from, SignalRef::all_names(model));
+              const std::string near = did_you_mean_hint(from, SignalRef::all_names(model));
               issues.add({file, spec ? spec->pointer + "/from" : ls.plugin.pointer, "unknown signal", "a signal such as cop or theta.<joint>",
-                          "\"" + from + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                          "\"" + from + "\"", near});
             } else {
               ref.constant = true;  // no signal: starts at 0
             }

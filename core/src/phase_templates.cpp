@@ -114,9 +114,9 @@ nlohmann::json expand_phase_templates(const nlohmann::json& phases, const std::s
     if (!phases.contains(base)) {
       std::vector<std::string> names;
       for (auto it = phases.begin(); it != phases.end(); ++it) names.push_back(it.key());
-      const std::string near = did_you_mean(base, names);
+      const std::string near = did_you_mean_hint(base, names);
       issues.add({file, ptr + "/base", "unknown base phase", "the name of another phase", "\"" + base + "\"",
-                  near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                  near});
       return nlohmann::json::object();
     }
     if (in_progress.count(name)) {

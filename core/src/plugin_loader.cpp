@@ -645,14 +645,20 @@ json PluginRegistry::validate_params(const PluginInfo& info, const json& params,
   }
 
   json filled = given;
-  if (schema_json.contains("properties") && schema_json["properties"].is_object()) {
-    for (const auto& [key, sub] : schema_json["properties"].items()) {
-      if (sub.is_object() && sub.contains("default") && !filled.contains(key)) {
-        filled[key] = sub["default"];
-      }
-    }
-  }
+  fill_defaults(schema_json, filled);
   return filled;
+}
+
+void PluginRegistry::fill_defaults(const json& schema, json& params) {
+  if (!params.is_object() || !schema.is_object()) return;
+  const auto props = schema.find("properties");
+  if (props == schema.end() || !props->is_object()) return;
+  for (const auto& [key, sub] : props->items()) {
+    if (!sub.is_object()) continue;
+    if (!params.contains(key) && sub.contains("default")) params[key] = sub["default"];
+    // An object given (or defaulted) gets the defaults of its own properties.
+    if (params.contains(key) && params[key].is_object()) fill_defaults(sub, params[key]);
+  }
 }
 
 void* PluginRegistry::create_raw(const PluginInfo& info, const json& params,

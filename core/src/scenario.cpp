@@ -227,13 +227,13 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
                                                                                          : ContactMode::unilateral;
     if (robot_ok && s.robot.link_index(e.external_force_link) == RobotModel::npos &&
         (e.external_force_n.x != 0.0 || e.external_force_n.y != 0.0)) {
-      const std::string near = did_you_mean(e.external_force_link, [&] {
+      const std::string near = did_you_mean_hint(e.external_force_link, [&] {
         std::vector<std::string> n;
         for (const auto& l : s.robot.links()) n.push_back(l.name);
         return n;
       }());
       env->error("external_force_link", "unknown link", "a link of robot \"" + s.robot.name() + "\"",
-                 "\"" + e.external_force_link + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?");
+                 "\"" + e.external_force_link + "\"", near);
     }
     env->allow("description");
     env->finish();
@@ -373,10 +373,10 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
             if (robot_ok)
               for (std::size_t k = 0; k < law.joints.size(); ++k)
                 if (s.robot.joint_index(law.joints[k]) == RobotModel::npos) {
-                  const std::string near = did_you_mean(law.joints[k], s.robot.joint_names());
+                  const std::string near = did_you_mean_hint(law.joints[k], s.robot.joint_names());
                   issues.add({file, lr.pointer_of("joints") + "/" + std::to_string(k), "unknown joint",
                               "a joint of robot \"" + s.robot.name() + "\"", "\"" + law.joints[k] + "\"",
-                              near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                              near});
                 }
             if (auto refs = lr.object("references", false)) {
               for (auto rt = lt.value()["references"].begin(); rt != lt.value()["references"].end(); ++rt) {
@@ -452,9 +452,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   if (!s.run.initial_phase.empty() && !s.phases.empty() && !s.phase(s.run.initial_phase)) {
     std::vector<std::string> names;
     for (const auto& p : s.phases) names.push_back(p.name);
-    const std::string near = did_you_mean(s.run.initial_phase, names);
+    const std::string near = did_you_mean_hint(s.run.initial_phase, names);
     issues.add({file, "/run/initial_phase", "unknown phase", "the name of a phase under /phases",
-                "\"" + s.run.initial_phase + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                "\"" + s.run.initial_phase + "\"", near});
   }
   // A phase without an exit is a dead end unless it is the only phase or marked terminal.
   if (s.phases.size() > 1)
@@ -467,9 +467,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
       if (e.to != "end" && !s.phase(e.to)) {
         std::vector<std::string> names{"end"};
         for (const auto& q : s.phases) names.push_back(q.name);
-        const std::string near = did_you_mean(e.to, names);
+        const std::string near = did_you_mean_hint(e.to, names);
         issues.add({file, e.pointer + "/to", "unknown target phase", "a phase name or \"end\"", "\"" + e.to + "\"",
-                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
+                    near});
       }
 
   // Mark issues that come from --set so the user knows where to look.

@@ -14,16 +14,18 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/error.hpp"
 #include "zmpctl/estimator.hpp"
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
 
-using zmpctl::ConfigError;
-using zmpctl::ConfigIssue;
 using zmpctl::RobotModel;
+using zmpctl::params::bad;
+using zmpctl::params::read_number;
+using zmpctl::params::read_object;
+using zmpctl::params::read_text;
 
 constexpr const char* kSchema = R"json({
   "$schema": "http://json-schema.org/draft-07/schema#",
@@ -58,85 +60,52 @@ constexpr const char* kSchema = R"json({
 struct Params {
   std::vector<std::string> plus;
   std::vector<std::string> minus;
-  double velocity_filter_hz = 0.0;
-  double contact_on_n = 2.0;
-  double contact_off_n = 1.0;
+  double velocity_filter_hz;
+  double contact_on_n;
+  double contact_off_n;
   std::string kinematic_base;
 };
 
-[[noreturn]] void bad(const std::string& pointer, const std::string& message,
-                      const std::string& expected, const std::string& found) {
-  throw ConfigError(ConfigIssue{"", pointer, message, expected, found, ""});
-}
-
-double non_negative(const nlohmann::json& j, const char* key, double fallback) {
-  if (!j.contains(key)) return fallback;
-  const auto& v = j.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
-    bad(std::string("/") + key, "bad value", "a finite number >= 0", v.dump());
-  return v.get<double>();
-}
-
 std::vector<std::string> names(const nlohmann::json& sway, const char* key) {
   std::vector<std::string> out;
-  if (!sway.contains(key)) return out;
-  const auto& a = sway.at(key);
+  const auto& a = zmpctl::params::required(sway, key, "/sway");
   const std::string at = std::string("/sway/") + key;
-  if (!a.is_array() || a.size() > zmpctl::kMaxJoints)
-    bad(at, "bad joint list", "an array of at most 8 joint names", a.dump());
+  if (!a.is_array() || a.size() > zmpctl::kMaxJoints) bad(at, "bad joint list", "an array of at most 8 joint names", a);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_string()) bad(at + "/" + std::to_string(i), "bad joint name", "a string", a[i].dump());
+    if (!a[i].is_string()) bad(at + "/" + std::to_string(i), "bad joint name", "a string", a[i]);
     out.push_back(a[i].get<std::string>());
   }
   return out;
 }
 
+// Every key is present: the host fills the schema's defaults.
 Params parse(const nlohmann::json& j) {
-  if (!j.is_object()) bad("", "parameters must be an object", "object", j.dump());
   Params p;
-  if (j.contains("sway")) {
-    const auto& s = j.at("sway");
-    if (!s.is_object()) bad("/sway", "bad value", "an object {plus, minus}", s.dump());
-    p.plus = names(s, "plus");
-    p.minus = names(s, "minus");
-  }
-  p.velocity_filter_hz = non_negative(j, "velocity_filter_hz", 0.0);
-  p.contact_on_n = non_negative(j, "contact_on_n", 2.0);
-  p.contact_off_n = non_negative(j, "contact_off_n", 1.0);
-  if (p.contact_off_n > p.contact_on_n) {
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "contact_off_n = %g > contact_on_n = %g", p.contact_off_n,
-                  p.contact_on_n);
-    bad("/contact_off_n", "hysteresis thresholds in the wrong order",
-        "contact_off_n <= contact_on_n", buf);
-  }
-  if (j.contains("kinematic_base")) {
-    if (!j.at("kinematic_base").is_string())
-      bad("/kinematic_base", "bad value", "a foot name (string)", j.at("kinematic_base").dump());
-    p.kinematic_base = j.at("kinematic_base").get<std::string>();
-  }
+  const auto& s = read_object(j, "sway");
+  p.plus = names(s, "plus");
+  p.minus = names(s, "minus");
+  p.velocity_filter_hz = read_number(j, "velocity_filter_hz");
+  p.contact_on_n = read_number(j, "contact_on_n");
+  p.contact_off_n = read_number(j, "contact_off_n");
+  if (p.contact_off_n > p.contact_on_n)
+    bad("/contact_off_n", "hysteresis thresholds in the wrong order", "contact_off_n <= contact_on_n",
+        "contact_off_n = " + zmpctl::params::num(p.contact_off_n) + " > contact_on_n = " +
+            zmpctl::params::num(p.contact_on_n));
+  p.kinematic_base = read_text(j, "kinematic_base");
   return p;
 }
 
 class CopEstimator final : public zmpctl::StateEstimator {
  public:
-  explicit CopEstimator(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit CopEstimator(const nlohmann::json& params) : StateEstimator("cop_estimator"), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx) override {
-    const RobotModel& model = ctx.model;
-    gravity_ = ctx.environment.gravity_vector();
+ private:
+  void do_configure() override {
+    const RobotModel& model = this->model();
+    const zmpctl::PluginSetup& ctx = setup();
+    gravity_ = ctx.environment().gravity_vector();
     if (!(gravity_.y < 0.0)) gravity_ = {0.0, -1.0};  // no downward gravity: project straight down
-    const std::string at = ctx.pointer + "/params";
-    auto too_many = [&](const char* what, std::size_t n, std::size_t cap) {
-      if (n > cap)
-        throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, std::string("too many ") + what,
-                                      "at most " + std::to_string(cap),
-                                      std::to_string(n), ""});
-    };
-    too_many("joints", model.joints().size(), zmpctl::kMaxJoints);
-    too_many("links", model.links().size(), zmpctl::kMaxLinks);
-    too_many("load cells", model.load_cells().size(), zmpctl::kMaxCells);
-    too_many("feet", model.feet().size(), zmpctl::kMaxFeet);
+    const std::string at = ctx.params_pointer();
     n_joints_ = model.joints().size();
     n_cells_ = model.load_cells().size();
     n_feet_ = model.feet().size();
@@ -144,12 +113,12 @@ class CopEstimator final : public zmpctl::StateEstimator {
     // Sway angle φ, eq. (25).
     n_plus_ = n_minus_ = 0;
     if (params_.plus.empty() && params_.minus.empty()) {
-      derive_sway(ctx);
+      derive_sway();
     } else {
       for (std::size_t i = 0; i < params_.plus.size(); ++i)
-        plus_[n_plus_++] = resolve_joint(ctx, params_.plus[i], at + "/sway/plus/" + std::to_string(i));
+        plus_[n_plus_++] = ctx.joint(params_.plus[i], at + "/sway/plus/" + std::to_string(i));
       for (std::size_t i = 0; i < params_.minus.size(); ++i)
-        minus_[n_minus_++] = resolve_joint(ctx, params_.minus[i], at + "/sway/minus/" + std::to_string(i));
+        minus_[n_minus_++] = ctx.joint(params_.minus[i], at + "/sway/minus/" + std::to_string(i));
     }
     const std::size_t n_sway = n_plus_ + n_minus_;
     sway_scale_ = n_sway > 0 ? 1.0 / static_cast<double>(n_sway) : 0.0;
@@ -164,14 +133,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
         for (std::size_t k = 0; k < n_feet_; ++k)
           if (model.feet()[k].link == l) f = k;
       }
-      if (f == RobotModel::npos) {
-        std::vector<std::string> feet;
-        for (const auto& foot : model.feet()) feet.push_back(foot.name);
-        const std::string best = zmpctl::did_you_mean(params_.kinematic_base, feet);
-        throw ConfigError(ConfigIssue{ctx.file, at + "/kinematic_base", "unknown foot",
-                                      "a foot of the model", "\"" + params_.kinematic_base + "\"",
-                                      best.empty() ? "" : "did you mean \"" + best + "\"?"});
-      }
+      if (f == RobotModel::npos) f = ctx.foot(params_.kinematic_base, at + "/kinematic_base");  // throws
       base_link_ = model.feet()[f].link;
     }
 
@@ -189,19 +151,12 @@ class CopEstimator final : public zmpctl::StateEstimator {
       foot_side_[f] = model.feet()[f].side;
     }
 
-    if (!(ctx.control_period_s > 0.0))
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "bad control period", "> 0 s",
-                                    std::to_string(ctx.control_period_s), ""});
     // Exact discretisation of v' = ω_c (u − v) with a zero-order hold on u.
     const double wc = 2.0 * 3.14159265358979323846 * params_.velocity_filter_hz;
-    filter_gain_ = wc > 0.0 ? 1.0 - std::exp(-wc * ctx.control_period_s) : 1.0;
-
-    model_ = &model;
-    configured_ = true;
-    initialised_ = false;
+    filter_gain_ = wc > 0.0 ? 1.0 - std::exp(-wc * dt_s()) : 1.0;
   }
 
-  void reset(const zmpctl::SensorFrame& frame) noexcept override {
+  void do_reset(const zmpctl::SensorFrame& frame) noexcept override {
     active_base_ = base_link_;
     for (std::size_t j = 0; j < zmpctl::kMaxJoints; ++j)
       rate_[j] = j < n_joints_ ? frame.theta_dot_radps[j] : 0.0;
@@ -216,13 +171,9 @@ class CopEstimator final : public zmpctl::StateEstimator {
       loaded_[f] = f < n_feet_ && force[f] >= params_.contact_on_n;
     cop_m_ = total >= params_.contact_off_n && total > 0.0 ? moment / total : 0.0;
     if (!std::isfinite(cop_m_)) cop_m_ = 0.0;
-    initialised_ = true;
   }
 
-  zmpctl::Status update(const zmpctl::SensorFrame& frame, zmpctl::State& out) noexcept override {
-    if (!configured_) return zmpctl::Status::not_configured;
-    if (!initialised_) reset(frame);
-
+  zmpctl::Status do_update(const zmpctl::SensorFrame& frame, zmpctl::State& out) noexcept override {
     out.t_s = frame.t_s;
     // Joint angles and (filtered) rates.
     for (std::size_t j = 0; j < zmpctl::kMaxJoints; ++j) {
@@ -293,9 +244,10 @@ class CopEstimator final : public zmpctl::StateEstimator {
     // single support the stance foot is the base (so the swing foot's height is measured from
     // the ground); in double support the last base is kept.
     if (n_loaded == 1) active_base_ = foot_link_[last_loaded];
-    zmpctl::forward_kinematics(*model_, active_base_, zmpctl::Pose2{},
+    const RobotModel& model = this->model();
+    zmpctl::forward_kinematics(model, active_base_, zmpctl::Pose2{},
                                std::span<const double>(out.theta_rad.data(), n_joints_), poses_);
-    const zmpctl::Vec2 com = zmpctl::center_of_mass(*model_, poses_);
+    const zmpctl::Vec2 com = zmpctl::center_of_mass(model, poses_);
     out.com_x_m = com.x;
     out.com_y_m = com.y;
     // Static CoP: where the line of gravity through the CoM meets the ground (y = 0); the total
@@ -322,7 +274,6 @@ class CopEstimator final : public zmpctl::StateEstimator {
     return zmpctl::Status::ok;
   }
 
- private:
   zmpctl::Support support(std::size_t n_loaded, std::size_t last_loaded) const noexcept {
     if (n_loaded == 0) return zmpctl::Support::none;
     if (n_feet_ == 1) return zmpctl::Support::single;
@@ -335,21 +286,9 @@ class CopEstimator final : public zmpctl::StateEstimator {
     return zmpctl::Support::single;
   }
 
-  std::size_t resolve_joint(const zmpctl::SetupContext& ctx, const std::string& name,
-                            const std::string& at) const {
-    const std::size_t j = ctx.model.joint_index(name);
-    if (j == RobotModel::npos) {
-      const std::string best = zmpctl::did_you_mean(name, ctx.model.joint_names());
-      throw ConfigError(ConfigIssue{ctx.file, at, "unknown joint", "a joint of the model",
-                                    "\"" + name + "\"",
-                                    best.empty() ? "" : "did you mean \"" + best + "\"?"});
-    }
-    return j;
-  }
-
   /// No sway joints given: one foot → φ = θ of its ankle; two feet → eq. (25).
-  void derive_sway(const zmpctl::SetupContext& ctx) {
-    const RobotModel& model = ctx.model;
+  void derive_sway() {
+    const RobotModel& model = this->model();
     if (n_feet_ == 1) {
       plus_[n_plus_++] = model.feet()[0].ankle_joint;
       return;
@@ -367,15 +306,12 @@ class CopEstimator final : public zmpctl::StateEstimator {
       }
     }
     if (n_feet_ == 0) return;  // φ = 0
-    throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/params/sway",
-                                  "cannot derive the sway joints from the feet",
-                                  "one foot, or a left and a right foot",
-                                  std::to_string(n_feet_) + " feet without left/right sides",
-                                  "list the joints in sway.plus / sway.minus"});
+    setup().fail(setup().params_pointer("/sway"), "cannot derive the sway joints from the feet",
+                 "one foot, or a left and a right foot", std::to_string(n_feet_) + " feet without left/right sides",
+                 "list the joints in sway.plus / sway.minus");
   }
 
   Params params_;
-  const RobotModel* model_ = nullptr;
   std::size_t n_joints_ = 0, n_cells_ = 0, n_feet_ = 0;
   std::array<std::size_t, zmpctl::kMaxJoints> plus_{}, minus_{};
   std::size_t n_plus_ = 0, n_minus_ = 0;
@@ -394,8 +330,6 @@ class CopEstimator final : public zmpctl::StateEstimator {
   std::array<bool, zmpctl::kMaxFeet> loaded_{};
   double cop_m_ = 0.0;
   zmpctl::LinkPoses poses_{};
-  bool configured_ = false;
-  bool initialised_ = false;
 };
 
 }  // namespace

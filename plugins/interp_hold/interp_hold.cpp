@@ -2,9 +2,9 @@
 // finished() turns true after duration_s (0: at once), so a guard can use it as a timer.
 #include <nlohmann/json.hpp>
 
-#include "zmpctl/error.hpp"
 #include "zmpctl/interpolator.hpp"
 #include "zmpctl/plugin.hpp"
+#include "zmpctl/plugin_params.hpp"
 
 namespace {
 
@@ -21,34 +21,24 @@ constexpr const char* kSchema = R"json({
 })json";
 
 struct Params {
-  double duration_s = 0.0;
+  double duration_s;
 };
 
-Params parse(const nlohmann::json& j) {
-  Params p;
-  if (j.contains("duration_s")) {
-    const auto& v = j.at("duration_s");
-    if (!v.is_number() || !(v.get<double>() >= 0.0))
-      throw zmpctl::ConfigError(zmpctl::ConfigIssue{"", "/duration_s", "bad hold duration",
-                                                    "a number >= 0 (s)", v.dump(), ""});
-    p.duration_s = v.get<double>();
-  }
-  return p;
-}
+// Every key is present: the host fills the schema's defaults.
+Params parse(const nlohmann::json& j) { return Params{zmpctl::params::read_number(j, "duration_s")}; }
 
 class HoldInterpolator final : public zmpctl::Interpolator {
  public:
-  explicit HoldInterpolator(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit HoldInterpolator(const nlohmann::json& params) : Interpolator("hold"), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& /*ctx*/) override {}
-  void start(double t0_s, double y0) noexcept override {
+ private:
+  void do_start(double t0_s, double y0) noexcept override {
     t0_ = t0_s;
     y0_ = y0;
   }
-  zmpctl::RefSample sample(double /*t_s*/) const noexcept override { return {y0_, 0.0}; }
-  bool finished(double t_s) const noexcept override { return t_s >= t0_ + params_.duration_s; }
+  zmpctl::RefSample do_sample(double /*t_s*/) const noexcept override { return {y0_, 0.0}; }
+  bool do_finished(double t_s) const noexcept override { return t_s >= t0_ + params_.duration_s; }
 
- private:
   Params params_;
   double t0_ = 0.0, y0_ = 0.0;
 };

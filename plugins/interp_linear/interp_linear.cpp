@@ -10,7 +10,7 @@ namespace {
 class LinearInterpolator final : public zmpctl::profile::ProfileInterpolator {
  public:
   explicit LinearInterpolator(const nlohmann::json& params)
-      : ProfileInterpolator(params, &zmpctl::profile::linear) {}
+      : ProfileInterpolator("linear", params, &zmpctl::profile::linear) {}
 };
 
 }  // namespace

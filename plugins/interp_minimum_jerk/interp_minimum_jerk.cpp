@@ -10,7 +10,7 @@ namespace {
 class MinimumJerkInterpolator final : public zmpctl::profile::ProfileInterpolator {
  public:
   explicit MinimumJerkInterpolator(const nlohmann::json& params)
-      : ProfileInterpolator(params, &zmpctl::profile::minimum_jerk) {}
+      : ProfileInterpolator("minimum_jerk", params, &zmpctl::profile::minimum_jerk) {}
 };
 
 }  // namespace

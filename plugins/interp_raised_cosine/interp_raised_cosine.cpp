@@ -10,7 +10,7 @@ namespace {
 class RaisedCosineInterpolator final : public zmpctl::profile::ProfileInterpolator {
  public:
   explicit RaisedCosineInterpolator(const nlohmann::json& params)
-      : ProfileInterpolator(params, &zmpctl::profile::raised_cosine) {}
+      : ProfileInterpolator("raised_cosine", params, &zmpctl::profile::raised_cosine) {}
 };
 
 }  // namespace

@@ -20,10 +20,11 @@
 
 namespace {
 
-using zmpctl::params::bad;
-using zmpctl::params::number;
-using zmpctl::params::text;
 using zmpctl::params::num;
+using zmpctl::params::read_boolean;
+using zmpctl::params::read_number;
+using zmpctl::params::read_object;
+using zmpctl::params::read_text;
 
 using zmpctl::ConfigError;
 using zmpctl::ConfigIssue;
@@ -66,65 +67,47 @@ struct Params {
   zmpctl::cop_balance::Gains gains;
   std::string toe_cell;
   std::string heel_cell;
-  bool allow_unstable = false;
+  bool allow_unstable;
   zmpctl::cop_balance::Plant plant_override;  // 0 = from the model
 };
 
+// Every key is present: the host fills the schema's defaults.
 Params parse(const nlohmann::json& j) {
-  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
   Params p;
-  p.gains.kd = number(j, "kd", 30.0, "");
-  p.gains.kp = number(j, "kp", 500.0, "");
-  p.gains.kf = number(j, "kf", 1.0, "");
-  p.toe_cell = text(j, "toe_cell");
-  p.heel_cell = text(j, "heel_cell");
-  if (j.contains("allow_unstable")) {
-    if (!j.at("allow_unstable").is_boolean())
-      bad("/allow_unstable", "bad value", "true or false", j.at("allow_unstable"));
-    p.allow_unstable = j.at("allow_unstable").get<bool>();
-  }
-  if (j.contains("plant")) {
-    const auto& pl = j.at("plant");
-    if (!pl.is_object()) bad("/plant", "bad value", "object", pl);
-    p.plant_override.inertia_kgm2 = number(pl, "inertia_kgm2", 0.0, "/plant");
-    p.plant_override.al_nm = number(pl, "al_nm", 0.0, "/plant");
-    p.plant_override.half_length_m = number(pl, "half_length_m", 0.0, "/plant");
-  }
+  p.gains.kd = read_number(j, "kd");
+  p.gains.kp = read_number(j, "kp");
+  p.gains.kf = read_number(j, "kf");
+  p.toe_cell = read_text(j, "toe_cell");
+  p.heel_cell = read_text(j, "heel_cell");
+  p.allow_unstable = read_boolean(j, "allow_unstable");
+  const auto& pl = read_object(j, "plant");
+  p.plant_override.inertia_kgm2 = read_number(pl, "inertia_kgm2", "/plant");
+  p.plant_override.al_nm = read_number(pl, "al_nm", "/plant");
+  p.plant_override.half_length_m = read_number(pl, "half_length_m", "/plant");
   return p;
 }
 
+constexpr zmpctl::LawTraits kTraits{"cop_balance", 1, "one model joint (the stance ankle)", "", {}};
+
 class CopBalanceLaw final : public zmpctl::ControlLaw {
  public:
-  explicit CopBalanceLaw(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit CopBalanceLaw(const nlohmann::json& params) : ControlLaw(kTraits), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    const auto& model = ctx.model;
-    const std::string params_at = ctx.pointer + "/params";
-    if (joints.size() != 1 || joints[0] >= model.joints().size())
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "cop_balance drives exactly one joint",
-                                    "one model joint (the stance ankle)",
-                                    std::to_string(joints.size()) + " joint(s)", ""});
-    if (!(ctx.control_period_s > 0.0) || !std::isfinite(ctx.control_period_s))
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "bad control period", "> 0 s",
-                                    num(ctx.control_period_s), ""});
-    joint_ = joints[0];
-    dt_s_ = ctx.control_period_s;
-    const zmpctl::Joint& joint = model.joints()[joint_];
+ private:
+  void do_configure() override {
+    const auto& model = this->model();
+    const zmpctl::PluginSetup& ctx = setup();
+    const zmpctl::Joint& jt = model.joints()[joint()];
 
     // The foot this joint attaches, if any: default T/H cells, and which side moves.
-    std::size_t foot = zmpctl::RobotModel::npos;
-    for (std::size_t f = 0; f < model.feet().size(); ++f)
-      if (model.feet()[f].ankle_joint == joint_) foot = f;
-
-    toe_ = resolve_cell(ctx, params_.toe_cell, "toe_cell", foot, true);
-    heel_ = resolve_cell(ctx, params_.heel_cell, "heel_cell", foot, false);
+    const std::size_t foot = ctx.foot_of_ankle(this->joint());
+    toe_ = resolve_cell(params_.toe_cell, "toe_cell", foot, true);
+    heel_ = resolve_cell(params_.heel_cell, "heel_cell", foot, false);
     if (toe_ == heel_)
-      throw ConfigError(ConfigIssue{ctx.file, params_at + "/heel_cell",
-                                    "toe and heel are the same load cell",
-                                    "two different cells",
-                                    "\"" + model.load_cells()[toe_].name + "\" twice", ""});
+      ctx.fail(ctx.params_pointer("/heel_cell"), "toe and heel are the same load cell", "two different cells",
+               "\"" + model.load_cells()[toe_].name + "\" twice");
 
-    plant_ = model_plant(ctx, foot);
+    plant_ = model_plant(foot);
     const auto& o = params_.plant_override;
     if (o.inertia_kgm2 > 0.0) plant_.inertia_kgm2 = o.inertia_kgm2;
     if (o.al_nm > 0.0) plant_.al_nm = o.al_nm;
@@ -134,36 +117,32 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
     if (!c.all() && !params_.allow_unstable) {
       const auto& g = params_.gains;
       const auto& p = plant_;
-      const std::string plant_txt = " (joint \"" + joint.name + "\": I = " + num(p.inertia_kgm2) +
+      const std::string plant_txt = " (joint \"" + jt.name + "\": I = " + num(p.inertia_kgm2) +
                                     " kg m^2, A L = " + num(p.al_nm) + " N m, l = " +
                                     num(p.half_length_m) + " m)";
       const std::string hint = "set allow_unstable: true to run anyway";
       std::vector<ConfigIssue> issues;
       if (!c.eq5)
-        issues.push_back({ctx.file, params_at + "/kp", "gains violate stability condition (5)" + plant_txt,
+        issues.push_back({ctx.file(), ctx.params_pointer("/kp"), "gains violate stability condition (5)" + plant_txt,
                           "kp > A L = " + num(p.al_nm) + " > 0", "kp = " + num(g.kp), hint});
       if (!c.eq6)
-        issues.push_back({ctx.file, params_at + "/kf", "gains violate stability condition (6)" + plant_txt,
+        issues.push_back({ctx.file(), ctx.params_pointer("/kf"), "gains violate stability condition (6)" + plant_txt,
                           "0 < kf < (l/I) kd = " + num(p.half_length_m / p.inertia_kgm2 * g.kd),
                           "kf = " + num(g.kf), hint});
       if (!c.eq7)
-        issues.push_back({ctx.file, params_at + "/kp", "gains violate stability condition (7)" + plant_txt,
+        issues.push_back({ctx.file(), ctx.params_pointer("/kp"), "gains violate stability condition (7)" + plant_txt,
                           "(kd l - kf I) kp > kd l A L = " + num(g.kd * p.half_length_m * p.al_nm),
                           "(kd l - kf I) kp = " +
                               num((g.kd * p.half_length_m - g.kf * p.inertia_kgm2) * g.kp),
                           hint});
       throw ConfigError(std::move(issues));
     }
-    configured_ = true;
   }
 
-  std::span<const std::string_view> reference_names() const noexcept override {
-    return {};  // P_d = 0, F_d = 0 as in eq. (4)
-  }
-
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
-    if (!configured_) return;
+  // No reference channels: P_d = 0, F_d = 0 as in eq. (4).
+  void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
     const auto& g = params_.gains;
+    const std::size_t joint_ = joint();
     const double theta = state.theta_rad[joint_];
     const double theta_dot = state.theta_dot_radps[joint_];
     const double tau_prev = std::isfinite(previous.tau_nm[joint_]) ? previous.tau_nm[joint_] : 0.0;
@@ -175,13 +154,12 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
     } else if (g.kp > 0.0) {
       theta_d_ = theta + (tau_prev + g.kd * theta_dot) / g.kp;  // only if allow_unstable
     }
-    started_ = true;
   }
 
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
-                        zmpctl::JointTorques& out) noexcept override {
-    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
+                           zmpctl::JointTorques& out) noexcept override {
     const auto& g = params_.gains;
+    const std::size_t joint_ = joint();
     const double theta = state.theta_rad[joint_];
     const double theta_dot = state.theta_dot_radps[joint_];
     const double df = state.cell_force_n[heel_] - state.cell_force_n[toe_];  // F_H − F_T
@@ -192,47 +170,36 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
       return zmpctl::Status::not_finite;
     }
     out.tau_nm[joint_] = tau;
-    tau_f_ += df * dt_s_;  // eq. (8), discrete integrator over one control period
+    tau_f_ += df * dt_s();  // eq. (8), discrete integrator over one control period
     return zmpctl::Status::ok;
   }
 
- private:
-  std::size_t resolve_cell(const zmpctl::SetupContext& ctx, const std::string& name,
-                           const char* key, std::size_t foot, bool toe) const {
-    const auto& model = ctx.model;
-    const std::string at = ctx.pointer + "/params/" + key;
-    if (name.empty()) {
-      if (foot == zmpctl::RobotModel::npos)
-        throw ConfigError(ConfigIssue{
-            ctx.file, at, "no default load cell: joint \"" + model.joints()[joint_].name +
-                              "\" attaches no foot",
-            "a load-cell name", "\"\"", "name the cell explicitly"});
-      return toe ? model.feet()[foot].inner_cell : model.feet()[foot].outer_cell;
-    }
-    const std::size_t i = model.cell_index(name);
-    if (i == zmpctl::RobotModel::npos) {
-      const std::string best = zmpctl::did_you_mean(name, model.cell_names());
-      throw ConfigError(ConfigIssue{ctx.file, at, "unknown load cell", "a load cell of the model",
-                                    "\"" + name + "\"",
-                                    best.empty() ? "" : "did you mean \"" + best + "\"?"});
-    }
-    return i;
+  std::size_t resolve_cell(const std::string& name, const char* key, std::size_t foot, bool toe) const {
+    const auto& model = this->model();
+    const std::string at = setup().params_pointer(std::string("/") + key);
+    if (!name.empty()) return setup().cell(name, at);
+    if (foot == zmpctl::RobotModel::npos)
+      setup().fail(at, "no default load cell: joint \"" + model.joints()[joint()].name + "\" attaches no foot",
+                   "a load-cell name", "\"\"", "name the cell explicitly");
+    return toe ? model.feet()[foot].inner_cell : model.feet()[foot].outer_cell;
   }
 
   /// I, A·L and ℓ from the model in its reference pose (all link poses identity): the part
   /// that the ankle moves is the side of the joint away from its foot.
-  zmpctl::cop_balance::Plant model_plant(const zmpctl::SetupContext& ctx, std::size_t foot) const {
-    const auto& model = ctx.model;
-    const zmpctl::Joint& joint = model.joints()[joint_];
-    const bool child_side = !(foot != zmpctl::RobotModel::npos && model.feet()[foot].link == joint.child);
+  zmpctl::cop_balance::Plant model_plant(std::size_t foot) const {
+    const auto& model = this->model();
+    const auto& environment = setup().environment();
+    const std::size_t joint_ = joint();
+    const zmpctl::Joint& jt = model.joints()[joint_];
+    const bool child_side = !(foot != zmpctl::RobotModel::npos && model.feet()[foot].link == jt.child);
     zmpctl::LinkPoses poses{};
-    const auto sub = zmpctl::subtree_inertia(model, joint_, child_side, poses, joint.anchor_m);
+    const auto sub = zmpctl::subtree_inertia(model, joint_, child_side, poses, jt.anchor_m);
 
-    zmpctl::Vec2 load = sub.mass_kg * ctx.environment.gravity_vector();
-    const std::size_t ext = model.link_index(ctx.environment.external_force_link);
-    if (ext != zmpctl::RobotModel::npos && in_child_subtree(model, ext) == child_side)
-      load = load + ctx.environment.external_force_n;
-    const zmpctl::Vec2 arm = sub.com_m - joint.anchor_m;
+    zmpctl::Vec2 load = sub.mass_kg * environment.gravity_vector();
+    const std::size_t ext = model.link_index(environment.external_force_link);
+    if (ext != zmpctl::RobotModel::npos && zmpctl::in_child_subtree(model, joint_, ext) == child_side)
+      load = load + environment.external_force_n;
+    const zmpctl::Vec2 arm = sub.com_m - jt.anchor_m;
     zmpctl::cop_balance::Plant p;
     p.inertia_kgm2 = sub.inertia_about_point_kgm2;
     p.al_nm = std::sqrt(zmpctl::dot(load, load)) * std::sqrt(zmpctl::dot(arm, arm));  // eq. (2)
@@ -241,24 +208,11 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
     return p;
   }
 
-  bool in_child_subtree(const zmpctl::RobotModel& model, std::size_t link) const {
-    for (std::size_t guard = 0; guard <= model.links().size(); ++guard) {
-      const std::size_t pj = model.parent_joint_of(link);
-      if (pj == zmpctl::RobotModel::npos) return false;
-      if (pj == joint_) return true;
-      link = model.joints()[pj].parent;
-    }
-    return false;
-  }
-
   Params params_;
   zmpctl::cop_balance::Plant plant_{};
-  std::size_t joint_ = 0, toe_ = 0, heel_ = 0;
-  double dt_s_ = 1e-3;
+  std::size_t toe_ = 0, heel_ = 0;
   double theta_d_ = 0.0;  // θ_d, latched at start
   double tau_f_ = 0.0;    // τ_f of eq. (8), N·s
-  bool configured_ = false;
-  bool started_ = false;
 };
 
 }  // namespace

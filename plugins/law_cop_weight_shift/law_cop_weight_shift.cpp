@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -33,8 +32,8 @@
 namespace {
 
 using zmpctl::params::bad;
-using zmpctl::params::number;
 using zmpctl::params::num;
+using zmpctl::params::read_number;
 
 namespace ws = zmpctl::weight_shift;
 using zmpctl::ConfigError;
@@ -67,27 +66,25 @@ enum class Distribution { hip_weighted, pseudo_inverse };
 
 struct Params {
   ws::Gains gains;
-  Distribution distribution = Distribution::hip_weighted;
-  double w_min = 0.02;
-  double null_space_blend_s = 0.0;
+  Distribution distribution;
+  double w_min;
+  double null_space_blend_s;
 };
 
+// Every key is present: the host fills the schema's defaults.
 Params parse(const nlohmann::json& j) {
-  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
   Params p;
-  p.gains.kd = number(j, "kd", p.gains.kd);
-  p.gains.kp = number(j, "kp", p.gains.kp);
-  p.gains.kf = number(j, "kf", p.gains.kf);
-  p.w_min = number(j, "w_min", p.w_min);
-  p.null_space_blend_s = number(j, "null_space_blend_s", p.null_space_blend_s);
+  p.gains.kd = read_number(j, "kd");
+  p.gains.kp = read_number(j, "kp");
+  p.gains.kf = read_number(j, "kf");
+  p.w_min = read_number(j, "w_min");
+  p.null_space_blend_s = read_number(j, "null_space_blend_s");
   if (!(p.w_min > 0.0 && p.w_min <= 1.0))
     bad("/w_min", "bad value", "0 < w_min <= 1", j.at("w_min"));
-  if (j.contains("distribution")) {
-    const auto& v = j.at("distribution");
-    if (v == "hip_weighted") p.distribution = Distribution::hip_weighted;
-    else if (v == "pseudo_inverse") p.distribution = Distribution::pseudo_inverse;
-    else bad("/distribution", "unknown distribution", "\"hip_weighted\" or \"pseudo_inverse\"", v);
-  }
+  const auto& v = zmpctl::params::required(j, "distribution");
+  if (v == "hip_weighted") p.distribution = Distribution::hip_weighted;
+  else if (v == "pseudo_inverse") p.distribution = Distribution::pseudo_inverse;
+  else bad("/distribution", "unknown distribution", "\"hip_weighted\" or \"pseudo_inverse\"", v);
   return p;
 }
 
@@ -99,30 +96,23 @@ double angle_diff(double a, double b) { return std::remainder(a - b, 2.0 * std::
 constexpr std::array<const char*, 4> kRole = {"right ankle (RA)", "right hip (RH)", "left hip (LH)",
                                               "left ankle (LA)"};
 constexpr std::array<std::string_view, 1> kReferences = {"cop"};
+constexpr const char* kOrderHint =
+    "list the joints in the paper's order [RA, RH, LH, LA], e.g. "
+    "[\"right_ankle\", \"right_hip\", \"left_hip\", \"left_ankle\"]";
+constexpr zmpctl::LawTraits kTraits{"cop_weight_shift", 4, "4 joints [right ankle, right hip, left hip, left ankle]",
+                                    kOrderHint, kReferences};
 
 class CopWeightShiftLaw final : public zmpctl::ControlLaw {
  public:
-  explicit CopWeightShiftLaw(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit CopWeightShiftLaw(const nlohmann::json& params) : ControlLaw(kTraits), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    const RobotModel& model = ctx.model;
-    const std::string at = ctx.pointer + "/joints";
-    const std::string order_hint =
-        "list the joints in the paper's order [RA, RH, LH, LA], e.g. "
-        "[\"right_ankle\", \"right_hip\", \"left_hip\", \"left_ankle\"]";
-    if (joints.size() != 4)
-      throw ConfigError(ConfigIssue{ctx.file, at, "cop_weight_shift drives exactly four joints",
-                                    "4 joints [right ankle, right hip, left hip, left ankle]",
-                                    std::to_string(joints.size()) + " joint(s)", order_hint});
-    for (std::size_t k = 0; k < 4; ++k)
-      if (joints[k] >= model.joints().size())
-        throw ConfigError(ConfigIssue{ctx.file, at + "/" + std::to_string(k), "joint index out of range",
-                                      "< " + std::to_string(model.joints().size()),
-                                      std::to_string(joints[k]), ""});
-    if (!(ctx.control_period_s > 0.0) || !std::isfinite(ctx.control_period_s))
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "bad control period", "> 0 s",
-                                    num(ctx.control_period_s), ""});
-    for (std::size_t k = 0; k < 4; ++k) joint_[k] = joints[k];
+ private:
+  void do_configure() override {
+    const RobotModel& model = this->model();
+    const zmpctl::PluginSetup& ctx = setup();
+    const std::string at = ctx.pointer() + "/joints";
+    const std::string order_hint = kOrderHint;
+    for (std::size_t k = 0; k < 4; ++k) joint_[k] = joints()[k];
     // The chain may also be listed from the left ankle ([LA, LH, RH, RA], e.g. by a mirrored
     // phase template that swaps "left"/"right"): the law works in the ground frame (x toward the
     // left foot), so it restores the paper's order from the anchors.
@@ -130,24 +120,17 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
       std::swap(joint_[0], joint_[3]);
       std::swap(joint_[1], joint_[2]);
     }
-    dt_s_ = ctx.control_period_s;
-
     check_chain(ctx, at, order_hint);
     read_geometry(ctx, at);
     check_reference_angles(ctx, at);
     check_closure(ctx, at);
-    // For the start from rest (below): the model and the loads that act on it.
-    model_.emplace(model);
-    gravity_ = ctx.environment.gravity_vector();
-    external_force_ = ctx.environment.external_force_n;
-    external_link_ = model.link_index(ctx.environment.external_force_link);
-    configured_ = true;
+    // For the start from rest (below): the loads that act on the model.
+    gravity_ = ctx.environment().gravity_vector();
+    external_force_ = ctx.environment().external_force_n;
+    external_link_ = model.link_index(ctx.environment().external_force_link);
   }
 
-  std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
-
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
-    if (!configured_) return;
+  void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
     const auto& g = params_.gains;
     const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));
     // τ_φ applied on the last tick, eq. (37); joints without a finite previous torque count 0.
@@ -180,12 +163,10 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     blend_ = {};
     t0_s_ = state.t_s;
     first_tick_ = true;
-    started_ = true;
   }
 
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
-                        zmpctl::JointTorques& out) noexcept override {
-    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
+                           zmpctl::JointTorques& out) noexcept override {
     zmpctl::Status status = zmpctl::Status::ok;
     if (!refs.empty()) cop_ref_m_ = refs[0].value;  // P_d; held at its last value otherwise
     else status = zmpctl::Status::not_configured;
@@ -215,11 +196,10 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     }
     if (!finite) return zmpctl::Status::not_finite;
     // eq. (26): τ_f' = P_d − P over one control period; held while the CoP is undefined.
-    if (state.cop_valid && std::isfinite(state.cop_m)) tau_f_ += (p_d - state.cop_m) * dt_s_;
+    if (state.cop_valid && std::isfinite(state.cop_m)) tau_f_ += (p_d - state.cop_m) * dt_s();
     return status;
   }
 
- private:
   ws::Vec4 previous_{};  // torques applied on the tick before entry
   ws::Vec4 blend_{};     // null-space bias, decays with null_space_blend_s
   double t0_s_ = 0.0;
@@ -235,8 +215,8 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
 
   /// RA–RH share the right leg, RH–LH the body, LH–LA the left leg; the feet are the other
   /// links of RA and LA; the right ankle lies toward −x (MODEL.md §0).
-  void check_chain(const zmpctl::SetupContext& ctx, const std::string& at, const std::string& hint) {
-    const RobotModel& model = ctx.model;
+  void check_chain(const zmpctl::PluginSetup& ctx, const std::string& at, const std::string& hint) {
+    const RobotModel& model = ctx.model();
     auto shared = [&](std::size_t a, std::size_t b) {
       const auto& ja = model.joints()[joint_[a]];
       const auto& jb = model.joints()[joint_[b]];
@@ -249,7 +229,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     for (std::size_t k = 0; k < 3; ++k)
       if (link[k] == RobotModel::npos)
         throw ConfigError(ConfigIssue{
-            ctx.file, at, "joints are not the closed chain of Fig. 3",
+            ctx.file(), at, "joints are not the closed chain of Fig. 3",
             std::string(kRole[k]) + " and " + kRole[k + 1] + " sharing a link (" + what[k] + ")",
             "\"" + model.joints()[joint_[k]].name + "\" and \"" + model.joints()[joint_[k + 1]].name +
                 "\" share no link",
@@ -262,7 +242,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     foot_link_[1] = other(3, link[2]);
     if (anchor(model, 0).x >= anchor(model, 3).x)
       throw ConfigError(ConfigIssue{
-          ctx.file, at, "the first joint must be the right ankle",
+          ctx.file(), at, "the first joint must be the right ankle",
           "the right ankle at smaller x than the left ankle (x points to the robot's left, MODEL.md 0)",
           "\"" + model.joints()[joint_[0]].name + "\" at x = " + num(anchor(model, 0).x) + " m, \"" +
               model.joints()[joint_[3]].name + "\" at x = " + num(anchor(model, 3).x) + " m",
@@ -270,20 +250,20 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   }
 
   /// ℓ_B, L, x_f from the anchors in the reference pose (MODEL.md §2.1).
-  void read_geometry(const zmpctl::SetupContext& ctx, const std::string& at) {
-    const RobotModel& model = ctx.model;
+  void read_geometry(const zmpctl::PluginSetup& ctx, const std::string& at) {
+    const RobotModel& model = ctx.model();
     const double half_body = 0.5 * norm(anchor(model, 2) - anchor(model, 1));
     const double leg_r = norm(anchor(model, 1) - anchor(model, 0));
     const double leg_l = norm(anchor(model, 2) - anchor(model, 3));
     const double half_stance = 0.5 * norm(anchor(model, 3) - anchor(model, 0));
     if (!(half_body > 1e-6 && leg_r > 1e-6 && leg_l > 1e-6 && half_stance > 1e-6))
-      throw ConfigError(ConfigIssue{ctx.file, at, "degenerate chain geometry in the robot model",
+      throw ConfigError(ConfigIssue{ctx.file(), at, "degenerate chain geometry in the robot model",
                                     "l_B, L, x_f > 0",
                                     "l_B = " + num(half_body) + ", L = " + num(leg_r) + "/" + num(leg_l) +
                                         ", x_f = " + num(half_stance) + " m",
                                     "check the joint anchors"});
     if (std::abs(leg_r - leg_l) > 1e-6 * std::max(leg_r, leg_l))
-      throw ConfigError(ConfigIssue{ctx.file, at, "the legs differ in length; eq. (35) assumes one L",
+      throw ConfigError(ConfigIssue{ctx.file(), at, "the legs differ in length; eq. (35) assumes one L",
                                     "equal ankle-to-hip distances",
                                     "right " + num(leg_r) + " m, left " + num(leg_l) + " m",
                                     "check the ankle and hip anchors"});
@@ -292,8 +272,8 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
 
   /// θ at q = 0 must be the paper's angles of the reference pose, from the anchors
   /// (MODEL.md §2.2: θ_RA = −a_R, θ_LA = a_L, θ_RH = π/2 + a_B − a_R, θ_LH = π/2 − a_B + a_L).
-  void check_reference_angles(const zmpctl::SetupContext& ctx, const std::string& at) const {
-    const RobotModel& model = ctx.model;
+  void check_reference_angles(const zmpctl::PluginSetup& ctx, const std::string& at) const {
+    const RobotModel& model = ctx.model();
     const Vec2 ra = anchor(model, 0), rh = anchor(model, 1), lh = anchor(model, 2), la = anchor(model, 3);
     const double a_r = std::atan2(-(rh.x - ra.x), rh.y - ra.y);
     const double a_l = std::atan2(-(lh.x - la.x), lh.y - la.y);
@@ -305,7 +285,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
       const double found = j.theta_from_q(0.0);
       if (std::abs(angle_diff(found, expected[k])) > 1e-6)
         throw ConfigError(ConfigIssue{
-            ctx.file, at + "/" + std::to_string(k),
+            ctx.file(), at + "/" + std::to_string(k),
             "joint \"" + j.name + "\" (" + kRole[k] + ") does not measure the paper's angle",
             "theta = " + num(expected[k]) + " rad at q = 0 (reference pose, MODEL.md 2.2)",
             "angle_offset_rad = " + num(found),
@@ -315,8 +295,8 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
 
   /// Moving θ along J (eq. (27)) from the reference pose must keep the left foot where it is
   /// when the kinematics start from the right foot: this checks every angle_sign.
-  void check_closure(const zmpctl::SetupContext& ctx, const std::string& at) const {
-    const RobotModel& model = ctx.model;
+  void check_closure(const zmpctl::PluginSetup& ctx, const std::string& at) const {
+    const RobotModel& model = ctx.model();
     std::array<double, zmpctl::kMaxJoints> theta0{};
     for (std::size_t j = 0; j < model.joints().size() && j < theta0.size(); ++j)
       theta0[j] = model.joints()[j].theta_from_q(0.0);
@@ -341,7 +321,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
       if (gap(flipped) <= tolerance) culprit = model.joints()[joint_[k]].name;
     }
     throw ConfigError(ConfigIssue{
-        ctx.file, at, "the joint angle signs do not match the paper's (MODEL.md 2.2)",
+        ctx.file(), at, "the joint angle signs do not match the paper's (MODEL.md 2.2)",
         "moving along J of eq. (33) keeps the left foot fixed to O(eps^2)",
         "a step of " + num(kEps) + " rad in phi moves the left foot by " + num(g) + " m",
         culprit.empty() ? "check angle_sign of the four joints in the robot file (MODEL.md 2.2 hinge table)"
@@ -351,7 +331,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   /// Potential energy of gravity and the constant external force at the angles @p theta, with
   /// the right foot as base (its pose does not matter for differences). No allocation.
   double potential(const std::array<double, zmpctl::kMaxJoints>& theta) const noexcept {
-    const RobotModel& m = *model_;
+    const RobotModel& m = model();
     zmpctl::LinkPoses poses{};
     zmpctl::forward_kinematics(m, foot_link_[0], zmpctl::Pose2{},
                                std::span<const double>(theta.data(), m.joints().size()), poses);
@@ -368,7 +348,6 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   /// rooted at the right foot (the welded left foot does not move along J, so its own terms
   /// cancel in the sum).
   double holding_tau_phi(const zmpctl::State& state, const ws::Vec4& jac) const noexcept {
-    if (!model_) return 0.0;
     std::array<double, zmpctl::kMaxJoints> th = state.theta_rad;
     constexpr double kH = 1e-6;
     double dv = 0.0;
@@ -386,18 +365,14 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   }
 
   Params params_;
-  std::optional<RobotModel> model_;
   Vec2 gravity_{}, external_force_{};
   std::size_t external_link_ = RobotModel::npos;
   ws::Geometry geometry_{};
   std::array<std::size_t, 4> joint_{};      // model joint indices of [RA, RH, LH, LA]
   std::array<std::size_t, 2> foot_link_{};  // right, left foot links
-  double dt_s_ = 1e-3;
   double phi_d_ = 0.0;      // φ_d, latched at start
   double tau_f_ = 0.0;      // τ_f of eq. (26), m·s
   double cop_ref_m_ = 0.0;  // last P_d
-  bool configured_ = false;
-  bool started_ = false;
 };
 
 }  // namespace

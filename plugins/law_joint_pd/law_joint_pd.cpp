@@ -22,12 +22,11 @@
 
 namespace {
 
-using zmpctl::params::bad;
-using zmpctl::params::number;
-using zmpctl::params::boolean;
+using zmpctl::params::read_boolean;
+using zmpctl::params::read_number;
+using zmpctl::params::read_object;
+using zmpctl::params::read_text;
 
-using zmpctl::ConfigError;
-using zmpctl::ConfigIssue;
 using zmpctl::RobotModel;
 using zmpctl::Vec2;
 
@@ -64,86 +63,60 @@ constexpr const char* kSchema = R"json({
 })json";
 
 struct GravityCompensation {
-  bool enabled = false;
+  bool enabled;
   std::string base_link;
 };
 
 struct Params {
-  double kp = 500.0;  // N·m/rad
-  double kd = 100.0;  // N·m·s/rad
-  bool feedforward = true;
-  bool bumpless = false;
-  double bumpless_tau_s = 0.0;
-  double bumpless_rate_tau_s = 0.05;
+  double kp;  // N·m/rad
+  double kd;  // N·m·s/rad
+  bool feedforward;
+  bool bumpless;
+  double bumpless_tau_s;
+  double bumpless_rate_tau_s;
   GravityCompensation gravity;
 };
 
+// Every key is present: the host fills the schema's defaults.
 Params parse(const nlohmann::json& j) {
-  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
   Params p;
-  p.kp = number(j, "kp", p.kp);
-  p.kd = number(j, "kd", p.kd);
-  p.feedforward = boolean(j, "feedforward", p.feedforward, "");
-  p.bumpless = boolean(j, "bumpless", p.bumpless, "");
-  p.bumpless_tau_s = number(j, "bumpless_tau_s", p.bumpless_tau_s);
-  p.bumpless_rate_tau_s = number(j, "bumpless_rate_tau_s", p.bumpless_rate_tau_s);
-  if (j.contains("gravity_compensation")) {
-    const auto& g = j.at("gravity_compensation");
-    if (!g.is_object()) bad("/gravity_compensation", "bad value", "an object {enabled, base_link}", g);
-    p.gravity.enabled = boolean(g, "enabled", false, "/gravity_compensation");
-    if (g.contains("base_link")) {
-      if (!g.at("base_link").is_string())
-        bad("/gravity_compensation/base_link", "bad value", "a link name (string)", g.at("base_link"));
-      p.gravity.base_link = g.at("base_link").get<std::string>();
-    }
-  }
+  p.kp = read_number(j, "kp");
+  p.kd = read_number(j, "kd");
+  p.feedforward = read_boolean(j, "feedforward");
+  p.bumpless = read_boolean(j, "bumpless");
+  p.bumpless_tau_s = read_number(j, "bumpless_tau_s");
+  p.bumpless_rate_tau_s = read_number(j, "bumpless_rate_tau_s");
+  const auto& g = read_object(j, "gravity_compensation");
+  p.gravity.enabled = read_boolean(g, "enabled", "/gravity_compensation");
+  p.gravity.base_link = read_text(g, "base_link", "/gravity_compensation");
   return p;
 }
 
 constexpr std::array<std::string_view, 1> kReferences = {"angle"};
-
-/// True if @p link is on the child side of @p joint (reached from its child without crossing it).
-bool in_child_subtree(const RobotModel& model, std::size_t joint, std::size_t link) {
-  for (std::size_t guard = 0; guard <= model.links().size(); ++guard) {
-    const std::size_t pj = model.parent_joint_of(link);
-    if (pj == RobotModel::npos) return false;
-    if (pj == joint) return true;
-    link = model.joints()[pj].parent;
-  }
-  return false;
-}
+constexpr zmpctl::LawTraits kTraits{"joint_pd", 1, "one model joint", "use one joint_pd law per joint", kReferences};
 
 class JointPdLaw final : public zmpctl::ControlLaw {
  public:
-  explicit JointPdLaw(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit JointPdLaw(const nlohmann::json& params) : ControlLaw(kTraits), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    const RobotModel& model = ctx.model;
-    if (joints.size() != 1 || joints[0] >= model.joints().size())
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/joints", "joint_pd drives exactly one joint",
-                                    "one model joint", std::to_string(joints.size()) + " joint(s)",
-                                    "use one joint_pd law per joint"});
-    joint_ = joints[0];
-    if (params_.gravity.enabled) configure_gravity(ctx);
-    configured_ = true;
+ private:
+  void do_configure() override {
+    if (params_.gravity.enabled) configure_gravity();
   }
 
-  std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
-
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
-    if (!configured_) return;
+  void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
+    const std::size_t joint_ = joint();
     hold_ = {state.theta_rad[joint_], 0.0};  // used only if no reference sample arrives
     previous_tau_ = previous.tau_nm[joint_];
     t0_s_ = state.t_s;
     bias_ = 0.0;
     rate_bias_ = 0.0;
     first_tick_ = true;
-    started_ = true;
   }
 
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
-                        zmpctl::JointTorques& out) noexcept override {
-    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
+                           zmpctl::JointTorques& out) noexcept override {
+    const std::size_t joint_ = joint();
     zmpctl::Status status = zmpctl::Status::ok;
     if (refs.empty()) status = zmpctl::Status::not_configured;
     const zmpctl::RefSample ref = refs.empty() ? hold_ : refs[0];
@@ -178,46 +151,34 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     return status;
   }
 
- private:
-  void configure_gravity(const zmpctl::SetupContext& ctx) {
-    const RobotModel& model = ctx.model;
-    const std::string at = ctx.pointer + "/params/gravity_compensation/base_link";
-    if (model.joints().size() > zmpctl::kMaxJoints || model.links().size() > zmpctl::kMaxLinks)
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "robot too large for gravity compensation",
-                                    "at most " + std::to_string(zmpctl::kMaxJoints) + " joints and " +
-                                        std::to_string(zmpctl::kMaxLinks) + " links",
-                                    std::to_string(model.joints().size()) + " joints, " +
-                                        std::to_string(model.links().size()) + " links",
-                                    ""});
-    std::string links;
-    for (const auto& l : model.links()) links += (links.empty() ? "" : ", ") + l.name;
+  void configure_gravity() {
+    const RobotModel& model = this->model();
+    const zmpctl::PluginSetup& ctx = setup();
+    const std::string at = ctx.params_pointer("/gravity_compensation/base_link");
     const std::string& name = params_.gravity.base_link;
-    if (name.empty())
-      throw ConfigError(ConfigIssue{ctx.file, at, "gravity compensation needs a base link",
-                                    "one of: " + links, "\"\"",
-                                    "name the link held fixed (the stance foot, or the body for a swing hip)"});
-    base_ = model.link_index(name);
-    if (base_ == RobotModel::npos) {
-      std::vector<std::string> names;
-      for (const auto& l : model.links()) names.push_back(l.name);
-      const std::string best = zmpctl::did_you_mean(name, names);
-      throw ConfigError(ConfigIssue{ctx.file, at, "unknown link", "one of: " + links, "\"" + name + "\"",
-                                    best.empty() ? "" : "did you mean \"" + best + "\"?"});
+    if (name.empty()) {
+      std::string links;
+      for (const auto& l : model.links()) links += (links.empty() ? "" : ", ") + l.name;
+      ctx.fail(at, "gravity compensation needs a base link", "one of: " + links, "\"\"",
+               "name the link held fixed (the stance foot, or the body for a swing hip)");
     }
-    far_is_child_ = !in_child_subtree(model, joint_, base_);
-    model_ = model;  // the law must not outlive a borrowed model; copied once here
-    gravity_ = ctx.environment.gravity_vector();
-    external_force_ = ctx.environment.external_force_n;
-    external_link_ = model.link_index(ctx.environment.external_force_link);
+    base_ = ctx.link(name, at);
+    far_is_child_ = !zmpctl::in_child_subtree(model, joint(), base_);
+    const zmpctl::Environment& env = ctx.environment();
+    gravity_ = env.gravity_vector();
+    external_force_ = env.external_force_n;
+    external_link_ = model.link_index(env.external_force_link);
     external_on_far_side_ = external_link_ != RobotModel::npos &&
                             (external_force_.x != 0.0 || external_force_.y != 0.0) &&
-                            in_child_subtree(model, joint_, external_link_) == far_is_child_;
+                            zmpctl::in_child_subtree(model, joint(), external_link_) == far_is_child_;
   }
 
   /// Static torque τ (conjugate to θ) that holds the far side: it must receive −M, M being the
   /// moment of gravity (and the external force) about the joint. The hinge applies +u to the
   /// child and −u to the parent, and u = s·τ for θ = s·q + c (model.hpp, MODEL.md §2.2).
   double gravity_torque(const zmpctl::State& state) const noexcept {
+    const RobotModel& model_ = model();
+    const std::size_t joint_ = joint();
     zmpctl::LinkPoses poses{};
     zmpctl::forward_kinematics(model_, base_, zmpctl::Pose2{},
                                std::span<const double>(state.theta_rad.data(), model_.joints().size()), poses);
@@ -233,18 +194,14 @@ class JointPdLaw final : public zmpctl::ControlLaw {
   }
 
   Params params_;
-  std::size_t joint_ = 0;
   zmpctl::RefSample hold_{};
   // Gravity compensation (configured only when enabled).
-  RobotModel model_{};
   std::size_t base_ = 0;
   bool far_is_child_ = true;
   Vec2 gravity_{};
   Vec2 external_force_{};
   std::size_t external_link_ = RobotModel::npos;
   bool external_on_far_side_ = false;
-  bool configured_ = false;
-  bool started_ = false;
   bool first_tick_ = false;
   double previous_tau_ = 0.0;
   double bias_ = 0.0;

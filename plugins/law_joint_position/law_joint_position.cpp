@@ -10,17 +10,13 @@
 #include <string>
 #include <string_view>
 
-#include "zmpctl/error.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
 #include "zmpctl/plugin_params.hpp"
 
 namespace {
 
-using zmpctl::params::number;
-
-using zmpctl::ConfigError;
-using zmpctl::ConfigIssue;
+using zmpctl::params::read_number;
 
 constexpr const char* kSchema = R"json({
   "$schema": "http://json-schema.org/draft-07/schema#",
@@ -35,59 +31,44 @@ constexpr const char* kSchema = R"json({
 })json";
 
 struct Params {
-  double kp = 500.0;  // N·m/rad
-  double kd = 30.0;   // N·m·s/rad
+  double kp;  // N·m/rad
+  double kd;  // N·m·s/rad
 };
 
-Params parse(const nlohmann::json& j) {
-  if (!j.is_object())
-    throw ConfigError(ConfigIssue{"", "", "parameters must be an object", "object", j.dump(), ""});
-  return Params{number(j, "kp", 500.0), number(j, "kd", 30.0)};
-}
+// Every key is present: the host fills the schema's defaults.
+Params parse(const nlohmann::json& j) { return Params{read_number(j, "kp"), read_number(j, "kd")}; }
 
 constexpr std::array<std::string_view, 1> kReferences = {"angle"};
+constexpr zmpctl::LawTraits kTraits{"joint_position", 1, "one model joint", "use one joint_position law per joint",
+                                    kReferences};
 
 class JointPositionLaw final : public zmpctl::ControlLaw {
  public:
-  explicit JointPositionLaw(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit JointPositionLaw(const nlohmann::json& params) : ControlLaw(kTraits), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    if (joints.size() != 1 || joints[0] >= ctx.model.joints().size())
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/joints", "joint_position drives exactly one joint",
-                                    "one model joint", std::to_string(joints.size()) + " joint(s)",
-                                    "use one joint_position law per joint"});
-    joint_ = joints[0];
-    configured_ = true;
+ private:
+  void do_configure() override {}
+
+  void do_start(const zmpctl::State& state, const zmpctl::JointTorques& /*previous*/) noexcept override {
+    hold_rad_ = state.theta_rad[joint()];  // used only if no reference sample arrives
   }
 
-  std::span<const std::string_view> reference_names() const noexcept override { return kReferences; }
-
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& /*previous*/) noexcept override {
-    if (!configured_) return;
-    hold_rad_ = state.theta_rad[joint_];  // used only if no reference sample arrives
-    started_ = true;
-  }
-
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
-                        zmpctl::JointTorques& out) noexcept override {
-    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
+                           zmpctl::JointTorques& out) noexcept override {
+    const std::size_t j = joint();
     const double ref = refs.empty() ? hold_rad_ : refs[0].value;
-    const double tau = params_.kp * (ref - state.theta_rad[joint_]) - params_.kd * state.theta_dot_radps[joint_];
-    out.driven[joint_] = true;
+    const double tau = params_.kp * (ref - state.theta_rad[j]) - params_.kd * state.theta_dot_radps[j];
+    out.driven[j] = true;
     if (!std::isfinite(tau)) {
-      out.tau_nm[joint_] = 0.0;
+      out.tau_nm[j] = 0.0;
       return zmpctl::Status::not_finite;
     }
-    out.tau_nm[joint_] = tau;
+    out.tau_nm[j] = tau;
     return refs.empty() ? zmpctl::Status::not_configured : zmpctl::Status::ok;
   }
 
- private:
   Params params_;
-  std::size_t joint_ = 0;
   double hold_rad_ = 0.0;
-  bool configured_ = false;
-  bool started_ = false;
 };
 
 }  // namespace

@@ -24,20 +24,16 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <vector>
 
-#include "zmpctl/error.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/plugin.hpp"
 #include "zmpctl/plugin_params.hpp"
 
 namespace {
 
-using zmpctl::ConfigError;
-using zmpctl::ConfigIssue;
 using zmpctl::params::bad;
-using zmpctl::params::number;
-using zmpctl::params::text;
+using zmpctl::params::read_number;
+using zmpctl::params::read_text;
 
 constexpr const char* kSchema = R"json({
   "$schema": "http://json-schema.org/draft-07/schema#",
@@ -65,80 +61,65 @@ constexpr const char* kSchema = R"json({
 
 struct Params {
   std::string landed_foot;
-  double target_n = 2.0;
-  double ki = 1.0;
-  double max_error_n = 10.0;
-  double kp = 500.0;
-  double kd = 30.0;
+  double target_n;
+  double ki;
+  double max_error_n;
+  double kp;
+  double kd;
   std::string toe_cell, heel_cell;
 };
 
+// Every key is present: the host fills the schema's defaults.
 Params parse(const nlohmann::json& j) {
-  if (!j.is_object()) bad("", "parameters must be an object", "object", j);
   Params p;
-  p.landed_foot = text(j, "landed_foot");
-  p.target_n = number(j, "target_n", 2.0);
-  p.ki = number(j, "ki", 1.0);
-  p.max_error_n = number(j, "max_error_n", 10.0);
+  p.landed_foot = read_text(j, "landed_foot");
+  p.target_n = read_number(j, "target_n");
+  p.ki = read_number(j, "ki");
+  p.max_error_n = read_number(j, "max_error_n");
   if (!(p.max_error_n > 0.0)) bad("/max_error_n", "bad value", "a number > 0 (N)", j.at("max_error_n"));
-  p.kp = number(j, "kp", 500.0);
-  p.kd = number(j, "kd", 30.0);
-  p.toe_cell = text(j, "toe_cell");
-  p.heel_cell = text(j, "heel_cell");
+  p.kp = read_number(j, "kp");
+  p.kd = read_number(j, "kd");
+  p.toe_cell = read_text(j, "toe_cell");
+  p.heel_cell = read_text(j, "heel_cell");
   return p;
 }
 
+constexpr zmpctl::LawTraits kTraits{"landed_load", 1, "one model joint (the stance ankle)",
+                                    "use one landed_load law on the stance ankle", {}};
+
 class LandedLoadLaw final : public zmpctl::ControlLaw {
  public:
-  explicit LandedLoadLaw(const nlohmann::json& params) : params_(parse(params)) {}
+  explicit LandedLoadLaw(const nlohmann::json& params) : ControlLaw(kTraits), params_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    const auto& model = ctx.model;
-    const std::string at = ctx.pointer + "/params";
-    if (joints.size() != 1 || joints[0] >= model.joints().size())
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/joints", "landed_load drives exactly one joint",
-                                    "one model joint (the stance ankle)", std::to_string(joints.size()) + " joint(s)",
-                                    "use one landed_load law on the stance ankle"});
-    if (!(ctx.control_period_s > 0.0) || !std::isfinite(ctx.control_period_s))
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer, "bad control period", "> 0 s",
-                                    zmpctl::params::num(ctx.control_period_s), ""});
-    joint_ = joints[0];
-    dt_s_ = ctx.control_period_s;
+ private:
+  void do_configure() override {
+    const auto& model = this->model();
+    const zmpctl::PluginSetup& ctx = setup();
+    const std::string& ankle = model.joints()[joint()].name;
     const std::size_t npos = zmpctl::RobotModel::npos;
-    std::size_t stance = npos;
-    for (std::size_t f = 0; f < model.feet().size(); ++f)
-      if (model.feet()[f].ankle_joint == joint_) stance = f;
+    const std::size_t stance = ctx.foot_of_ankle(joint());
     if (stance == npos)
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/joints",
-                                    "joint \"" + model.joints()[joint_].name + "\" attaches no foot",
-                                    "the stance ankle (the joint attaching a foot)", "\"" + model.joints()[joint_].name + "\"",
-                                    ""});
+      ctx.fail(ctx.pointer() + "/joints", "joint \"" + ankle + "\" attaches no foot",
+               "the stance ankle (the joint attaching a foot)", "\"" + ankle + "\"");
     // The landed foot: named, or the other one of two.
+    const std::string at = ctx.params_pointer("/landed_foot");
     if (params_.landed_foot.empty()) {
       if (model.feet().size() != 2)
-        throw ConfigError(ConfigIssue{ctx.file, at + "/landed_foot", "no default landed foot",
-                                      "a foot name (the model has " + std::to_string(model.feet().size()) + " feet)",
-                                      "\"\"", "name the landed foot"});
+        ctx.fail(at, "no default landed foot",
+                 "a foot name (the model has " + std::to_string(model.feet().size()) + " feet)", "\"\"",
+                 "name the landed foot");
       landed_ = 1 - stance;
     } else {
-      landed_ = model.foot_index(params_.landed_foot);
-      if (landed_ == npos) {
-        std::vector<std::string> names;
-        for (const auto& f : model.feet()) names.push_back(f.name);
-        const std::string best = zmpctl::did_you_mean(params_.landed_foot, names);
-        throw ConfigError(ConfigIssue{ctx.file, at + "/landed_foot", "unknown foot", "a foot of the model",
-                                      "\"" + params_.landed_foot + "\"", best.empty() ? "" : "did you mean \"" + best + "\"?"});
-      }
+      landed_ = ctx.foot(params_.landed_foot, at);
       if (landed_ == stance)
-        throw ConfigError(ConfigIssue{ctx.file, at + "/landed_foot", "the landed foot is the stance foot",
-                                      "the other foot", "\"" + params_.landed_foot + "\"",
-                                      "name the foot that touched down, not the one joint " + model.joints()[joint_].name + " attaches"});
+        ctx.fail(at, "the landed foot is the stance foot", "the other foot", "\"" + params_.landed_foot + "\"",
+                 "name the foot that touched down, not the one joint " + ankle + " attaches");
     }
-    const std::size_t toe = cell(ctx, params_.toe_cell, "toe_cell", model.feet()[stance].inner_cell);
-    const std::size_t heel = cell(ctx, params_.heel_cell, "heel_cell", model.feet()[stance].outer_cell);
+    const std::size_t toe = cell(params_.toe_cell, "/toe_cell", model.feet()[stance].inner_cell);
+    const std::size_t heel = cell(params_.heel_cell, "/heel_cell", model.feet()[stance].outer_cell);
     if (toe == heel)
-      throw ConfigError(ConfigIssue{ctx.file, at + "/heel_cell", "toe and heel are the same load cell", "two different cells",
-                                    "\"" + model.load_cells()[toe].name + "\" twice", ""});
+      ctx.fail(ctx.params_pointer("/heel_cell"), "toe and heel are the same load cell", "two different cells",
+               "\"" + model.load_cells()[toe].name + "\" twice");
     // s: +1 if the landed foot lies on the T side of the stance foot (reference pose: cell
     // positions are world positions there).
     const auto& cells = model.load_cells();
@@ -147,58 +128,41 @@ class LandedLoadLaw final : public zmpctl::ControlLaw {
     const double x_mid = 0.5 * (cells[toe].position_m.x + cells[heel].position_m.x);
     const double toward_t = cells[toe].position_m.x - cells[heel].position_m.x;
     side_ = (x_landed - x_mid) * toward_t >= 0.0 ? 1.0 : -1.0;
-    configured_ = true;
   }
 
-  std::span<const std::string_view> reference_names() const noexcept override { return {}; }
-
-  void start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
-    if (!configured_) return;
-    const double tau_prev = std::isfinite(previous.tau_nm[joint_]) ? previous.tau_nm[joint_] : 0.0;
-    theta_0_ = state.theta_rad[joint_];
-    tau_i_ = tau_prev + params_.kd * state.theta_dot_radps[joint_];  // bumpless: τ(t0) = τ(t0⁻)
-    started_ = true;
+  void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
+    const std::size_t j = joint();
+    const double tau_prev = std::isfinite(previous.tau_nm[j]) ? previous.tau_nm[j] : 0.0;
+    theta_0_ = state.theta_rad[j];
+    tau_i_ = tau_prev + params_.kd * state.theta_dot_radps[j];  // bumpless: τ(t0) = τ(t0⁻)
   }
 
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
-                        zmpctl::JointTorques& out) noexcept override {
-    if (!configured_ || !started_) return zmpctl::Status::not_configured;
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
+                           zmpctl::JointTorques& out) noexcept override {
     const auto& p = params_;
-    const double theta = state.theta_rad[joint_];
-    const double tau = -p.kd * state.theta_dot_radps[joint_] + p.kp * (theta_0_ - theta) + tau_i_;
+    const std::size_t j = joint();
+    const double theta = state.theta_rad[j];
+    const double tau = -p.kd * state.theta_dot_radps[j] + p.kp * (theta_0_ - theta) + tau_i_;
     const double error = std::clamp(state.feet[landed_].force_n - p.target_n, -p.max_error_n, p.max_error_n);
-    out.driven[joint_] = true;
+    out.driven[j] = true;
     if (!std::isfinite(tau) || !std::isfinite(error)) {
-      out.tau_nm[joint_] = 0.0;
+      out.tau_nm[j] = 0.0;
       return zmpctl::Status::not_finite;
     }
-    out.tau_nm[joint_] = tau;
-    tau_i_ -= side_ * p.ki * error * dt_s_;  // τ_I' = −s K_i (F_L − F_d)
+    out.tau_nm[j] = tau;
+    tau_i_ -= side_ * p.ki * error * dt_s();  // τ_I' = −s K_i (F_L − F_d)
     return zmpctl::Status::ok;
   }
 
- private:
-  std::size_t cell(const zmpctl::SetupContext& ctx, const std::string& name, const char* key, std::size_t fallback) const {
-    if (name.empty()) return fallback;
-    const auto& model = ctx.model;
-    const std::size_t i = model.cell_index(name);
-    if (i == zmpctl::RobotModel::npos) {
-      const std::string best = zmpctl::did_you_mean(name, model.cell_names());
-      throw ConfigError(ConfigIssue{ctx.file, ctx.pointer + "/params/" + key, "unknown load cell",
-                                    "a load cell of the model", "\"" + name + "\"",
-                                    best.empty() ? "" : "did you mean \"" + best + "\"?"});
-    }
-    return i;
+  std::size_t cell(const std::string& name, const char* key, std::size_t fallback) const {
+    return name.empty() ? fallback : setup().cell(name, setup().params_pointer(key));
   }
 
   Params params_;
-  std::size_t joint_ = 0, landed_ = 0;
+  std::size_t landed_ = 0;
   double side_ = 1.0;
-  double dt_s_ = 1e-3;
   double theta_0_ = 0.0;
   double tau_i_ = 0.0;  // τ_I, N·m
-  bool configured_ = false;
-  bool started_ = false;
 };
 
 }  // namespace

@@ -4,8 +4,8 @@
 
 namespace zmpctl::ode {
 
-/// Plain parameters, defaults applied (the host validates against kParamsSchema first, but
-/// fills in top-level defaults only).
+/// Plain parameters, defaults applied (the host validates against kParamsSchema and fills its
+/// defaults, nested ones included, before the backend is created).
 struct OdeParams {
   double physics_step_s = 1e-4;  ///< fixed dWorldStep size; MODEL.md §5 asks for ≤ 0.1 ms
   double erp = 0.2;              ///< global joint error reduction (hinges, welds, plane)

@@ -107,7 +107,11 @@ void RobotBackend::load(const RobotModel& model, const Environment& environment)
   issues.throw_if_any();
   weight_n_ = model.total_mass_kg() * environment.gravity_mps2;
   if (params_.load_cell_max_n == 0.0) params_.load_cell_max_n = 4.0 * weight_n_;
-  socket_ = wire::UdpSocket(bind_);
+}
+
+void RobotBackend::activate() {
+  if (!model_) throw std::runtime_error("robot backend: activate() before load()");
+  if (!socket_.is_open()) socket_ = wire::UdpSocket(bind_);
 }
 
 void RobotBackend::calibrate(const wire::SensorMessage& m, SensorFrame& out) const noexcept {
@@ -226,6 +230,7 @@ bool RobotBackend::watchdog_expired(std::int64_t t_ns) noexcept {
 
 void RobotBackend::reset(const InitialState& initial) {
   if (!model_) throw std::logic_error("robot: reset() called before load()");
+  if (!socket_.is_open()) throw std::logic_error("robot: reset() called before activate() (no UDP socket bound)");
   const RobotModel& m = *model_;
   fault_ = Status::ok;
   fault_kind_ = Fault::none;

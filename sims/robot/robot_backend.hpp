@@ -47,7 +47,10 @@ class RobotBackend final : public Backend {
   RobotBackend(const RobotBackend&) = delete;
   RobotBackend& operator=(const RobotBackend&) = delete;
 
+  /// Checks the model against the calibration and limits; opens nothing (validate calls it).
   void load(const RobotModel& model, const Environment& environment) override;
+  /// Binds the UDP socket (params bind).
+  void activate() override;
   /// The dry read: dry_read_frames plausible frames while sending `disabled`; throws
   /// std::runtime_error naming the faulty sensor otherwise (the run does not start).
   void reset(const InitialState& initial) override;

@@ -73,6 +73,7 @@ struct Rig {
       : backend(make_backend(name)), model(std::move(m)), environment(std::move(env)) {
     REQUIRE(backend);
     backend->load(model, environment);
+    backend->activate();
     h = backend->physics_step_s();
     REQUIRE(h > 0.0);
     command.mode = ActuatorMode::torque;

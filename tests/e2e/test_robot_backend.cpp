@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -129,6 +130,7 @@ nlohmann::json calibrated_params(const FakeRobot& r) {
 std::string refusal(FakeRobot& robot, const nlohmann::json& params, double initial_theta = 0.05) {
   auto b = make(params);
   b->load(single_link(), Environment{});
+  b->activate();
   Streamer s(robot);
   try {
     b->reset(initial(initial_theta));
@@ -148,6 +150,7 @@ TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, 
   auto b = make(calibrated_params(robot));
   CHECK(b->realtime());
   b->load(single_link(), Environment{});
+  b->activate();
   {
     Streamer s(robot);
     b->reset(initial(0.05));
@@ -276,6 +279,7 @@ TEST_CASE("robot backend: the watchdog commands safe mode and names the last goo
   FakeRobot robot;
   auto b = make({{"address", robot.address()}, {"watchdog_s", 0.02}});
   b->load(single_link(), Environment{});
+  b->activate();
   {
     Streamer s(robot);
     b->reset(initial(0.05));
@@ -343,6 +347,7 @@ TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a
   // Nobody there.
   auto b = make({{"address", "127.0.0.1:9"}, {"dry_read_timeout_s", 0.2}});
   b->load(single_link(), Environment{});
+  b->activate();
   CHECK_THROWS_WITH(b->reset(initial(0.05)), doctest::Contains("only 0 of 50 sensor frames within 0.2 s"));
 }
 
@@ -357,4 +362,31 @@ TEST_CASE("robot backend: bad parameters are set-up errors naming the field") {
     CHECK(e.issues().at(0).pointer == "/backends/robot/calibration/encoders/ankel");
     CHECK(e.issues().at(0).hint == "did you mean \"ankle\"?");
   }
+}
+
+TEST_CASE("robot backend: load opens nothing, activate binds; zmpctl validate never binds the UDP port") {
+  // The port is taken by this test: whoever binds it next fails with EADDRINUSE.
+  wire::UdpSocket holder{wire::parse_endpoint("127.0.0.1:0")};
+  const std::string bind = "127.0.0.1:" + std::to_string(holder.local_port());
+  auto b = make({{"bind", bind}});
+  b->load(single_link(), Environment{});  // configure: must not touch the port
+  CHECK_THROWS_WITH(b->activate(), doctest::Contains("cannot bind UDP " + bind));
+  CHECK_THROWS_WITH(b->reset(initial(0.05)), doctest::Contains("before activate()"));
+
+  const char* env_bin = std::getenv("ZMPCTL_BIN");
+  const std::string zmpctl = env_bin ? env_bin : test::binary_path("bin/zmpctl").string();
+  const std::string scenario = test::source_path("configs/scenarios/balance.json").string();
+  const std::string args = " " + scenario + " --backend robot --set backends.robot.bind=" + bind +
+                           " --set backends.robot.dry_read_timeout_s=0.2";
+  std::string output;
+  const int validate_rc = test::run_command(zmpctl + " validate" + args, &output);
+  INFO(output);
+  CHECK(validate_rc == 0);
+  // The control: `run` does bind, so with the port taken it stops before the dry read.
+  const auto out = test::temp_dir("robot-validate-bind");
+  std::string run_output;
+  const int run_rc = test::run_command(zmpctl + " run" + args + " --out " + out.string(), &run_output);
+  INFO(run_output);
+  CHECK(run_rc != 0);
+  CHECK(run_output.find("cannot bind UDP " + bind) != std::string::npos);
 }

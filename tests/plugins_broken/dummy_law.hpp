@@ -13,12 +13,13 @@ namespace zmpctl::test {
 
 class DummyLaw : public ControlLaw {
  public:
-  explicit DummyLaw(const nlohmann::json& /*params*/) {}
-  void configure(const SetupContext& /*ctx*/, std::span<const std::size_t> /*joints*/) override {}
-  std::span<const std::string_view> reference_names() const noexcept override { return {}; }
-  void start(const State& /*state*/, const JointTorques& /*previous*/) noexcept override {}
-  Status update(const State& /*state*/, std::span<const RefSample> /*refs*/,
-                JointTorques& /*out*/) noexcept override {
+  explicit DummyLaw(const nlohmann::json& /*params*/) : ControlLaw(LawTraits{"dummy", 0, "no joints", "", {}}) {}
+
+ protected:
+  void do_configure() override {}
+  void do_start(const State& /*state*/, const JointTorques& /*previous*/) noexcept override {}
+  Status do_update(const State& /*state*/, std::span<const RefSample> /*refs*/,
+                   JointTorques& /*out*/) noexcept override {
     return Status::ok;
   }
 };

@@ -1,9 +1,12 @@
 #pragma once
 /// @file Backend: one interface for every physics engine and for the real robot.
 ///
-/// Lifecycle: create (plugin, params validated by schema) → load(model, environment)
-/// (throws ConfigError / std::runtime_error) → reset(initial) → { read → write → advance }*.
-/// read/write/advance are the per-tick path: they return Status and never throw.
+/// Lifecycle (as ros2_control's configure → activate): create (plugin, params validated by
+/// schema) → load(model, environment): everything that can be checked offline, no side
+/// effects outside the process (throws ConfigError / std::runtime_error) → activate(): acquire
+/// sockets / hardware (called by `run`, never by `validate`) → reset(initial) →
+/// { read → write → advance }*. read/write/advance are the per-tick path: they return Status
+/// and never throw.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -63,6 +66,9 @@ class Backend {
   /// Build the engine model. Throws ConfigError for an environment setting the backend
   /// cannot honour, std::runtime_error for engine failures.
   virtual void load(const RobotModel& model, const Environment& environment) = 0;
+  /// Acquire what a run needs outside the process (bind sockets, open hardware), after load.
+  /// `zmpctl validate` never calls it. Default: nothing to acquire. Throws std::runtime_error.
+  virtual void activate() {}
   /// Place the robot at rest in @p initial. Throws on failure.
   virtual void reset(const InitialState& initial) = 0;
   /// The latest measurement. No allocation, no throw.

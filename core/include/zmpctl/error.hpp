@@ -56,4 +56,7 @@ class IssueList {
 /// The closest candidate to @p word by edit distance, or "" if none is close.
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates);
 
+/// The hint "did you mean \"<closest>\"?" for @p word among @p candidates, "" if none is close.
+std::string did_you_mean_hint(const std::string& word, const std::vector<std::string>& candidates);
+
 }  // namespace zmpctl

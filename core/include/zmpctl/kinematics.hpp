@@ -30,4 +30,8 @@ struct SubtreeInertia {
 SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool child_side,
                                const LinkPoses& poses, Vec2 point) noexcept;
 
+/// True if @p link lies on the child side of @p joint (reached from the joint's child without
+/// crossing the joint).
+bool in_child_subtree(const RobotModel& model, std::size_t joint, std::size_t link) noexcept;
+
 }  // namespace zmpctl

@@ -21,7 +21,7 @@
 
 namespace zmpctl {
 /// Bumped whenever an interface header or the descriptor layout changes.
-inline constexpr std::uint32_t kPluginAbiVersion = 4;  // 2: Backend::fault_message; 3: BackendInfo cells/mass/CoM/counters; 4: State::cop_static_m
+inline constexpr std::uint32_t kPluginAbiVersion = 5;  // 2: Backend::fault_message; 3: BackendInfo cells/mass/CoM/counters; 4: State::cop_static_m; 5: Backend::activate, non-virtual plugin bases (law/estimator/interpolator do_*)
 }  // namespace zmpctl
 
 extern "C" {

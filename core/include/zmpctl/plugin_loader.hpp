@@ -67,9 +67,14 @@ class PluginRegistry {
                          const std::string& file, const std::string& pointer) const;
 
   /// Validate @p params against the plugin's schema (all issues, with JSON pointers under
-  /// @p pointer) and return them with top-level schema defaults filled in.
+  /// @p pointer) and return them with the schema's defaults filled in (fill_defaults). The
+  /// schema is the only place a parameter's default is written: plugins read every key.
   static nlohmann::json validate_params(const PluginInfo& info, const nlohmann::json& params,
                                         const std::string& file, const std::string& pointer);
+
+  /// Add every property's "default" that @p params lacks, recursively into objects that
+  /// are given or defaulted and whose schema lists "properties" (not into array items).
+  static void fill_defaults(const nlohmann::json& schema, nlohmann::json& params);
 
   /// Validate and create. Throws ConfigError for invalid parameters and PluginError when
   /// the plugin's constructor fails (its message is included).

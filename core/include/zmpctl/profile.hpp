@@ -27,6 +27,7 @@
 
 #include "zmpctl/error.hpp"
 #include "zmpctl/interpolator.hpp"
+#include "zmpctl/plugin_params.hpp"
 #include "zmpctl/reference.hpp"
 #include "zmpctl/setup.hpp"
 
@@ -145,14 +146,15 @@ inline double positive_number(const nlohmann::json& j, const char* key, const st
 }
 }  // namespace detail
 
-/// Parse @p params (already schema-validated by the host; missing keys take their defaults).
-/// Throws ConfigError with a pointer relative to the params block on malformed input.
+/// Parse @p params (already schema-validated by the host, which fills the schema's defaults:
+/// every key is present). Throws ConfigError with a pointer relative to the params block on
+/// malformed input.
 inline Params parse_params(const nlohmann::json& params) {
   Params p;
   if (!params.is_object())
     detail::bad_param("", "profile parameters must be an object", "object", params.dump());
-  if (params.contains("segments")) {
-    const auto& segs = params.at("segments");
+  {
+    const auto& segs = params::required(params, "segments");
     if (!segs.is_array() || segs.size() > kMaxSegments)
       detail::bad_param("/segments", "bad segment list",
                         "an array of at most " + std::to_string(kMaxSegments) + " segments",
@@ -183,14 +185,14 @@ inline Params parse_params(const nlohmann::json& params) {
     }
     p.count = segs.size();
   }
-  if (params.contains("then_rate")) {
-    const auto& v = params.at("then_rate");
+  {
+    const auto& v = params::required(params, "then_rate");
     if (!v.is_number() || !std::isfinite(v.get<double>()))
       detail::bad_param("/then_rate", "then_rate is not a number", "a finite number", v.dump());
     p.then_rate = v.get<double>();
   }
-  if (params.contains("then_tau_s")) {
-    const auto& v = params.at("then_tau_s");
+  {
+    const auto& v = params::required(params, "then_tau_s");
     if (!v.is_number() || !(v.get<double>() >= 0.0) || !std::isfinite(v.get<double>()))
       detail::bad_param("/then_tau_s", "then_tau_s must be >= 0", "a number >= 0 (s)", v.dump());
     p.then_tau_s = v.get<double>();
@@ -267,21 +269,20 @@ class Profile {
   std::array<double, kMaxSegments> t_begin_{}, y_begin_{}, y_end_{};
 };
 
-/// A complete Interpolator on a Profile; a plugin only picks the shape. configure() checks
-/// nothing model-specific (a profile is valid for any channel).
+/// A complete Interpolator on a Profile; a plugin only picks the shape (and its name, for
+/// messages). Nothing model-specific to configure (a profile is valid for any channel).
 class ProfileInterpolator : public Interpolator {
  public:
-  ProfileInterpolator(const nlohmann::json& params, ShapeFn shape)
-      : profile_(parse_params(params), shape) {}
-
-  void configure(const SetupContext& /*ctx*/) override {}
-  void start(double t0_s, double y0) noexcept override { profile_.start(t0_s, y0); }
-  RefSample sample(double t_s) const noexcept override { return profile_.sample(t_s); }
-  bool finished(double t_s) const noexcept override { return profile_.finished(t_s); }
+  ProfileInterpolator(const char* name, const nlohmann::json& params, ShapeFn shape)
+      : Interpolator(name), profile_(parse_params(params), shape) {}
 
   const Profile& profile() const noexcept { return profile_; }
 
  private:
+  void do_start(double t0_s, double y0) noexcept override { profile_.start(t0_s, y0); }
+  RefSample do_sample(double t_s) const noexcept override { return profile_.sample(t_s); }
+  bool do_finished(double t_s) const noexcept override { return profile_.finished(t_s); }
+
   Profile profile_;
 };
 

@@ -1,8 +1,12 @@
 #pragma once
-/// @file Runner: owns time. Builds a run from a Scenario (backend, estimator, phase
-/// machine, actuator output — every plugin through the loader), then runs the lockstep
-/// loop of DESIGN.md: read → estimate → phases/laws → actuator limits → write → advance,
-/// recording every tick. Writes log.csv, summary.json and config.resolved.json.
+/// @file Runner: owns time. Owns its Scenario; builds the run from it (host/run_setup.hpp:
+/// plugins, checks, initial posture, log schema) without side effects outside the process,
+/// so that `validate` can build a Runner and stop there. run() activates the backend (binds
+/// sockets, starts the dry read), then ticks the lockstep loop of DESIGN.md, each tick in the
+/// order it happens:
+///   read → estimate → fault / fall checks → phase (exits) → laws → actuator limits →
+///   record → stop conditions → write → advance → pace (host/loop_pacer.hpp)
+/// and writes log.csv, loop.csv, summary.json (host/run_report.hpp) and config.resolved.json.
 #include <atomic>
 #include <filesystem>
 #include <memory>
@@ -13,10 +17,12 @@
 #include "zmpctl/actuator.hpp"
 #include "zmpctl/backend.hpp"
 #include "zmpctl/estimator.hpp"
+#include "zmpctl/host/fall_detector.hpp"
+#include "zmpctl/host/loop_pacer.hpp"
+#include "zmpctl/host/run_setup.hpp"
 #include "zmpctl/loop_stats.hpp"
 #include "zmpctl/phase_machine.hpp"
 #include "zmpctl/plugin_loader.hpp"
-#include "zmpctl/realtime_clock.hpp"
 #include "zmpctl/recorder.hpp"
 #include "zmpctl/scenario.hpp"
 
@@ -36,33 +42,42 @@ struct RunResult {
   double wall_time_s = 0.0;
 };
 
-/// The model as the backend built it (total mass, CoM, links, contact points), as written
-/// to summary.json's backend.model; `compare` checks that every backend built the same one.
-nlohmann::json backend_model_json(const BackendInfo& info);
-
 class Runner {
  public:
-  /// Build everything; throws ConfigError (all issues) or PluginError.
-  Runner(const Scenario& scenario, const PluginRegistry& registry);
+  /// Build everything (configure only: no socket is bound, no hardware touched); throws
+  /// ConfigError (all issues) or PluginError. The runner keeps its own @p scenario.
+  Runner(Scenario scenario, const PluginRegistry& registry);
   ~Runner();
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
 
-  /// Run to the end (or fall/fault/stop request); writes the outputs into @p out_dir
+  /// Start, run to the end (or fall/fault/stop request), write the outputs into @p out_dir
   /// (created). The resolved config is written before the first tick.
   RunResult run(const std::filesystem::path& out_dir);
 
-  /// For tests and benchmarks: start, then tick one control period at a time.
+  /// For tests and benchmarks: activate the backend (once) and reset it to the initial
+  /// posture, then tick one control period at a time.
   void start();
   /// One control tick including the physics sub-steps. Returns false when the run is over.
   bool tick() noexcept;
+
+  const Scenario& scenario() const noexcept { return scenario_; }
   const State& state() const noexcept { return state_; }
   const ActuatorCommand& command() const noexcept { return command_; }
   const Recorder& recorder() const noexcept { return *recorder_; }
   const PhaseMachine& phases() const noexcept { return *phases_; }
-  const LoopStats& loop_stats() const noexcept { return loop_; }
+  const LoopStats& loop_stats() const noexcept { return pacer_->stats(); }
+  const LoopPacer& pacer() const noexcept { return *pacer_; }
   /// True when the loop sleeps to absolute deadlines on the steady clock (realtime backends).
-  bool paced() const noexcept { return paced_; }
+  bool paced() const noexcept { return pacer_->paced(); }
   Backend& backend() noexcept { return *backend_; }
+  const Backend& backend() const noexcept { return *backend_; }
   const BackendInfo& backend_info() const noexcept { return info_; }
+  const std::vector<PluginInfo>& plugins_used() const noexcept { return plugins_used_; }
+  const FaultCounter& faults() const noexcept { return faults_; }
+  const StopCause& stop_cause() const noexcept { return cause_; }
+  double physics_step_s() const noexcept { return physics_dt_; }
+  std::uint64_t ticks() const noexcept { return tick_; }
   const RunResult& result() const noexcept { return result_; }
   nlohmann::json summary() const;
 
@@ -70,16 +85,23 @@ class Runner {
   static std::atomic<bool>& stop_flag() noexcept;
 
  private:
-  void finish(int code, bool fell, std::string message);
+  // The steps of one tick, in order.
+  void read_and_estimate() noexcept;
+  void control() noexcept;
   void record() noexcept;
+  bool stop_condition() noexcept;
+  void write_and_advance() noexcept;
+  void finish_result();
 
-  const Scenario& scenario_;
-  SetupContext ctx_;
+  Scenario scenario_;
+  LogSchema schema_;
   PluginPtr<Backend> backend_;
   PluginPtr<StateEstimator> estimator_;
   std::unique_ptr<PhaseMachine> phases_;
   ActuatorOutput actuator_;
   std::unique_ptr<Recorder> recorder_;
+  std::unique_ptr<LoopPacer> pacer_;
+  FallDetector falls_;
   BackendInfo info_;
   std::vector<PluginInfo> plugins_used_;
 
@@ -88,31 +110,18 @@ class Runner {
   double physics_dt_ = 0.0;
   std::uint64_t max_ticks_ = 0;
   std::uint64_t tick_ = 0;
+  bool activated_ = false;
+  bool first_tick_ = true;  // the first tick resets the estimator and enters the initial phase
   SensorFrame frame_{};
   State state_{};
   JointTorques torques_{}, previous_{};
   ActuatorCommand command_{};
   ContactRequest contacts_{};
   FaultCounter faults_;
-  double unloaded_since_s_ = -1.0;
   std::uint32_t cop_ref_channel_ = 0;
   bool over_ = false;
   RunResult result_;
-  // Where a run-time fault was seen (formatted only after the loop stops).
-  Status stop_status_ = Status::ok;
-  int stop_signal_ = -1;  // index of the signal that failed (column of the log), -1 none
-  double stop_value_ = 0.0;
-
-  // Loop timing (DESIGN.md: real-time backends run on a steady clock with absolute deadlines).
-  void end_tick_timing(std::int64_t written_ns) noexcept;
-  LoopStats loop_;
-  std::unique_ptr<Recorder> loop_log_;  // loop.csv: per logged tick timing
-  bool paced_ = false;
-  RealtimeSetup realtime_{};
-  std::int64_t period_ns_ = 0;
-  std::int64_t wake_ns_ = 0;       // this tick's wake-up (paced) or start (not paced)
-  std::int64_t prev_wake_ns_ = 0;
-  std::int64_t deadline_ns_ = 0;   // the next absolute deadline (paced)
+  StopCause cause_;  // formatted only after the loop stops
 };
 
 }  // namespace zmpctl
