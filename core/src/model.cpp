@@ -235,6 +235,8 @@ std::size_t RobotModel::cell_index(const std::string& n) const noexcept { return
 std::size_t RobotModel::foot_index(const std::string& n) const noexcept { return index_by_name(feet_, n); }
 std::vector<std::string> RobotModel::joint_names() const { return names_of(joints_); }
 std::vector<std::string> RobotModel::cell_names() const { return names_of(cells_); }
+std::vector<std::string> RobotModel::link_names() const { return names_of(links_); }
+std::vector<std::string> RobotModel::foot_names() const { return names_of(feet_); }
 
 double RobotModel::total_mass_kg() const noexcept {
   double m = 0.0;

@@ -92,9 +92,7 @@ struct PhaseMachine::Impl {
       case GuardSpec::Kind::liftoff: {
         node.foot = model.foot_index(g.signal);
         if (node.foot == RobotModel::npos) {
-          std::vector<std::string> feet;
-          for (const auto& f : model.feet()) feet.push_back(f.name);
-          const std::string near = did_you_mean_hint(g.signal, feet);
+          const std::string near = did_you_mean_hint(g.signal, model.foot_names());
           issues.add({file, g.pointer + (g.kind == GuardSpec::Kind::touchdown ? "/touchdown" : "/liftoff"), "unknown foot",
                       "a foot of robot \"" + model.name() + "\"", "\"" + g.signal + "\"",
                       near});

@@ -227,11 +227,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
                                                                                          : ContactMode::unilateral;
     if (robot_ok && s.robot.link_index(e.external_force_link) == RobotModel::npos &&
         (e.external_force_n.x != 0.0 || e.external_force_n.y != 0.0)) {
-      const std::string near = did_you_mean_hint(e.external_force_link, [&] {
-        std::vector<std::string> n;
-        for (const auto& l : s.robot.links()) n.push_back(l.name);
-        return n;
-      }());
+      const std::string near = did_you_mean_hint(e.external_force_link, s.robot.link_names());
       env->error("external_force_link", "unknown link", "a link of robot \"" + s.robot.name() + "\"",
                  "\"" + e.external_force_link + "\"", near);
     }

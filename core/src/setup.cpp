@@ -22,13 +22,6 @@ std::string number_text(double v) {
   return buf;
 }
 
-template <class Items, class NameOf>
-std::vector<std::string> names_of(const Items& items, NameOf name_of) {
-  std::vector<std::string> names;
-  for (const auto& item : items) names.push_back(name_of(item));
-  return names;
-}
-
 }  // namespace
 
 void PluginSetup::bind(const SetupContext& ctx, const char* plugin) {
@@ -74,12 +67,11 @@ std::size_t PluginSetup::cell(const std::string& name, const std::string& at) co
 }
 
 std::size_t PluginSetup::foot(const std::string& name, const std::string& at) const {
-  return found_or_fail(*this, model_->foot_index(name), name, at, "foot",
-                       names_of(model_->feet(), [](const Foot& f) { return f.name; }), "a foot of the model");
+  return found_or_fail(*this, model_->foot_index(name), name, at, "foot", model_->foot_names(), "a foot of the model");
 }
 
 std::size_t PluginSetup::link(const std::string& name, const std::string& at) const {
-  const auto names = names_of(model_->links(), [](const Link& l) { return l.name; });
+  const auto names = model_->link_names();
   return found_or_fail(*this, model_->link_index(name), name, at, "link", names, one_of(names));
 }
 
@@ -88,6 +80,27 @@ std::size_t PluginSetup::foot_of_ankle(std::size_t joint) const noexcept {
   for (std::size_t f = 0; f < model_->feet().size(); ++f)
     if (model_->feet()[f].ankle_joint == joint) foot = f;
   return foot;
+}
+
+PluginSetup::ToeHeel PluginSetup::toe_heel(const std::string& toe_name, const std::string& heel_name,
+                                           std::size_t ankle) const {
+  const RobotModel& m = *model_;
+  const std::size_t foot = foot_of_ankle(ankle);
+  auto resolve = [&](const std::string& name, const char* key, bool toe) {
+    const std::string at = params_pointer(std::string("/") + key);
+    if (!name.empty()) return cell(name, at);
+    if (foot == RobotModel::npos)
+      fail(at, "no default load cell: joint " + quoted(m.joints()[ankle].name) + " attaches no foot", "a load-cell name",
+           "\"\"", "name the cell explicitly");
+    return toe ? m.feet()[foot].inner_cell : m.feet()[foot].outer_cell;
+  };
+  ToeHeel th;
+  th.toe = resolve(toe_name, "toe_cell", true);
+  th.heel = resolve(heel_name, "heel_cell", false);
+  if (th.toe == th.heel)
+    fail(params_pointer("/heel_cell"), "toe and heel are the same load cell", "two different cells",
+         quoted(m.load_cells()[th.toe].name) + " twice");
+  return th;
 }
 
 void ControlLaw::check_joints(std::span<const std::size_t> joints) const {

@@ -142,10 +142,10 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
   // No reference channels: P_d = 0, F_d = 0 as in eq. (4).
   void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
     const auto& g = params_.gains;
-    const std::size_t joint_ = joint();
-    const double theta = state.theta_rad[joint_];
-    const double theta_dot = state.theta_dot_radps[joint_];
-    const double tau_prev = std::isfinite(previous.tau_nm[joint_]) ? previous.tau_nm[joint_] : 0.0;
+    const std::size_t j = joint();
+    const double theta = state.theta_rad[j];
+    const double theta_dot = state.theta_dot_radps[j];
+    const double tau_prev = std::isfinite(previous.tau_nm[j]) ? previous.tau_nm[j] : 0.0;
     // Bumpless start (MODEL.md §1.2, §4): θ_d = θ, τ_f so that τ(t0) = τ(t0⁻).
     theta_d_ = theta;
     tau_f_ = 0.0;
@@ -159,17 +159,17 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
   zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
                            zmpctl::JointTorques& out) noexcept override {
     const auto& g = params_.gains;
-    const std::size_t joint_ = joint();
-    const double theta = state.theta_rad[joint_];
-    const double theta_dot = state.theta_dot_radps[joint_];
+    const std::size_t j = joint();
+    const double theta = state.theta_rad[j];
+    const double theta_dot = state.theta_dot_radps[j];
     const double df = state.cell_force_n[heel_] - state.cell_force_n[toe_];  // F_H − F_T
     const double tau = -g.kd * theta_dot + g.kp * (theta_d_ - theta) + g.kf * tau_f_;  // eq. (4)
-    out.driven[joint_] = true;
+    out.driven[j] = true;
     if (!std::isfinite(tau) || !std::isfinite(df)) {
-      out.tau_nm[joint_] = 0.0;
+      out.tau_nm[j] = 0.0;
       return zmpctl::Status::not_finite;
     }
-    out.tau_nm[joint_] = tau;
+    out.tau_nm[j] = tau;
     tau_f_ += df * dt_s();  // eq. (8), discrete integrator over one control period
     return zmpctl::Status::ok;
   }
@@ -189,15 +189,15 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
   zmpctl::cop_balance::Plant model_plant(std::size_t foot) const {
     const auto& model = this->model();
     const auto& environment = setup().environment();
-    const std::size_t joint_ = joint();
-    const zmpctl::Joint& jt = model.joints()[joint_];
+    const std::size_t j = joint();
+    const zmpctl::Joint& jt = model.joints()[j];
     const bool child_side = !(foot != zmpctl::RobotModel::npos && model.feet()[foot].link == jt.child);
     zmpctl::LinkPoses poses{};
-    const auto sub = zmpctl::subtree_inertia(model, joint_, child_side, poses, jt.anchor_m);
+    const auto sub = zmpctl::subtree_inertia(model, j, child_side, poses, jt.anchor_m);
 
     zmpctl::Vec2 load = sub.mass_kg * environment.gravity_vector();
     const std::size_t ext = model.link_index(environment.external_force_link);
-    if (ext != zmpctl::RobotModel::npos && zmpctl::in_child_subtree(model, joint_, ext) == child_side)
+    if (ext != zmpctl::RobotModel::npos && zmpctl::in_child_subtree(model, j, ext) == child_side)
       load = load + environment.external_force_n;
     const zmpctl::Vec2 arm = sub.com_m - jt.anchor_m;
     zmpctl::cop_balance::Plant p;

@@ -105,9 +105,9 @@ class JointPdLaw final : public zmpctl::ControlLaw {
   }
 
   void do_start(const zmpctl::State& state, const zmpctl::JointTorques& previous) noexcept override {
-    const std::size_t joint_ = joint();
-    hold_ = {state.theta_rad[joint_], 0.0};  // used only if no reference sample arrives
-    previous_tau_ = previous.tau_nm[joint_];
+    const std::size_t j = joint();
+    hold_ = {state.theta_rad[j], 0.0};  // used only if no reference sample arrives
+    previous_tau_ = previous.tau_nm[j];
     t0_s_ = state.t_s;
     bias_ = 0.0;
     rate_bias_ = 0.0;
@@ -116,12 +116,12 @@ class JointPdLaw final : public zmpctl::ControlLaw {
 
   zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> refs,
                            zmpctl::JointTorques& out) noexcept override {
-    const std::size_t joint_ = joint();
+    const std::size_t j = joint();
     zmpctl::Status status = zmpctl::Status::ok;
     if (refs.empty()) status = zmpctl::Status::not_configured;
     const zmpctl::RefSample ref = refs.empty() ? hold_ : refs[0];
-    const double theta = state.theta_rad[joint_];
-    const double theta_dot = state.theta_dot_radps[joint_];
+    const double theta = state.theta_rad[j];
+    const double theta_dot = state.theta_dot_radps[j];
     double tau = params_.kp * (ref.value - theta) +
                  (params_.feedforward ? params_.kd * (ref.rate - theta_dot) : -params_.kd * theta_dot);
     if (params_.gravity.enabled) tau += gravity_torque(state);
@@ -142,12 +142,12 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     if (rate_bias_ != 0.0)
       tau += params_.bumpless_rate_tau_s > 0.0 ? rate_bias_ * std::exp(-age / params_.bumpless_rate_tau_s)
                                                : (age > 0.0 ? 0.0 : rate_bias_);  // 0: only the first tick
-    out.driven[joint_] = true;
+    out.driven[j] = true;
     if (!std::isfinite(tau)) {
-      out.tau_nm[joint_] = 0.0;
+      out.tau_nm[j] = 0.0;
       return zmpctl::Status::not_finite;
     }
-    out.tau_nm[joint_] = tau;
+    out.tau_nm[j] = tau;
     return status;
   }
 
@@ -177,17 +177,17 @@ class JointPdLaw final : public zmpctl::ControlLaw {
   /// moment of gravity (and the external force) about the joint. The hinge applies +u to the
   /// child and −u to the parent, and u = s·τ for θ = s·q + c (model.hpp, MODEL.md §2.2).
   double gravity_torque(const zmpctl::State& state) const noexcept {
-    const RobotModel& model_ = model();
-    const std::size_t joint_ = joint();
+    const RobotModel& m = model();
+    const std::size_t j = joint();
     zmpctl::LinkPoses poses{};
-    zmpctl::forward_kinematics(model_, base_, zmpctl::Pose2{},
-                               std::span<const double>(state.theta_rad.data(), model_.joints().size()), poses);
-    const zmpctl::Joint& jt = model_.joints()[joint_];
+    zmpctl::forward_kinematics(m, base_, zmpctl::Pose2{},
+                               std::span<const double>(state.theta_rad.data(), m.joints().size()), poses);
+    const zmpctl::Joint& jt = m.joints()[j];
     const Vec2 a = poses[jt.child].apply(jt.anchor_m);
-    const auto far = zmpctl::subtree_inertia(model_, joint_, far_is_child_, poses, a);
+    const auto far = zmpctl::subtree_inertia(m, j, far_is_child_, poses, a);
     double moment = zmpctl::cross(far.com_m - a, far.mass_kg * gravity_);
     if (external_on_far_side_)
-      moment += zmpctl::cross(poses[external_link_].apply(model_.links()[external_link_].com_m) - a,
+      moment += zmpctl::cross(poses[external_link_].apply(m.links()[external_link_].com_m) - a,
                               external_force_);
     const double u = far_is_child_ ? -moment : moment;
     return u / jt.angle_sign;

@@ -115,11 +115,7 @@ class LandedLoadLaw final : public zmpctl::ControlLaw {
         ctx.fail(at, "the landed foot is the stance foot", "the other foot", "\"" + params_.landed_foot + "\"",
                  "name the foot that touched down, not the one joint " + ankle + " attaches");
     }
-    const std::size_t toe = cell(params_.toe_cell, "/toe_cell", model.feet()[stance].inner_cell);
-    const std::size_t heel = cell(params_.heel_cell, "/heel_cell", model.feet()[stance].outer_cell);
-    if (toe == heel)
-      ctx.fail(ctx.params_pointer("/heel_cell"), "toe and heel are the same load cell", "two different cells",
-               "\"" + model.load_cells()[toe].name + "\" twice");
+    const auto [toe, heel] = ctx.toe_heel(params_.toe_cell, params_.heel_cell, joint());
     // s: +1 if the landed foot lies on the T side of the stance foot (reference pose: cell
     // positions are world positions there).
     const auto& cells = model.load_cells();
@@ -152,10 +148,6 @@ class LandedLoadLaw final : public zmpctl::ControlLaw {
     out.tau_nm[j] = tau;
     tau_i_ -= side_ * p.ki * error * dt_s();  // τ_I' = −s K_i (F_L − F_d)
     return zmpctl::Status::ok;
-  }
-
-  std::size_t cell(const std::string& name, const char* key, std::size_t fallback) const {
-    return name.empty() ? fallback : setup().cell(name, setup().params_pointer(key));
   }
 
   Params params_;

@@ -370,7 +370,8 @@ TEST_CASE("robot backend: load opens nothing, activate binds; zmpctl validate ne
   const std::string bind = "127.0.0.1:" + std::to_string(holder.local_port());
   auto b = make({{"bind", bind}});
   b->load(single_link(), Environment{});  // configure: must not touch the port
-  CHECK_THROWS_WITH(b->activate(), doctest::Contains("cannot bind UDP " + bind));
+  const std::string cannot_bind = "cannot bind UDP " + bind;
+  CHECK_THROWS_WITH(b->activate(), doctest::Contains(cannot_bind.c_str()));
   CHECK_THROWS_WITH(b->reset(initial(0.05)), doctest::Contains("before activate()"));
 
   const char* env_bin = std::getenv("ZMPCTL_BIN");

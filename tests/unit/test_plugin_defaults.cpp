@@ -50,8 +50,8 @@ std::string create_raw(const zmpctl::PluginInfo& info, const json& params) {
   using DestroyFn = void (*)(void*);
   auto create = reinterpret_cast<CreateFn>(dlsym(lib, "zmpctl_plugin_create"));
   auto destroy = reinterpret_cast<DestroyFn>(dlsym(lib, "zmpctl_plugin_destroy"));
-  REQUIRE(create != nullptr);
-  REQUIRE(destroy != nullptr);
+  const bool symbols = create != nullptr && destroy != nullptr;
+  REQUIRE(symbols);
   std::array<char, 512> error{};
   const std::string text = params.dump();
   void* object = create(text.c_str(), error.data(), error.size());

@@ -86,6 +86,8 @@ class RobotModel {
   std::size_t foot_index(const std::string& name) const noexcept;
   std::vector<std::string> joint_names() const;
   std::vector<std::string> cell_names() const;
+  std::vector<std::string> link_names() const;
+  std::vector<std::string> foot_names() const;
 
   double total_mass_kg() const noexcept;
   /// The joint whose child is @p link, npos for the root (a link that is no joint's child).

@@ -67,6 +67,15 @@ class PluginSetup {
   /// The foot attached by @p joint (its ankle), RobotModel::npos if none.
   std::size_t foot_of_ankle(std::size_t joint) const noexcept;
 
+  /// The toe and heel load cells T and H of paper Sec. II on the foot attached by @p ankle:
+  /// the cells named by the params keys toe_cell / heel_cell (@p toe_name, @p heel_name), or,
+  /// when a name is empty, the foot's inner (T) / outer (H) cell. Throws ConfigError for an
+  /// unknown name, an empty name when @p ankle attaches no foot, and T = H.
+  struct ToeHeel {
+    std::size_t toe = 0, heel = 0;
+  };
+  ToeHeel toe_heel(const std::string& toe_name, const std::string& heel_name, std::size_t ankle) const;
+
  private:
   std::optional<RobotModel> model_;
   Environment environment_;
