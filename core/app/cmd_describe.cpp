@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "zmpctl/host/run_report.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

@@ -3,7 +3,7 @@
 
 #include <cstdio>
 
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl {
 

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 namespace zmpctl {
 

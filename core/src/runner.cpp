@@ -1,6 +1,6 @@
 // The lockstep loop (runner.hpp). Building the run, fall detection, pacing and the report
 // live in their own pieces: run_setup.cpp, fall_detector.cpp, loop_pacer.cpp, run_report.cpp.
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 #include <chrono>
 #include <cmath>

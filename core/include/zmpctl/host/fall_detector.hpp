@@ -7,7 +7,7 @@
 #include <string>
 
 #include "zmpctl/host/run_setup.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/scenario.hpp"
 #include "zmpctl/sensors.hpp"
 #include "zmpctl/state.hpp"
 #include "zmpctl/status.hpp"

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "zmpctl/loop_stats.hpp"
-#include "zmpctl/realtime_clock.hpp"
-#include "zmpctl/recorder.hpp"
+#include "zmpctl/host/loop_stats.hpp"
+#include "zmpctl/host/realtime_clock.hpp"
+#include "zmpctl/host/recorder.hpp"
 
 namespace zmpctl {
 

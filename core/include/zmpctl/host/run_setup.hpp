@@ -12,9 +12,9 @@
 
 #include "zmpctl/backend.hpp"
 #include "zmpctl/estimator.hpp"
-#include "zmpctl/phase_machine.hpp"
-#include "zmpctl/plugin_loader.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/phase_machine.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 namespace zmpctl {
 
