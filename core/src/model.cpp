@@ -36,9 +36,9 @@ std::size_t resolve(JsonReader& r, const std::string& key, const std::vector<T>&
   if (name.empty()) return 0;
   const std::size_t i = index_by_name(items, name);
   if (i == RobotModel::npos) {
-    const std::string near = did_you_mean(name, names_of(items));
+    const std::string near = did_you_mean_hint(name, names_of(items));
     r.error(key, std::string("unknown ") + what, std::string("the name of one of the ") + what + "s",
-            "\"" + name + "\"", near.empty() ? "" : "did you mean \"" + near + "\"?");
+            "\"" + name + "\"", near);
     return 0;
   }
   return i;
@@ -235,6 +235,8 @@ std::size_t RobotModel::cell_index(const std::string& n) const noexcept { return
 std::size_t RobotModel::foot_index(const std::string& n) const noexcept { return index_by_name(feet_, n); }
 std::vector<std::string> RobotModel::joint_names() const { return names_of(joints_); }
 std::vector<std::string> RobotModel::cell_names() const { return names_of(cells_); }
+std::vector<std::string> RobotModel::link_names() const { return names_of(links_); }
+std::vector<std::string> RobotModel::foot_names() const { return names_of(feet_); }
 
 double RobotModel::total_mass_kg() const noexcept {
   double m = 0.0;

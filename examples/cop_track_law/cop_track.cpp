@@ -38,49 +38,44 @@ struct Params {
   double kd, kp, ki, u_max_nm;
 };
 
+// Every key is present: the host fills the schema's defaults (the only place they are written).
 Params parse(const nlohmann::json& j) {
-  using zmpctl::params::number;
-  return Params{number(j, "kd", 30.0), number(j, "kp", 500.0), number(j, "ki", 245.0), number(j, "u_max_nm", 10.0)};
+  using zmpctl::params::read_number;
+  return Params{read_number(j, "kd"), read_number(j, "kp"), read_number(j, "ki"), read_number(j, "u_max_nm")};
 }
+
+constexpr std::array<std::string_view, 1> kRefs{"cop"};  // P_d(t), m
+// The base class checks the joint count, the control period and the call order.
+constexpr zmpctl::LawTraits kTraits{"cop_track", 1, "one ankle", "", kRefs};
 
 class CopTrackLaw final : public zmpctl::ControlLaw {
  public:
-  explicit CopTrackLaw(const nlohmann::json& params) : p_(parse(params)) {}
+  explicit CopTrackLaw(const nlohmann::json& params) : ControlLaw(kTraits), p_(parse(params)) {}
 
-  void configure(const zmpctl::SetupContext& ctx, std::span<const std::size_t> joints) override {
-    if (joints.size() != 1)
-      throw zmpctl::ConfigError(zmpctl::ConfigIssue{ctx.file, ctx.pointer + "/joints", "cop_track drives one joint",
-                                                    "one ankle", std::to_string(joints.size()) + " joints", ""});
-    joint_ = joints[0];
-    dt_s_ = ctx.control_period_s;
-  }
-
-  std::span<const std::string_view> reference_names() const noexcept override { return kRefs; }
+ private:
+  void do_configure() override { joint_ = joint(); }
 
   // Bumpless start: theta_d = theta and u such that tau equals the torque of the last tick.
-  void start(const zmpctl::State& s, const zmpctl::JointTorques& previous) noexcept override {
+  void do_start(const zmpctl::State& s, const zmpctl::JointTorques& previous) noexcept override {
     theta_d_ = s.theta_rad[joint_];
     const double tau_prev = std::isfinite(previous.tau_nm[joint_]) ? previous.tau_nm[joint_] : 0.0;
     u_ = std::clamp(tau_prev + p_.kd * s.theta_dot_radps[joint_], -p_.u_max_nm, p_.u_max_nm);
   }
 
-  zmpctl::Status update(const zmpctl::State& s, std::span<const zmpctl::RefSample> refs,
-                        zmpctl::JointTorques& out) noexcept override {
+  zmpctl::Status do_update(const zmpctl::State& s, std::span<const zmpctl::RefSample> refs,
+                           zmpctl::JointTorques& out) noexcept override {
     const double theta = s.theta_rad[joint_];
     const double tau = -p_.kd * s.theta_dot_radps[joint_] + p_.kp * (theta_d_ - theta) + u_;
     out.driven[joint_] = true;
     out.tau_nm[joint_] = std::isfinite(tau) ? tau : 0.0;
     if (!std::isfinite(tau)) return zmpctl::Status::not_finite;
     // Integrate only with a valid CoP, and not further into the clamp (anti-windup).
-    if (s.cop_valid) u_ = std::clamp(u_ + p_.ki * (refs[0].value - s.cop_m) * dt_s_, -p_.u_max_nm, p_.u_max_nm);
+    if (s.cop_valid) u_ = std::clamp(u_ + p_.ki * (refs[0].value - s.cop_m) * dt_s(), -p_.u_max_nm, p_.u_max_nm);
     return zmpctl::Status::ok;
   }
 
- private:
-  static constexpr std::array<std::string_view, 1> kRefs{"cop"};  // P_d(t), m
   Params p_;
   std::size_t joint_ = 0;
-  double dt_s_ = 1e-3;
   double theta_d_ = 0.0;
   double u_ = 0.0;
 };

@@ -30,27 +30,28 @@ constexpr const char* kSchema = R"json({
 class Smoothstep final : public zmpctl::Interpolator {
  public:
   // The host has validated params against kSchema: "to" and "duration_s" are present.
+  // delay_s is filled from the schema's default by the host.
   explicit Smoothstep(const nlohmann::json& params)
-      : y1_(params.at("to").get<double>()),
+      : Interpolator("smoothstep"),
+        y1_(params.at("to").get<double>()),
         duration_s_(params.at("duration_s").get<double>()),
-        delay_s_(zmpctl::params::number(params, "delay_s", 0.0)) {}
+        delay_s_(zmpctl::params::read_number(params, "delay_s")) {}
 
-  void configure(const zmpctl::SetupContext& /*ctx*/) override {}
-
-  void start(double t0_s, double y0) noexcept override {
+ private:
+  // The base class checks the call order; these may assume start() came first.
+  void do_start(double t0_s, double y0) noexcept override {
     t0_s_ = t0_s;
     y0_ = y0;
   }
 
-  zmpctl::RefSample sample(double t_s) const noexcept override {
+  zmpctl::RefSample do_sample(double t_s) const noexcept override {
     const double s = std::clamp((t_s - t0_s_ - delay_s_) / duration_s_, 0.0, 1.0);
     const double dy = y1_ - y0_;
     return {y0_ + dy * s * s * (3.0 - 2.0 * s), dy * 6.0 * s * (1.0 - s) / duration_s_};
   }
 
-  bool finished(double t_s) const noexcept override { return t_s >= t0_s_ + delay_s_ + duration_s_; }
+  bool do_finished(double t_s) const noexcept override { return t_s >= t0_s_ + delay_s_ + duration_s_; }
 
- private:
   double y1_, duration_s_, delay_s_;
   double t0_s_ = 0.0, y0_ = 0.0;
 };

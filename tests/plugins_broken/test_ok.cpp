@@ -13,10 +13,10 @@ namespace {
 std::atomic<int> g_live_objects{0};
 std::string g_last_params;
 
-class TestOkLaw : public zmpctl::test::DummyLaw {
+class TestOkLaw : public zmpctl::ControlLaw {
  public:
   explicit TestOkLaw(const nlohmann::json& params)
-      : DummyLaw(params), kp_(params.at("kp").get<double>()), kd_(params.at("kd").get<double>()) {
+      : ControlLaw(zmpctl::LawTraits{"test_ok", 1, "one joint", "", {}}), kp_(params.at("kp").get<double>()), kd_(params.at("kd").get<double>()) {
     g_last_params = params.dump();
     ++g_live_objects;
   }
@@ -24,10 +24,15 @@ class TestOkLaw : public zmpctl::test::DummyLaw {
   TestOkLaw(const TestOkLaw&) = delete;
   TestOkLaw& operator=(const TestOkLaw&) = delete;
 
-  zmpctl::Status update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
-                        zmpctl::JointTorques& out) noexcept override {
-    out.tau_nm[0] = -kp_ * state.theta_rad[0] - kd_ * state.theta_dot_radps[0];
-    out.driven[0] = true;
+
+ protected:
+  void do_configure() override {}
+  void do_start(const zmpctl::State& /*state*/, const zmpctl::JointTorques& /*previous*/) noexcept override {}
+  zmpctl::Status do_update(const zmpctl::State& state, std::span<const zmpctl::RefSample> /*refs*/,
+                           zmpctl::JointTorques& out) noexcept override {
+    const std::size_t j = joint();
+    out.tau_nm[j] = -kp_ * state.theta_rad[j] - kd_ * state.theta_dot_radps[j];
+    out.driven[j] = true;
     return zmpctl::Status::ok;
   }
 

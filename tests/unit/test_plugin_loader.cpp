@@ -5,6 +5,7 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
@@ -16,6 +17,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/law.hpp"
+#include "zmpctl/model.hpp"
 #include "zmpctl/plugin.hpp"
 #include "zmpctl/host/plugin_loader.hpp"
 
@@ -125,11 +127,20 @@ class ScopedEnv {
   std::optional<std::string> old_;
 };
 
+/// One tick of a law created from tests/plugins_broken, configured on the one-joint robot and
+/// started: the torque it commands for joint 0 at (θ, θ').
 double update_torque(ControlLaw& law, double theta_rad, double theta_dot_radps) {
+  const auto model =
+      zmpctl::RobotModel::from_file(zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
+  const zmpctl::Environment env;
+  const std::array<std::size_t, 1> joints{0};
+  law.configure(zmpctl::SetupContext{model, env, 1e-3, "test.json", "/law"}, joints);
   zmpctl::State state;
   state.theta_rad[0] = theta_rad;
   state.theta_dot_radps[0] = theta_dot_radps;
   zmpctl::JointTorques out;
+  CHECK(law.update(state, {}, out) == zmpctl::Status::not_configured);  // update before start
+  law.start(state, out);
   const zmpctl::Status status = law.update(state, {}, out);
   CHECK(status == zmpctl::Status::ok);
   CHECK(out.driven[0]);

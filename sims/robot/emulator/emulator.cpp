@@ -11,7 +11,7 @@
 
 #include "zmpctl/backend.hpp"
 #include "zmpctl/clock.hpp"
-#include "zmpctl/host/posture.hpp"
+#include "zmpctl/host/run_setup.hpp"
 #include "zmpctl/robot/protocol.hpp"
 
 namespace zmpctl {
@@ -349,27 +349,18 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
                                    "\"" + sc.backend.plugin + "\" (a real-time backend)",
                                    "pass --backend ode (the emulator plays the robot, backed by a simulation)"));
   m.sim->load(model, sc.environment);
+  m.sim->activate();
   m.physics_s = m.sim->physics_step_s();
   m.period_s = sc.run.control_period_s;
-  const double ratio = m.period_s / m.physics_s;
-  if (!(m.physics_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
+  m.substeps = physics_substeps(m.period_s, m.physics_s);
+  if (m.substeps == 0)
     throw ConfigError(ConfigIssue{sc.file, "/run/control_period_s", "control period is not an integer multiple of the physics step",
                                   "a multiple of " + std::to_string(m.physics_s) + " s", std::to_string(m.period_s), ""});
-  m.substeps = static_cast<std::size_t>(std::round(ratio));
 
   // The initial posture, as the runner computes it (as written, or balanced from the environment).
-  for (std::size_t j = 0; j < m.nj; ++j) {
-    auto it = sc.initial.joint_angles_rad.find(model.joints()[j].name);
-    m.initial.theta_rad[j] = it == sc.initial.joint_angles_rad.end() ? 0.0 : it->second;
-  }
-  m.initial.base_link = model.link_index(sc.initial.base_link);
-  if (m.initial.base_link == RobotModel::npos) m.initial.base_link = model.root_link();
-  if (sc.initial.balanced) {
-    const PostureResult p = balanced_posture(model, sc.environment, m.initial.base_link, m.initial.theta_rad, sc.initial.cop_m);
-    if (!p.converged)
-      throw ConfigError(ConfigIssue{sc.file, "/initial/balanced", "no balanced posture found near the given joint angles", "", "", ""});
-    m.initial.theta_rad = p.theta_rad;
-  }
+  IssueList posture_issues;
+  m.initial = initial_posture(sc, posture_issues);
+  posture_issues.throw_if_any();
   m.sim->reset(m.initial);
   if (m.sim->read(m.frame) != Status::ok) throw std::runtime_error("emulate: the simulator failed its first read");
 
