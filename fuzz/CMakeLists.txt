@@ -27,3 +27,22 @@ target_link_options(fuzz_robot_protocol PRIVATE -fsanitize=fuzzer,address,undefi
 add_executable(fuzz_robot_protocol_seeds make_seeds.cpp ${ZMPCTL_ROOT}/core/src/robot_protocol.cpp)
 target_include_directories(fuzz_robot_protocol_seeds PRIVATE ${ZMPCTL_ROOT}/core/include)
 target_link_libraries(fuzz_robot_protocol_seeds PRIVATE Boost::boost)
+
+# libFuzzer target for the config loader (scenario + robot JSON + --set overrides), the code
+# `zmpctl validate` runs, compiled in so that all of it is instrumented. Seeds: the shipped
+# configs (make_config_seeds).
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+  find_package(nlohmann_json 3.10 REQUIRED)
+endif()
+set(ZMPCTL_CONFIG_SOURCES
+  ${ZMPCTL_ROOT}/core/src/scenario.cpp ${ZMPCTL_ROOT}/core/src/model.cpp ${ZMPCTL_ROOT}/core/src/json_reader.cpp
+  ${ZMPCTL_ROOT}/core/src/json_text.cpp ${ZMPCTL_ROOT}/core/src/phase_templates.cpp ${ZMPCTL_ROOT}/core/src/error.cpp)
+add_executable(fuzz_config fuzz_config.cpp ${ZMPCTL_CONFIG_SOURCES})
+target_include_directories(fuzz_config PRIVATE ${ZMPCTL_ROOT}/core/include ${ZMPCTL_ROOT}/core/src)
+target_link_libraries(fuzz_config PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(fuzz_config PRIVATE ZMPCTL_FUZZ_SCENARIO_FILE="${ZMPCTL_ROOT}/configs/scenarios/fuzz_input.json")
+target_compile_options(fuzz_config PRIVATE -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
+target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer,address,undefined)
+
+add_executable(fuzz_config_seeds make_config_seeds.cpp)
+target_link_libraries(fuzz_config_seeds PRIVATE nlohmann_json::nlohmann_json)

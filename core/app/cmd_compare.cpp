@@ -4,6 +4,7 @@
 // Order: check the inputs (backends, --set, reference) → `zmpctl describe` per backend, and
 // refuse when the models as built differ → `zmpctl run` per backend, and again at half its
 // physics step → comparison.json, report.md, figures/.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -63,6 +64,12 @@ Scenario check_inputs(const CompareOptions& o, std::optional<compare::Reference>
   for (std::size_t i = 0; i < o.backends.size(); ++i) {
     if (o.backends[i].empty())
       issues.add({"--backends", "", "empty backend name", "NAME[,NAME…]", "\"\"", "e.g. --backends ode,simbody"});
+    // A backend names a folder under --out and a --set key: a plain name, never a path.
+    else if (!std::all_of(o.backends[i].begin(), o.backends[i].end(), [](char c) {
+               return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+             }))
+      issues.add({"--backends", "", "invalid backend name", "letters, digits, '_' or '-' (a plugin name)",
+                  "\"" + o.backends[i] + "\"", "`zmpctl plugins` lists the backends"});
     for (std::size_t j = 0; j < i; ++j)
       if (o.backends[j] == o.backends[i])
         issues.add({"--backends", "", "backend \"" + o.backends[i] + "\" named twice", "each backend once", "", ""});
@@ -123,6 +130,12 @@ std::optional<nlohmann::json> read_json(const fs::path& p) {
 void collect(const fs::path& dir, const ChildStatus& st, std::optional<LogTable>& log, nlohmann::json& summary,
              std::string& failure) {
   const auto s = read_json(dir / "summary.json");
+  if (s && s->is_object() && s->contains("complete") && (*s)["complete"] == false) {
+    // Streamed logs of a run that was killed part way: not a result to compare.
+    failure = "interrupted run: summary.json says it did not finish (" + st.describe() + "); see " +
+              (dir / "run.log").string();
+    return;
+  }
   if (fs::exists(dir / "log.csv") && s) {
     try {
       log = LogTable::read_csv(dir / "log.csv");
@@ -152,13 +165,14 @@ int cmd_compare(const CompareOptions& o) {
   }
   const fs::path out = o.out.empty() ? fs::path("out") / ("compare-" + fs::path(o.config).stem().string()) : fs::path(o.out);
   fs::path exe;
+  if (!prepare_output_dir(out, o.out.empty() ? "output directory" : "--out")) return kExitBadInput;
+  for (const auto& b : o.backends)
+    if (!prepare_output_dir(out / b, "backend folder")) return kExitBadInput;
   try {
     exe = self_executable();
-    fs::create_directories(out);
-    for (const auto& b : o.backends) fs::create_directories(out / b);
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
-    return kExitBadInput;
+    std::cerr << "error: cannot find the running executable: " << e.what() << '\n';
+    return kExitInternal;
   }
 
   // Model check: each backend's model as built, from `zmpctl describe` (load + reset, no run).
@@ -272,7 +286,7 @@ int cmd_compare(const CompareOptions& o) {
     if (s == "cop" || s == "phi" || s.rfind("q.", 0) == 0) plotted.push_back(s);
   ctx.figures = draw_compare_figures(out, runs, reference ? &*reference : nullptr, plotted, ctx.figures_note);
   try {
-    write_text(out / "comparison.json", compare::to_json(c, runs, ctx).dump(2) + "\n");
+    write_text(out / "comparison.json", compare::to_json(c, runs, ctx).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     write_text(out / "report.md", compare::report_markdown(c, runs, ctx));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -48,7 +48,7 @@ int cmd_describe(const RunOptions& options) {
                   {"physics_step_s", runner->backend().realtime() ? nlohmann::json(nullptr) : nlohmann::json(info.physics_step_s)},
                   {"warnings", info.warnings},
                   {"model", backend_model_json(info)}};
-  std::cout << j.dump(2) << '\n';
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   return kExitOk;
 }
 

@@ -12,7 +12,7 @@ int cmd_plugins(bool json) {
     for (const auto& p : registry.plugins())
       out.push_back({{"name", p.name}, {"kind", p.kind}, {"version", p.version}, {"summary", p.summary},
                      {"path", p.path.string()}, {"capabilities", p.capabilities}, {"params_schema", p.params_schema}});
-    std::cout << out.dump(2) << '\n';
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
     std::cout << "search path:";
     for (const auto& d : registry.search_path()) std::cout << ' ' << d.string();

@@ -1,3 +1,5 @@
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 
@@ -38,6 +40,7 @@ int cmd_run(const RunOptions& options) {
   }
   const std::filesystem::path out =
       options.out.empty() ? std::filesystem::path("out") / std::filesystem::path(options.config).stem() : std::filesystem::path(options.out);
+  if (!prepare_output_dir(out, options.out.empty() ? "output directory" : "--out")) return kExitBadInput;
   try {
     const RunResult r = runner->run(out);
     std::cout << "zmpctl run: " << options.config << " on " << runner->backend_info().name << " ("
@@ -66,10 +69,20 @@ int cmd_validate(const RunOptions& options) {
     lo.backend = options.backend;
     lo.collect = &issues;
     const Scenario scenario = load_scenario(options.config, lo);
+    std::string work;  // the cost of the run, announced
     if (scenario.robot_loaded) {
       const PluginRegistry registry;
       try {
-        const Runner runner(scenario, registry);
+        Runner runner(scenario, registry);
+        const double ticks = std::ceil(scenario.run.duration_s / scenario.run.control_period_s);
+        char buf[160];
+        if (runner.backend().realtime())
+          std::snprintf(buf, sizeof buf, "%.4g ticks in real time (%.4g s)", ticks, scenario.run.duration_s);
+        else
+          std::snprintf(buf, sizeof buf, "%.4g ticks x %.4g physics steps of %g s", ticks,
+                        std::round(scenario.run.control_period_s / runner.backend().physics_step_s()),
+                        runner.backend().physics_step_s());
+        work = buf;
       } catch (const ConfigError& e) {
         for (const auto& i : e.issues()) {
           bool dup = false;
@@ -80,7 +93,7 @@ int cmd_validate(const RunOptions& options) {
     }
     issues.throw_if_any();
     std::cout << options.config << ": ok (backend " << scenario.backend_name << ", " << scenario.phases.size()
-              << " phase" << (scenario.phases.size() == 1 ? "" : "s") << ")\n";
+              << " phase" << (scenario.phases.size() == 1 ? "" : "s") << (work.empty() ? "" : ", " + work) << ")\n";
     return kExitOk;
   } catch (const std::exception& e) {
     return report_setup_error(e);

@@ -1,11 +1,28 @@
 #pragma once
-// The zmpctl subcommands. Each returns the process exit code (0 ok, 1 fell/fault, 2 bad input).
+// The zmpctl subcommands. Each returns the process exit code (0 ok, 1 fell/fault, 2 bad input,
+// 3 internal error; docs/exit_codes.md).
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "zmpctl/emulator.hpp"
 
 namespace zmpctl::app {
+
+/// An exception no command expected: a bug, reported as such (main.cpp).
+constexpr int kExitInternal = 3;
+
+/// Make @p dir usable as an output directory (created if missing). On failure prints
+/// "error: OPTION DIR: why; hint" and returns false; the caller exits 2 (bad input).
+bool prepare_output_dir(const std::filesystem::path& dir, const std::string& option);
+
+/// Whether the run in @p dir finished writing its outputs: its summary.json exists and does not
+/// say "complete": false (a run killed part way leaves none, or the one written at its start).
+struct RunCompleteness {
+  bool complete = false;
+  std::string why;  ///< when not complete, or when stopped by a signal: what happened, for the user
+};
+RunCompleteness run_completeness(const std::filesystem::path& dir);
 
 struct RunOptions {
   std::string config;

@@ -1,7 +1,9 @@
 // zmpctl: compose a ZMP-feedback controller from JSON plugins and run it on a backend.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 
 #include "commands.hpp"
@@ -84,6 +86,19 @@ int main(int argc, char** argv) {
   emulate->add_option("--command-timeout-ms", command_timeout_ms, "no valid command this long: zero torque");
   emulate->add_option("--rt-priority", emu.emulator.realtime_priority, "SCHED_FIFO priority when permitted (0: normal scheduling)");
 
+  // An unknown command is named (CLI11 would only say that an argument was not expected).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const auto* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      const std::string near = zmpctl::did_you_mean(argv[1], names);
+      std::cerr << "error: unknown command \"" << argv[1] << "\"; expected one of " << list
+                << (near.empty() ? std::string("; see zmpctl --help") : "; did you mean \"" + near + "\"?") << '\n';
+      return zmpctl::kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,19 +107,40 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  if (*run) return zmpctl::app::cmd_run(run_opts);
-  if (*validate) return zmpctl::app::cmd_validate(validate_opts);
-  if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
-  if (*describe) return zmpctl::app::cmd_describe(describe_opts);
-  if (*compare) return zmpctl::app::cmd_compare(cmp);
-  if (*emulate) {
-    emu.emulator.delay_s = delay_ms * 1e-3;
-    emu.emulator.jitter_s = jitter_ms * 1e-3;
-    emu.emulator.command_timeout_s = command_timeout_ms * 1e-3;
-    // Given but not > 0: let the option check report it (negative means "never" only by default).
-    if (emulate->count("--die-after-s") > 0 && !(emu.emulator.die_after_s > 0.0)) emu.emulator.die_after_s = 0.0;
-    return zmpctl::app::cmd_emulate(emu);
+  auto dispatch = [&]() -> int {
+    if (*run) return zmpctl::app::cmd_run(run_opts);
+    if (*validate) return zmpctl::app::cmd_validate(validate_opts);
+    if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
+    if (*describe) return zmpctl::app::cmd_describe(describe_opts);
+    if (*compare) return zmpctl::app::cmd_compare(cmp);
+    if (*emulate) {
+      emu.emulator.delay_s = delay_ms * 1e-3;
+      emu.emulator.jitter_s = jitter_ms * 1e-3;
+      emu.emulator.command_timeout_s = command_timeout_ms * 1e-3;
+      // Given but not > 0: let the option check report it (negative means "never" only by default).
+      if (emulate->count("--die-after-s") > 0 && !(emu.emulator.die_after_s > 0.0)) emu.emulator.die_after_s = 0.0;
+      return zmpctl::app::cmd_emulate(emu);
+    }
+    if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
+    return zmpctl::kExitBadInput;
+  };
+  // Every command turns its failures into a message and an exit code; this is the last line
+  // of defence, so that no exception ever ends the process with a raw abort.
+  try {
+    return dispatch();
+  } catch (const zmpctl::ConfigError& e) {
+    return zmpctl::app::report_setup_error(e);
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "error: " << e.path1().string() << ": " << e.code().message() << '\n';
+    return zmpctl::kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "error: out of memory\n";
+    return zmpctl::app::kExitInternal;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << " (a bug in zmpctl; please report it with the command line)\n";
+    return zmpctl::app::kExitInternal;
+  } catch (...) {
+    std::cerr << "internal error: unknown exception (a bug in zmpctl; please report it with the command line)\n";
+    return zmpctl::app::kExitInternal;
   }
-  if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
-  return zmpctl::kExitBadInput;
 }

@@ -356,7 +356,7 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
   m.nj = model.joints().size();
   m.nc = model.load_cells().size();
 
-  m.sim = registry.create<Backend>(sc.backend.plugin, sc.backend.params, sc.file, sc.backend.pointer);
+  m.sim = registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, sc.file, sc.backend.pointer, sc.backend.pointer);
   if (m.sim->realtime())
     throw ConfigError(option_issue("--backend", "the emulator needs a simulator backend", "a simulator such as ode",
                                    "\"" + sc.backend.plugin + "\" (a real-time backend)",

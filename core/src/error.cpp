@@ -60,7 +60,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 std::string did_you_mean(const std::string& word, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = static_cast<std::size_t>(-1);
+  // Names are short; a hostile one must not cost (n+1)(m+1) memory and time.
+  constexpr std::size_t kLongest = 128;
+  if (word.size() > kLongest) return "";
   for (const auto& c : candidates) {
+    if (c.size() > kLongest) continue;
     const std::size_t d = edit_distance(word, c);
     if (d < best_d) {
       best_d = d;

@@ -191,7 +191,7 @@ void JsonReader::finish() {
     std::string known;
     for (const auto& k : known_) known += (known.empty() ? "" : ", ") + k;
     issues_.add({file_, pointer_of(it.key()), "unknown key", "", "",
-                 near.empty() ? "remove it; keys allowed here: " + known
+                 near.empty() ? (known.empty() ? "remove it; no keys are allowed here" : "remove it; keys allowed here: " + known)
                               : "did you mean \"" + near + "\"?"});
   }
 }

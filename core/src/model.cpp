@@ -2,10 +2,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "json_reader.hpp"
+#include "json_text.hpp"
 
 namespace zmpctl {
 
@@ -42,6 +43,19 @@ std::size_t resolve(JsonReader& r, const std::string& key, const std::vector<T>&
     return 0;
   }
   return i;
+}
+
+/// Names of links, joints, cells and feet become CSV columns ("q.<joint>"), dotted --set keys
+/// and signal names ("foot.<foot>.cop"): letters, digits, '_' and '-' only.
+std::string checked_name(JsonReader& r) {
+  std::string name = r.string("name", std::nullopt);
+  const bool plain = !name.empty() && name.size() <= 64 && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!plain && r.has("name") && r.raw("name")->is_string())
+    r.error("name", "invalid name", "1 to 64 letters, digits, '_' or '-'", detail::describe_json(*r.raw("name")),
+            "names become log columns (q.<joint>) and --set keys; e.g. \"hip_left\"");
+  return name;
 }
 
 }  // namespace
@@ -83,7 +97,7 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     for (std::size_t i = 0; i < links->size(); ++i) {
       JsonReader r((*links)[i], file, root.pointer_of("links") + "/" + std::to_string(i), issues);
       Link l;
-      l.name = r.string("name", std::nullopt);
+      l.name = checked_name(r);
       l.mass_kg = r.number("mass_kg", std::nullopt, Range::positive(), "masses are in kg and must be > 0");
       l.inertia_kgm2 = r.number("inertia_kgm2", std::nullopt, Range::positive(), "inertia about the CoM in kg m^2");
       l.com_m = r.vec2("com_m", std::nullopt);
@@ -95,6 +109,9 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     check_unique("links", names_of(m.links_));
   }
   if (!issues.empty()) {
+    // The rest refers to the links by name: stop here, without calling the keys not read
+    // yet unknown (one bad value, one error).
+    for (const char* later : {"joints", "load_cells", "feet"}) root.allow(later);
     root.finish();
     issues.throw_if_any();
   }
@@ -103,7 +120,7 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     for (std::size_t i = 0; i < joints->size(); ++i) {
       JsonReader r((*joints)[i], file, root.pointer_of("joints") + "/" + std::to_string(i), issues);
       Joint j;
-      j.name = r.string("name", std::nullopt);
+      j.name = checked_name(r);
       j.parent = resolve(r, "parent", m.links_, "link");
       j.child = resolve(r, "child", m.links_, "link");
       j.anchor_m = r.vec2("anchor_m", std::nullopt);
@@ -132,7 +149,7 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     for (std::size_t i = 0; i < cells->size(); ++i) {
       JsonReader r((*cells)[i], file, root.pointer_of("load_cells") + "/" + std::to_string(i), issues);
       LoadCell c;
-      c.name = r.string("name", std::nullopt);
+      c.name = checked_name(r);
       c.link = resolve(r, "link", m.links_, "link");
       c.position_m = r.vec2("position_m", std::nullopt);
       r.allow("description");
@@ -146,7 +163,7 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     for (std::size_t i = 0; i < feet->size(); ++i) {
       JsonReader r((*feet)[i], file, root.pointer_of("feet") + "/" + std::to_string(i), issues);
       Foot f;
-      f.name = r.string("name", std::nullopt);
+      f.name = checked_name(r);
       f.link = resolve(r, "link", m.links_, "link");
       f.inner_cell = resolve(r, "inner_cell", m.cells_, "load cell");
       f.outer_cell = resolve(r, "outer_cell", m.cells_, "load cell");
@@ -217,16 +234,9 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
 }
 
 RobotModel RobotModel::from_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(ConfigIssue{path, "", "cannot open robot description", "a readable JSON file",
-                                         "no such file", "check the path (relative paths are relative to the scenario file)"});
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(ConfigIssue{path, "", "invalid JSON", "a JSON document", e.what(), ""});
-  }
-  return from_json(doc, path);
+  const std::string text =
+      detail::read_config_file(path, "check the path (relative paths are relative to the scenario file)");
+  return from_json(detail::parse_strict(text, path), path);
 }
 
 std::size_t RobotModel::joint_index(const std::string& n) const noexcept { return index_by_name(joints_, n); }

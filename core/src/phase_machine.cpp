@@ -34,17 +34,25 @@ struct LawRuntime {
   std::array<RefSample, kMaxReferences> samples{};
 };
 
+/// A step counts only when the swing foot really rose at least this high above the ground
+/// since the phase was entered (and was unloaded, and is loaded again); a guard's own
+/// min_height_m may ask for more.
+constexpr double kStepClearance_m = 0.005;
+
 struct ExitRuntime {
   std::uint32_t target = PhaseMachine::kEnd;
   std::uint32_t guard = 0;
-  bool touchdown = false;  // the guard tests a touchdown: taking this exit completes a step
+  // The guard tests a touchdown of this foot: taking the exit completes a step, if the foot
+  // really lifted and landed (an "any" with a timeout may be taken without either).
+  std::size_t touchdown_foot = RobotModel::npos;
+  double clearance_m = kStepClearance_m;
 };
 
-bool has_touchdown(const GuardSpec& g) {
-  if (g.kind == GuardSpec::Kind::touchdown) return true;
+const GuardSpec* first_touchdown(const GuardSpec& g) {
+  if (g.kind == GuardSpec::Kind::touchdown) return &g;
   for (const auto& c : g.children)
-    if (has_touchdown(c)) return true;
-  return false;
+    if (const GuardSpec* t = first_touchdown(c)) return t;
+  return nullptr;
 }
 
 struct PhaseRuntime {
@@ -283,7 +291,10 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
       ExitRuntime ex;
       ex.target = es.to == "end" ? kEnd : phase_index(es.to);
       ex.guard = impl_->add_guard(es.when, sc, ps, rt, file, issues);
-      ex.touchdown = has_touchdown(es.when);
+      if (const GuardSpec* t = first_touchdown(es.when)) {
+        ex.touchdown_foot = model.foot_index(t->signal);
+        ex.clearance_m = std::max(kStepClearance_m, t->min_height_m);
+      }
       rt.exits.push_back(ex);
     }
     for (std::size_t f = 0; f < model.feet().size(); ++f) rt.weld.weld[f] = ps.weld_all_loaded;
@@ -383,7 +394,9 @@ Status PhaseMachine::step(const State& state, const JointTorques& previous, Join
   const double elapsed = state.t_s - entered_s_;
   for (const auto& e : phase->exits)
     if (impl_->eval(e.guard, state, elapsed, *phase)) {
-      if (e.touchdown) ++steps_;
+      if (const std::size_t f = e.touchdown_foot; f != RobotModel::npos && impl_->was_unloaded[f] &&
+                                                   impl_->max_height[f] >= e.clearance_m && state.feet[f].loaded)
+        ++steps_;
       enter(e.target, state, previous);
       if (current_ == kEnd) return Status::ok;
       phase = &impl_->phases[current_];

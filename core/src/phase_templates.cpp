@@ -4,6 +4,7 @@
 #include <set>
 
 #include "json_reader.hpp"
+#include "json_text.hpp"
 
 namespace zmpctl::detail {
 
@@ -48,6 +49,8 @@ void mirror_guard(nlohmann::json& g) {
   if (!g.is_object()) return;
   if (g.contains("signal") && g["signal"].is_string() && is_lateral_signal(g["signal"].get<std::string>())) {
     const bool above = g.contains("above"), below = g.contains("below");
+    // A threshold that is not a number stays as written: the guard reader reports it.
+    if ((above && !g["above"].is_number()) || (below && !g["below"].is_number())) return;
     if (above && !below) {
       g["below"] = -g["above"].get<double>();
       g.erase("above");
@@ -122,6 +125,11 @@ nlohmann::json expand_phase_templates(const nlohmann::json& phases, const std::s
     if (in_progress.count(name)) {
       issues.add({file, ptr + "/base", "phase templates form a cycle", "a base that does not lead back to this phase",
                   "\"" + base + "\"", "break the cycle"});
+      return nlohmann::json::object();
+    }
+    if (in_progress.size() >= kMaxJsonDepth) {
+      issues.add({file, ptr + "/base", "chain of phase templates too long",
+                  "at most " + std::to_string(kMaxJsonDepth) + " phases each based on the next", "more", ""});
       return nlohmann::json::object();
     }
     in_progress.insert(name);

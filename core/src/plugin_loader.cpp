@@ -595,7 +595,11 @@ const PluginInfo& PluginRegistry::find(const std::string& kind, const std::strin
 
 json PluginRegistry::validate_params(const PluginInfo& info, const json& params,
                                      const std::string& file, const std::string& pointer) {
-  const std::string base = pointer + "/params";
+  return validate_params_at(info, params, file, pointer + "/params");
+}
+
+json PluginRegistry::validate_params_at(const PluginInfo& info, const json& params,
+                                        const std::string& file, const std::string& base) {
   const json given = params.is_null() ? json::object() : params;
   if (!given.is_object()) {
     throw ConfigError(ConfigIssue{file, base, "params of " + in_quotes(info.name) + " must be an object",
@@ -658,7 +662,13 @@ json PluginRegistry::validate_params(const PluginInfo& info, const json& params,
 void* PluginRegistry::create_raw(const PluginInfo& info, const json& params,
                                  const std::string& file, const std::string& pointer,
                                  PluginDeleter& deleter) {
-  const json full = validate_params(info, params, file, pointer);
+  return create_raw_at(info, params, file, pointer + "/params", deleter);
+}
+
+void* PluginRegistry::create_raw_at(const PluginInfo& info, const json& params,
+                                    const std::string& file, const std::string& params_pointer,
+                                    PluginDeleter& deleter) {
+  const json full = validate_params_at(info, params, file, params_pointer);
   const Loaded loaded = load_plugin(info.path);
   const zmpctl_plugin_descriptor& d = *loaded.descriptor;
   if (!d.name || info.name != d.name || !d.kind || info.kind != d.kind) {

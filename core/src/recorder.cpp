@@ -1,15 +1,60 @@
 #include "zmpctl/recorder.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <stdexcept>
 
 namespace zmpctl {
 
+namespace {
+constexpr std::size_t kNumberBytes = 24;  // "%.10g" of a double, with the comma: at most 18
+constexpr std::size_t kBatchBytes = 1u << 20;
+
+// Write all of [p, p + n) or set @p error.
+bool write_all(int fd, const char* p, std::size_t n, const std::string& path, std::string& error) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      error = "error writing " + path + ": " + std::strerror(errno);
+      return false;
+    }
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+  return true;
+}
+}  // namespace
+
 Recorder::Recorder(std::vector<std::string> columns, std::size_t capacity_rows)
-    : names_(std::move(columns)), labels_(names_.size()), capacity_(capacity_rows) {
-  data_.assign(capacity_ * names_.size(), 0.0);  // touch every page now, not during the run
+    : names_(std::move(columns)), labels_(names_.size()), wanted_rows_(capacity_rows) {}
+
+Recorder::~Recorder() {
+  try {
+    close();
+  } catch (...) {
+  }
+}
+
+void Recorder::allocate() {
+  // Touch every page now, not during the run. Not in the constructor: `validate` builds a
+  // Runner without running it, and must not allocate in proportion to run.duration_s.
+  if (capacity_ != wanted_rows_) {
+    data_.assign(wanted_rows_ * names_.size(), 0.0);
+    capacity_ = wanted_rows_;
+  }
+  rows_ = 0;
+  dropped_ = 0;
+  published_.store(0);
+  written_.store(0);
 }
 
 std::size_t Recorder::column(const std::string& name) const {
@@ -20,26 +65,109 @@ std::size_t Recorder::column(const std::string& name) const {
 
 void Recorder::set_labels(std::size_t col, std::vector<std::string> labels) { labels_.at(col) = std::move(labels); }
 
+std::size_t Recorder::line_bytes() const noexcept {
+  std::size_t n = 1;
+  for (std::size_t c = 0; c < names_.size(); ++c) {
+    std::size_t widest = kNumberBytes;
+    for (const auto& l : labels_[c]) widest = std::max(widest, l.size() + 2);
+    n += widest;
+  }
+  return n;
+}
+
+char* Recorder::format_row(std::size_t r, char* out) const noexcept {
+  const double* row_data = row(r);
+  for (std::size_t c = 0; c < names_.size(); ++c) {
+    if (c) *out++ = ',';
+    const double v = row_data[c];
+    if (!labels_[c].empty()) {
+      if (v >= 0.0 && v < static_cast<double>(labels_[c].size())) {
+        const std::string& l = labels_[c][static_cast<std::size_t>(v)];
+        std::memcpy(out, l.data(), l.size());
+        out += l.size();
+      } else {
+        *out++ = '?';
+      }
+    } else if (std::isnan(v)) {
+      std::memcpy(out, "nan", 3);
+      out += 3;
+    } else {
+      out += std::snprintf(out, kNumberBytes, "%.10g", v);
+    }
+  }
+  *out++ = '\n';
+  return out;
+}
+
+void Recorder::stream_to(const std::filesystem::path& path, double flush_period_s) {
+  close();
+  path_ = path.string();
+  flush_period_s_ = flush_period_s;
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error("cannot write " + path_ + ": " + std::strerror(errno));
+  std::string header;
+  for (std::size_t c = 0; c < names_.size(); ++c) header += (c ? "," : "") + names_[c];
+  header += '\n';
+  error_.clear();
+  if (!write_all(fd_, header.data(), header.size(), path_, error_)) {
+    ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(error_);
+  }
+  buffer_.assign(std::max(kBatchBytes, 2 * line_bytes()), '\0');
+  written_.store(0);
+  stop_ = false;
+  writer_ = std::thread([this] { writer_loop(); });
+}
+
+void Recorder::writer_loop() {
+  const auto period = std::chrono::duration<double>(flush_period_s_);
+  const std::size_t line = line_bytes();
+  bool stopping = false;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      wake_.wait_for(lock, period, [&] { return stop_; });
+      stopping = stop_;
+    }
+    // Every row published so far, in batches of whole lines, each batch one write(2).
+    const std::size_t published = published_.load(std::memory_order_acquire);
+    std::size_t next = written_.load(std::memory_order_relaxed);
+    while (next < published && error_.empty()) {
+      char* p = buffer_.data();
+      char* const end = buffer_.data() + buffer_.size();
+      while (next < published && static_cast<std::size_t>(end - p) >= line) p = format_row(next++, p);
+      if (!write_all(fd_, buffer_.data(), static_cast<std::size_t>(p - buffer_.data()), path_, error_)) break;
+      written_.store(next, std::memory_order_release);
+    }
+    if (stopping) return;
+  }
+}
+
+void Recorder::close() {
+  if (!writer_.joinable()) return;
+  published_.store(rows_, std::memory_order_release);  // the last row is complete too
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_one();
+  writer_.join();
+  if (::fsync(fd_) != 0 && error_.empty() && errno != EINVAL) error_ = "error writing " + path_ + ": " + std::strerror(errno);
+  if (::close(fd_) != 0 && error_.empty()) error_ = "error writing " + path_ + ": " + std::strerror(errno);
+  fd_ = -1;
+  if (!error_.empty()) throw std::runtime_error(error_);
+}
+
 void Recorder::write_csv(const std::filesystem::path& path) const {
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
   if (!f) throw std::runtime_error("cannot write " + path.string());
   for (std::size_t c = 0; c < names_.size(); ++c) std::fprintf(f.get(), "%s%s", c ? "," : "", names_[c].c_str());
   std::fputc('\n', f.get());
+  std::vector<char> line(line_bytes());
   for (std::size_t r = 0; r < rows_; ++r) {
-    const double* row_data = row(r);
-    for (std::size_t c = 0; c < names_.size(); ++c) {
-      if (c) std::fputc(',', f.get());
-      const double v = row_data[c];
-      if (!labels_[c].empty()) {
-        const auto k = static_cast<std::size_t>(v);
-        std::fputs(k < labels_[c].size() ? labels_[c][k].c_str() : "?", f.get());
-      } else if (std::isnan(v)) {
-        std::fputs("nan", f.get());
-      } else {
-        std::fprintf(f.get(), "%.10g", v);
-      }
-    }
-    std::fputc('\n', f.get());
+    const char* end = format_row(r, line.data());
+    std::fwrite(line.data(), 1, static_cast<std::size_t>(end - line.data()), f.get());
   }
   if (std::fflush(f.get()) != 0) throw std::runtime_error("error writing " + path.string());
 }

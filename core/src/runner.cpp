@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "run_budget.hpp"
 #include "zmpctl/posture.hpp"
 
 namespace zmpctl {
@@ -13,10 +14,15 @@ namespace {
 constexpr std::size_t kColT = 0, kColPhase = 1, kColSupport = 2, kColCop = 3, kColCopRef = 4, kColPhi = 5,
                       kColComX = 6, kColForce = 7, kColFirstJoint = 8;
 
+// Written beside and renamed over: a reader (or a kill) never sees half a file.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 bool contains(const std::vector<std::string>& v, const std::string& x) {
@@ -85,7 +91,9 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
 
   // Backend: parameters validated against its schema, then the model is built.
   try {
-    backend_ = registry.create<Backend>(scenario.backend.plugin, scenario.backend.params, file, scenario.backend.pointer);
+    // The block /backends/<name> is the parameter object itself (no "params" level).
+    backend_ = registry.create_at<Backend>(scenario.backend.plugin, scenario.backend.params, file,
+                                           scenario.backend.pointer, scenario.backend.pointer);
     plugins_used_.push_back(registry.find("backend", scenario.backend.plugin, file, scenario.backend.pointer));
     backend_->load(model, scenario.environment);
     check_honoured(scenario, backend_->describe(), issues);
@@ -99,6 +107,7 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
                     "change run.control_period_s or " + scenario.backend.pointer + "/physics_step_s"});
       }
       substeps_ = static_cast<std::size_t>(std::max(1.0, std::round(ratio)));
+      detail::check_run_budget(scenario, physics_dt_, substeps_, issues);
     }
   } catch (const ConfigError& e) {
     issues.add_all(e.issues());
@@ -177,6 +186,8 @@ Runner::Runner(const Scenario& scenario, const PluginRegistry& registry)
 Runner::~Runner() = default;
 
 void Runner::start() {
+  recorder_->allocate();
+  loop_log_->allocate();
   backend_->reset(initial_);
   info_ = backend_->describe();
   tick_ = 0;
@@ -331,6 +342,8 @@ bool Runner::tick() noexcept {
   if (s != Status::ok) faults_.count(s);
   const std::int64_t written_ns = monotonic_ns();
   for (std::size_t k = 0; k < substeps_; ++k) {
+    // A stop request takes effect within ~1000 physics steps even inside one long tick.
+    if ((k & 1023u) == 1023u && stop_flag().load(std::memory_order_relaxed)) break;
     s = backend_->advance(physics_dt_);
     if (s != Status::ok) {
       faults_.count(s);
@@ -365,6 +378,14 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   write_json(out_dir / "config.resolved.json", scenario_.resolved);
   const auto wall0 = std::chrono::steady_clock::now();
   start();
+  // The logs stream to disk while the run goes on (recorder.hpp); until the final summary
+  // replaces it, summary.json says that the run has not finished.
+  write_json(out_dir / "summary.json",
+             {{"complete", false}, {"scenario", scenario_.file}, {"control_period_s", scenario_.run.control_period_s},
+              {"message", "the run started and did not finish: it was interrupted (killed, or it crashed); "
+                          "log.csv and loop.csv hold the ticks up to shortly before"}});
+  recorder_->stream_to(out_dir / "log.csv");
+  loop_log_->stream_to(out_dir / "loop.csv");
   while (tick()) {
   }
   // Whatever stopped the loop (end, fall, fault, watchdog, SIGINT/SIGTERM), the last command
@@ -394,10 +415,10 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
                   signal.c_str(), stop_value_);
     finish(kExitFell, true, buf);
   } else if (stop_flag().load()) {
-    finish(kExitFell, false, "stopped by a signal (SIGINT/SIGTERM)");
+    finish(kExitStopped, false, "stopped by a signal (SIGINT/SIGTERM)");
   }
-  recorder_->write_csv(out_dir / "log.csv");
-  loop_log_->write_csv(out_dir / "loop.csv");
+  recorder_->close();
+  loop_log_->close();
   write_json(out_dir / "summary.json", summary());
   return result_;
 }
@@ -410,6 +431,8 @@ nlohmann::json Runner::summary() const {
   s["fell"] = result_.fell;
   s["message"] = result_.message;
   s["ran_to_end"] = result_.exit_code == kExitOk;
+  s["complete"] = true;  // written at the end of the run (an interrupted run has none, or "complete": false)
+  s["stopped"] = stop_flag().load() && !result_.fell && stop_status_ == Status::ok;  // SIGINT/SIGTERM, not a fall
   s["t_end_s"] = state_.t_s;
   s["ticks"] = tick_;
   s["control_period_s"] = scenario_.run.control_period_s;

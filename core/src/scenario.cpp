@@ -1,10 +1,12 @@
 #include "zmpctl/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "json_reader.hpp"
+#include "json_text.hpp"
 #include "phase_templates.hpp"
 
 namespace zmpctl {
@@ -19,6 +21,21 @@ const PhaseSpec* Scenario::phase(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+// "a.b~c/d" -> "/a/b~0c~1d" (RFC 6901 escapes in each key).
+std::string pointer_from_dotted(const std::string& key) {
+  std::string p;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    p += "/" + detail::pointer_token(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return p;
+}
+}  // namespace
+
 void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -26,11 +43,27 @@ void apply_override(nlohmann::json& doc, const std::string& assignment, const st
                                   "\"" + assignment + "\"", ""});
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
+  std::size_t parts = 1;
+  for (char c : key) parts += c == '.' ? 1 : 0;
+  if (parts > detail::kMaxJsonDepth)
+    throw ConfigError(ConfigIssue{"--set " + assignment.substr(0, std::min<std::size_t>(eq, 80)), "", "override key too deep",
+                                  "at most " + std::to_string(detail::kMaxJsonDepth) + " dot-separated keys",
+                                  std::to_string(parts) + " keys", ""});
   nlohmann::json value;
   try {
-    value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    value = text;  // a bare word is a string
+    const std::string shown = text.size() > 60 ? text.substr(0, 57) + "..." : text;
+    value = detail::parse_strict(text, "--set " + key + "=" + shown, pointer_from_dotted(key));
+  } catch (const ConfigError& e) {
+    // Not JSON at all: a bare word is a string. JSON that is refused (a number beyond a
+    // double, a duplicate key, too deep a nesting) is an error, never silently a string.
+    if (e.issues().size() != 1 || e.issues().front().message != "invalid JSON") throw;
+    value = text;
+    try {
+      (void)value.dump();
+    } catch (const nlohmann::json::exception&) {
+      throw ConfigError(ConfigIssue{"--set " + key + "=...", pointer_from_dotted(key), "value is not valid UTF-8",
+                                    "JSON, or a string of UTF-8 text", "bytes that are not UTF-8", ""});
+    }
   }
   nlohmann::json* node = &doc;
   std::size_t start = 0;
@@ -64,23 +97,8 @@ void apply_override(nlohmann::json& doc, const std::string& assignment, const st
 
 namespace {
 
-std::string pointer_from_dotted(const std::string& key) {
-  std::string p = "/";
-  for (char c : key) p += (c == '.') ? '/' : c;
-  return p;
-}
-
 nlohmann::json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw ConfigError(ConfigIssue{path, "", "cannot open file", "a readable JSON file", "no such file or no permission",
-                                  "check the path"});
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string what = e.what();
-    throw ConfigError(ConfigIssue{path, "", "invalid JSON", "a JSON document", what, "fix the syntax at the byte offset given"});
-  }
+  return detail::parse_strict(detail::read_config_file(path), path);
 }
 
 PluginSpec read_plugin(JsonReader& parent, const std::string& key, bool required,
@@ -194,8 +212,14 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
         robot_file = p.string();
         robot_prefix = "";
       } catch (const ConfigError& e) {
-        root.error("robot", "cannot read the robot description", "a path to configs/robots/*.json", "\"" + r->get<std::string>() + "\"",
-                   e.issues().front().found + "; paths are relative to the scenario file");
+        const ConfigIssue& first = e.issues().front();
+        if (first.pointer.empty() && first.message != "invalid JSON" && e.issues().size() == 1)
+          // Could not be read at all: the place to fix is the scenario's "robot".
+          root.error("robot", "cannot read the robot description (" + p.string() + ": " + first.message + ")",
+                     "a path to a robot file, e.g. ../robots/biped5_xf07.json", "\"" + r->get<std::string>() + "\"",
+                     "paths are relative to the scenario file");
+        else
+          issues.add_all(e.issues());  // inside the robot file: its own file, pointer and line
       }
     } else if (r->is_object()) {
       robot_doc = *r;
@@ -243,7 +267,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   s.backend_name = options.backend.empty() ? root.string("backend", "ode") : options.backend;
   root.allow("backend");
   std::vector<std::string> backend_names;
-  if (auto b = root.object("backends", true)) {
+  if (auto b = root.object("backends", true); b && b->ok()) {
     for (auto it = doc["backends"].begin(); it != doc["backends"].end(); ++it) {
       backend_names.push_back(it.key());
       b->allow(it.key());
@@ -291,7 +315,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   if (auto a = root.object("actuator", false)) {
     auto per_joint = [&](const char* key, std::array<double, kMaxJoints>& out) {
       auto o = a->object(key, false);
-      if (!o) return;
+      if (!o || !o->ok()) return;
       if (!robot_ok) return;
       for (auto it = doc["actuator"][key].begin(); it != doc["actuator"][key].end(); ++it) {
         const std::size_t j = s.robot.joint_index(it.key());
@@ -317,11 +341,20 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     s.initial.balanced = in->boolean("balanced", false);
     s.initial.cop_m = in->number("cop_m", 0.0, Range::between(-1.0, 1.0), "static CoP of the balanced posture, m");
     if (auto q = in->object("joint_angles_rad", false)) {
+      // Unknown joint names are reported only against a robot that loaded (else every key
+      // would look unknown next to the robot's own error).
       if (robot_ok) {
-        for (const auto& n : s.robot.joint_names())
-          if (q->has(n)) s.initial.joint_angles_rad[n] = q->number(n, 0.0, Range::between(-3.2, 3.2), "radians (paper angles, MODEL.md 2.2)");
+        for (const auto& j : s.robot.joints()) {
+          if (!q->has(j.name)) continue;
+          Range range = Range::between(std::max(-3.2, j.angle_min_rad), std::min(3.2, j.angle_max_rad));
+          const bool limited = std::isfinite(j.angle_min_rad) || std::isfinite(j.angle_max_rad);
+          s.initial.joint_angles_rad[j.name] =
+              q->number(j.name, 0.0, range,
+                        limited ? "radians; within the joint's angle_limits_rad in the robot file (" + s.robot.name() + ")"
+                                : "radians (paper angles, MODEL.md 2.2)");
+        }
+        q->finish();
       }
-      q->finish();
     }
     in->finish();
   } else if (robot_ok && !s.robot.feet().empty()) {
@@ -356,7 +389,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
         if (!pr.ok()) continue;
         pr.allow("description");
         p.terminal = pr.boolean("terminal", false);
-        if (auto laws = pr.object("laws", true)) {
+        if (auto laws = pr.object("laws", true); laws && laws->ok()) {
           for (auto lt = it.value()["laws"].begin(); lt != it.value()["laws"].end(); ++lt) {
             laws->allow(lt.key());
             JsonReader lr(lt.value(), file, laws->pointer_of(lt.key()), issues);
@@ -378,7 +411,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
                               "a joint of robot \"" + s.robot.name() + "\"", "\"" + law.joints[k] + "\"",
                               near.empty() ? "" : "did you mean \"" + near + "\"?"});
                 }
-            if (auto refs = lr.object("references", false)) {
+            if (auto refs = lr.object("references", false); refs && refs->ok()) {
               for (auto rt = lt.value()["references"].begin(); rt != lt.value()["references"].end(); ++rt) {
                 refs->allow(rt.key());
                 JsonReader rr(rt.value(), file, refs->pointer_of(rt.key()), issues);

@@ -14,7 +14,7 @@ const char* const kParamsSchema = R"json({
   "additionalProperties": false,
   "properties": {
     "physics_step_s": {
-      "type": "number", "exclusiveMinimum": 0, "maximum": 0.01, "default": 0.0001,
+      "type": "number", "minimum": 1e-6, "maximum": 0.01, "default": 0.0001,
       "description": "fixed dWorldStep size in s; the control period must be a multiple of it"
     },
     "erp": {

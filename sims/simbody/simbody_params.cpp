@@ -16,7 +16,7 @@ const char* const kParamsSchema = R"json({
   "additionalProperties": false,
   "properties": {
     "physics_step_s": {
-      "type": "number", "exclusiveMinimum": 0, "maximum": 0.01, "default": 0.0001,
+      "type": "number", "minimum": 1e-6, "maximum": 0.01, "default": 0.0001,
       "description": "lockstep period in s: each advance integrates exactly this long with the torques held; the fixed step, or the largest internal step with error_control; the control period must be a multiple of it"
     },
     "integrator": {

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "zmpctl/plugin_loader.hpp"
 
@@ -30,5 +31,8 @@ const PluginRegistry& registry();
 std::filesystem::path temp_dir(const std::string& name);
 /// Run a shell command, return its exit code; stdout+stderr go to @p output.
 int run_command(const std::string& command, std::string* output = nullptr);
+/// Run @p argv (argv[0] a path) without a shell, so that hostile strings reach the program as
+/// they are; exit code (-1 if killed by a signal), stdout+stderr into @p output.
+int run_argv(const std::vector<std::string>& argv, std::string* output = nullptr);
 
 }  // namespace zmpctl::test

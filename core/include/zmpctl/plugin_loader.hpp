@@ -70,6 +70,10 @@ class PluginRegistry {
   /// @p pointer) and return them with top-level schema defaults filled in.
   static nlohmann::json validate_params(const PluginInfo& info, const nlohmann::json& params,
                                         const std::string& file, const std::string& pointer);
+  /// Same, with the issues under @p params_pointer itself (where the parameter object is
+  /// written, e.g. "/backends/ode": a backend's block is its parameters, no "params" key).
+  static nlohmann::json validate_params_at(const PluginInfo& info, const nlohmann::json& params,
+                                           const std::string& file, const std::string& params_pointer);
 
   /// Validate and create. Throws ConfigError for invalid parameters and PluginError when
   /// the plugin's constructor fails (its message is included).
@@ -82,10 +86,25 @@ class PluginRegistry {
     return PluginPtr<T>(static_cast<T*>(raw), std::move(deleter));
   }
 
+  /// Like create(), for a plugin whose parameter object is written at @p params_pointer
+  /// (a backend block) rather than at @p pointer + "/params".
+  template <class T>
+  PluginPtr<T> create_at(const std::string& name, const nlohmann::json& params, const std::string& file,
+                         const std::string& pointer, const std::string& params_pointer) const {
+    const PluginInfo& info = find(PluginKind<T>::value, name, file, pointer);
+    PluginDeleter deleter;
+    void* raw = create_raw_at(info, params, file, params_pointer, deleter);
+    return PluginPtr<T>(static_cast<T*>(raw), std::move(deleter));
+  }
+
   /// Create from an explicit file (used by tests and by --plugin FILE).
   static void* create_raw(const PluginInfo& info, const nlohmann::json& params,
                           const std::string& file, const std::string& pointer,
                           PluginDeleter& deleter);
+  /// Same, parameters at @p params_pointer (see create_at).
+  static void* create_raw_at(const PluginInfo& info, const nlohmann::json& params,
+                             const std::string& file, const std::string& params_pointer,
+                             PluginDeleter& deleter);
 
  private:
   std::vector<std::filesystem::path> dirs_;

@@ -1,19 +1,32 @@
 #pragma once
-/// @file Recorder: a preallocated table of per-tick rows (doubles), appended without
-/// allocation or formatting, and written as CSV after the run (or when it stops early),
-/// so that the log is complete up to the last tick.
+/// @file Recorder: a preallocated table of per-tick rows (doubles), appended by the control
+/// tick without allocation, formatting or I/O. With stream_to() a writer thread appends the
+/// completed rows to a CSV file while the run goes on (the table is its queue: single
+/// producer, single consumer, nothing copied), so that a run killed part way (SIGKILL, the OOM
+/// killer, a crashing plugin) keeps its log up to a few milliseconds of wall time before the
+/// kill. The file only ever holds whole lines: each batch is formatted in the writer's own
+/// buffer and written with write(2) at a line boundary.
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace zmpctl {
 
 class Recorder {
  public:
-  /// @p text_columns: indices of columns whose value is an index into @p labels[k]
-  /// (e.g. phase names, support names), written as text.
+  /// Nothing is allocated for the rows until allocate().
   Recorder(std::vector<std::string> columns, std::size_t capacity_rows);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  /// Allocate (and touch) the rows, and empty the table; before the first tick.
+  void allocate();
 
   std::size_t columns() const noexcept { return names_.size(); }
   std::size_t rows() const noexcept { return rows_; }
@@ -22,7 +35,9 @@ class Recorder {
   std::size_t column(const std::string& name) const;  ///< npos if absent
 
   /// Pointer to the next row (columns() doubles) or nullptr when full (counted as dropped).
+  /// Handing out row i publishes rows [0, i) to the writer: they are complete.
   double* next_row() noexcept {
+    published_.store(rows_, std::memory_order_release);
     if (rows_ >= capacity_) {
       ++dropped_;
       return nullptr;
@@ -33,18 +48,48 @@ class Recorder {
 
   /// Declare that column @p col holds indices into @p labels (written as text).
   void set_labels(std::size_t col, std::vector<std::string> labels);
-  /// Write header and rows as CSV. Throws std::runtime_error if the file cannot be written.
+
+  /// Start streaming to @p path: the header now, then every published row, written by a
+  /// writer thread at least every @p flush_period_s of wall time. Throws std::runtime_error
+  /// if the file cannot be created.
+  void stream_to(const std::filesystem::path& path, double flush_period_s = 0.01);
+  /// Publish every row, let the writer write them, stop it and close the file. Throws
+  /// std::runtime_error naming the file if a write failed (disk full ...). No-op if not streaming.
+  void close();
+  /// Rows written to the stream so far.
+  std::size_t rows_written() const noexcept { return written_.load(std::memory_order_acquire); }
+
+  /// Write header and rows as CSV in one go. Throws std::runtime_error if the file cannot be written.
   void write_csv(const std::filesystem::path& path) const;
 
   static constexpr std::size_t npos = static_cast<std::size_t>(-1);
 
  private:
+  void writer_loop();
+  /// Append row @p r as one CSV line to @p out (at most line_bytes() characters); returns the end.
+  char* format_row(std::size_t r, char* out) const noexcept;
+  std::size_t line_bytes() const noexcept;
+
   std::vector<std::string> names_;
   std::vector<std::vector<std::string>> labels_;
   std::vector<double> data_;
+  std::size_t wanted_rows_ = 0;
   std::size_t capacity_ = 0;
   std::size_t rows_ = 0;
   std::uint64_t dropped_ = 0;
+
+  // Streaming.
+  std::atomic<std::size_t> published_{0};
+  std::atomic<std::size_t> written_{0};
+  std::thread writer_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stop_ = false;  // under mutex_
+  int fd_ = -1;
+  std::string path_;
+  double flush_period_s_ = 0.01;
+  std::vector<char> buffer_;      // the writer's batch of whole lines
+  std::string error_;             // first write error (writer thread; read after join)
 };
 
 }  // namespace zmpctl

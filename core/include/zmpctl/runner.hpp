@@ -22,9 +22,9 @@
 
 namespace zmpctl {
 
-/// Exit codes of the command line (DESIGN.md): 0 ran to the end, 1 fell or a run-time
-/// fault stopped it, 2 bad input.
-enum ExitCode : int { kExitOk = 0, kExitFell = 1, kExitBadInput = 2 };
+/// Exit codes of the command line (DESIGN.md, docs/exit_codes.md): 0 ran to the end, 1 fell
+/// or a run-time fault stopped it, 2 bad input, 130 stopped by SIGINT/SIGTERM (not a fall).
+enum ExitCode : int { kExitOk = 0, kExitFell = 1, kExitBadInput = 2, kExitStopped = 130 };
 
 struct RunResult {
   int exit_code = kExitOk;

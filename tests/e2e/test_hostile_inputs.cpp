@@ -1,0 +1,275 @@
+// A corpus of malformed and hostile inputs, each through the real command line (no shell in
+// between: run_argv). Every one must be refused with exit code 2 and a message that names the
+// file (or option) and the place (JSON pointer or line); none may crash, abort with a raw
+// library message, or let gnuplot or a shell interpret user text. Inputs are the files under
+// tests/data/hostile/ or generated here (deep nesting, files that are folders, ...).
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
+}
+std::string hostile(const std::string& name) { return zmpctl::test::source_path("tests/data/hostile/" + name).string(); }
+std::string scenario(const std::string& name) {
+  return zmpctl::test::source_path("configs/scenarios/" + name).string();
+}
+
+struct Outcome {
+  int code = -1;
+  std::string text;
+};
+Outcome zmpctl(std::vector<std::string> args) {
+  args.insert(args.begin(), bin());
+  Outcome o;
+  o.code = zmpctl::test::run_argv(args, &o.text);
+  return o;
+}
+bool has(const Outcome& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
+std::size_t count(const std::string& text, const std::string& s) {
+  std::size_t n = 0;
+  for (auto p = text.find(s); p != std::string::npos; p = text.find(s, p + 1)) ++n;
+  return n;
+}
+// No raw library text: nlohmann's exception tags, libstdc++'s stream errors, an abort.
+void check_no_raw_message(const Outcome& o) {
+  CHECK_FALSE(has(o, "[json.exception"));
+  CHECK_FALSE(has(o, "basic_filebuf"));
+  CHECK_FALSE(has(o, "terminate called"));
+  CHECK_FALSE(has(o, "bad_alloc"));
+  CHECK_FALSE(has(o, "internal error"));
+}
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST_CASE("hostile: 100000 nested arrays under an unknown key are refused, not a stack overflow") {
+  const auto dir = zmpctl::test::temp_dir("hostile-deep");
+  std::string text = read(hostile("overflow_number.json"));
+  text.replace(text.find("1e400"), 5, "0.0");
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  text.insert(text.find('{') + 1, "\n  \"zzz\": " + deep + ",");
+  write(dir / "deep.json", text);
+  fs::copy_file(hostile("robot_ok.json"), dir / "robot_ok.json");
+  for (const char* cmd : {"validate", "run"}) {
+    const Outcome o = zmpctl({cmd, (dir / "deep.json").string(), "--out", (dir / "out").string()});
+    INFO(cmd << ": " << o.text);
+    CHECK(o.code == 2);
+    CHECK(has(o, (dir / "deep.json").string() + ": /zzz"));
+    CHECK(has(o, "nesting too deep"));
+    CHECK(has(o, "line 2"));
+    check_no_raw_message(o);
+  }
+  // The same through --set.
+  const std::string deep_arg = std::string(30000, '[') + std::string(30000, ']');  // one argv string < 128 kB
+  const Outcome o = zmpctl({"validate", scenario("balance.json"), "--set", "environment.x=" + deep_arg});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, "nesting too deep"));
+  CHECK(has(o, "--set environment.x="));
+}
+
+TEST_CASE("hostile: a number beyond a double, in a file and through --set, names the file and the pointer") {
+  Outcome o = zmpctl({"validate", hostile("overflow_number.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("overflow_number.json") + ": /environment/slope_rad: number out of range"));
+  CHECK(has(o, "1e400 at line 5"));
+  check_no_raw_message(o);
+  for (const char* cmd : {"validate", "run"}) {
+    o = zmpctl({cmd, scenario("balance.json"), "--set", "environment.slope_rad=1e400", "--set", "run.duration_s=0.1"});
+    INFO(o.text);
+    CHECK(o.code == 2);
+    CHECK(has(o, "--set environment.slope_rad=1e400: /environment/slope_rad: number out of range"));
+    check_no_raw_message(o);
+  }
+  o = zmpctl({"validate", scenario("balance.json"), "--set", "run.duration_s=-1e999"});
+  CHECK(o.code == 2);
+  CHECK(has(o, "/run/duration_s: number out of range"));
+}
+
+TEST_CASE("hostile: a folder where a file is expected") {
+  const auto dir = zmpctl::test::temp_dir("hostile-folder");
+  Outcome o = zmpctl({"validate", dir.string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, dir.string() + ": /: is a directory"));
+  check_no_raw_message(o);
+  // The robot path of a scenario is a folder.
+  o = zmpctl({"run", hostile("robot_is_a_folder.json"), "--out", (dir / "out").string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("robot_is_a_folder.json") + ": /robot: cannot read the robot description"));
+  CHECK(has(o, "is a directory"));
+  check_no_raw_message(o);
+  // A file given as a run directory to plot, and a run directory without log.csv.
+  write(dir / "file.txt", "x");
+  o = zmpctl({"plot", (dir / "file.txt").string()});
+  CHECK(o.code == 2);
+  CHECK(has(o, (dir / "file.txt").string() + ": not a directory"));
+  o = zmpctl({"plot", dir.string()});
+  CHECK(o.code == 2);
+  CHECK(has(o, dir.string() + ": no log.csv"));
+}
+
+TEST_CASE("hostile: run --out and plot --out onto a regular file exit 2 with the path") {
+  const auto dir = zmpctl::test::temp_dir("hostile-out");
+  write(dir / "taken", "a file");
+  Outcome o = zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken").string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory"));
+  o = zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken" / "sub").string()});
+  CHECK(o.code == 2);
+  CHECK(has(o, "--out " + (dir / "taken" / "sub").string() + ": cannot create the directory"));
+  // A real run for plot to read, then plot onto the file.
+  o = zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.2", "--out", (dir / "run").string()});
+  REQUIRE(o.code == 0);
+  o = zmpctl({"plot", (dir / "run").string(), "--out", (dir / "taken").string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK((has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
+  check_no_raw_message(o);
+  o = zmpctl({"compare", scenario("balance.json"), "--backends", "ode", "--out", (dir / "taken").string()});
+  CHECK(o.code == 2);
+  CHECK(has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory"));
+}
+
+TEST_CASE("hostile: an unknown subcommand is named") {
+  const Outcome o = zmpctl({"valdiate", scenario("balance.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, "unknown command \"valdiate\""));
+  CHECK(has(o, "did you mean \"validate\"?"));
+}
+
+TEST_CASE("hostile: a key given twice is refused, naming both places, in scenarios and robot files") {
+  Outcome o = zmpctl({"validate", hostile("duplicate_key.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("duplicate_key.json") + ": /environment/slope_rad: duplicate key \"slope_rad\""));
+  CHECK(has(o, "at line 5, column 5 and again at line 7, column 5"));
+  o = zmpctl({"run", hostile("duplicate_key_in_robot.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("robot_duplicate_key.json") + ": /name: duplicate key \"name\""));
+  CHECK(has(o, "line 2, column 3 and again at line 3, column 3"));
+  o = zmpctl({"validate", scenario("balance.json"), "--set", "fall={\"max_abs_phi_rad\": 1, \"max_abs_phi_rad\": 2}"});
+  CHECK(o.code == 2);
+  CHECK(has(o, "/fall/max_abs_phi_rad: duplicate key"));
+}
+
+TEST_CASE("hostile: validate refuses a huge run.duration_s as run does, at once and without allocating for it") {
+  for (const char* cmd : {"validate", "run"}) {
+    const Outcome o = zmpctl({cmd, scenario("balance.json"), "--set", "run.duration_s=1e300"});
+    INFO(cmd << ": " << o.text);
+    CHECK(o.code == 2);
+    CHECK(has(o, scenario("balance.json") + ": /run/duration_s: too many ticks"));
+    check_no_raw_message(o);
+  }
+}
+
+TEST_CASE("hostile: physics step and total work have bounds from physics and cost") {
+  // Below 1 us (the stiffest contact, 1e6 N/m on a foot, has a period of milliseconds).
+  Outcome o = zmpctl({"validate", scenario("balance.json"), "--set", "backends.ode.physics_step_s=1e-9"});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  // The pointer is where the key is in the file: /backends/ode/physics_step_s (no /params level).
+  CHECK(has(o, scenario("balance.json") + ": /backends/ode/physics_step_s"));
+  CHECK_FALSE(has(o, "/backends/ode/params"));
+  // 2e7 ticks x 100 physics steps = 2e9 > 1e9.
+  for (const char* cmd : {"validate", "run"}) {
+    o = zmpctl({cmd, scenario("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
+    INFO(cmd << ": " << o.text);
+    CHECK(o.code == 2);
+    CHECK(has(o, scenario("balance.json") + ": /run/duration_s: run too long for its physics step"));
+    CHECK(has(o, "2e+09 physics steps"));
+  }
+}
+
+TEST_CASE("hostile: initial joint angles beyond the robot's joint limits are refused by validate") {
+  // single_link_l010.json: ankle angle_limits_rad [-1.2, 1.2].
+  const Outcome o = zmpctl({"validate", scenario("balance.json"), "--set", "initial.joint_angles_rad.ankle=2.0"});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, scenario("balance.json") + ": /initial/joint_angles_rad/ankle: out of range; expected a number in [-1.2, 1.2]"));
+}
+
+TEST_CASE("hostile: one bad value in a robot file gives one error, no false unknown keys") {
+  const Outcome o = zmpctl({"validate", hostile("one_bad_value_in_robot.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("robot_negative_mass.json") + ": /links/0/mass_kg: out of range"));
+  CHECK(count(o.text, "error: ") == 1);
+  CHECK_FALSE(has(o, "unknown key"));
+  CHECK(has(o, "\n1 error\n"));
+}
+
+TEST_CASE("hostile: robot names that would break the log's CSV header are refused") {
+  const Outcome o = zmpctl({"validate", hostile("comma_in_joint_name.json")});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, hostile("robot_comma_in_name.json") + ": /joints/0/name: invalid name"));
+}
+
+TEST_CASE("hostile: compare refuses a backend name that is a path") {
+  const auto dir = zmpctl::test::temp_dir("hostile-compare");
+  const Outcome o = zmpctl({"compare", scenario("balance.json"), "--backends", "../../escape", "--out", dir.string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, "--backends: /: invalid backend name"));
+  CHECK_FALSE(fs::exists(dir.parent_path().parent_path() / "escape"));
+}
+
+TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or shell syntax") {
+  const auto dir = zmpctl::test::temp_dir("hostile-plot");
+  // A run folder whose name is itself an injection attempt.
+  const fs::path run = dir / "it's a \"run\" `touch BACKQUOTE` $(touch DOLLAR)";
+  Outcome o = zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
+  INFO(o.text);
+  REQUIRE(o.code == 0);
+  const std::string marker = (dir / "PWNED").string();
+  const std::vector<std::string> titles = {
+      "it's an apostrophe",
+      "x'; system('touch " + marker + "'); print '",
+      "x\"; system(\"touch " + marker + "\"); print \"",
+      "`touch " + marker + "`",
+      "@ARG0 $(touch " + marker + ") \\n\nnew line",
+      "unicode \xc3\xa9 and a tab\t",
+  };
+  for (const auto& t : titles) {
+    o = zmpctl({"plot", run.string(), "--out", (dir / "figs").string(), "--title", t});
+    INFO(t << ": " << o.text);
+    if (has(o, "gnuplot not found")) {
+      CHECK(o.code == 2);
+      continue;
+    }
+    CHECK(o.code == 0);
+    CHECK(fs::exists(dir / "figs" / "cop.png"));
+    CHECK(fs::file_size(dir / "figs" / "cop.png") > 1000);
+    const std::string script = read(dir / "figs" / "figures.gp");
+    // No byte of the title or the folder name is in the script as text.
+    CHECK(script.find("touch") == std::string::npos);
+    CHECK(script.find("apostrophe") == std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(marker));
+  for (const char* f : {"BACKQUOTE", "DOLLAR"}) {
+    CHECK_FALSE(fs::exists(dir / f));
+    CHECK_FALSE(fs::exists(fs::current_path() / f));
+  }
+}
