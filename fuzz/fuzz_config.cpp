@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "json_text.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 #ifndef ZMPCTL_FUZZ_SCENARIO_FILE
 #error "ZMPCTL_FUZZ_SCENARIO_FILE: a path under configs/scenarios/ (fuzz/CMakeLists.txt)"

@@ -12,7 +12,7 @@
 
 #include "commands.hpp"
 #include "gnuplot.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

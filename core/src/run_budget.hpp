@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "zmpctl/error.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 namespace zmpctl::detail {
 

@@ -1,11 +1,11 @@
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/runner.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <fstream>
 
 #include "run_budget.hpp"
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 namespace zmpctl {
 

@@ -19,7 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_support.hpp"
-#include "zmpctl/log_table.hpp"
+#include "zmpctl/host/log_table.hpp"
 
 extern char** environ;
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::test {
 
