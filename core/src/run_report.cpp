@@ -100,6 +100,8 @@ nlohmann::json run_summary(const Runner& runner) {
   s["fell"] = result.fell;
   s["message"] = result.message;
   s["ran_to_end"] = result.exit_code == kExitOk;
+  s["complete"] = true;  // written at the end of the run (an interrupted run has "complete": false)
+  s["stopped"] = result.exit_code == kExitStopped;  // SIGINT/SIGTERM, not a fall
   s["t_end_s"] = runner.state().t_s;
   s["ticks"] = runner.ticks();
   s["control_period_s"] = sc.run.control_period_s;

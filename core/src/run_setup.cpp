@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "run_budget.hpp"
 #include "zmpctl/host/posture.hpp"
 
 namespace zmpctl {
@@ -85,7 +86,9 @@ namespace {
 void build_backend(const Scenario& sc, const PluginRegistry& registry, RunPlugins& run, IssueList& issues) {
   const std::string& file = sc.file;
   try {
-    run.backend = registry.create<Backend>(sc.backend.plugin, sc.backend.params, file, sc.backend.pointer);
+    // The block /backends/<name> is the parameter object itself (no "params" level).
+    run.backend = registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, file, sc.backend.pointer,
+                                              sc.backend.pointer);
     run.used.push_back(registry.find("backend", sc.backend.plugin, file, sc.backend.pointer));
     run.backend->load(sc.robot, sc.environment);
     check_honoured(sc, run.backend->describe(), issues);
@@ -100,6 +103,7 @@ void build_backend(const Scenario& sc, const PluginRegistry& registry, RunPlugin
                   "change run.control_period_s or " + sc.backend.pointer + "/physics_step_s"});
       run.substeps = 1;
     }
+    detail::check_run_budget(sc, dt, run.substeps, issues);
   } catch (const ConfigError& e) {
     issues.add_all(e.issues());
   } catch (const std::exception& e) {

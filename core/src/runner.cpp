@@ -12,10 +12,15 @@ namespace zmpctl {
 
 namespace {
 
+// Written beside and renamed over: a reader (or a kill) never sees half a file.
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << '\n';
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 }  // namespace
@@ -60,6 +65,8 @@ void Runner::start() {
     backend_->activate();  // sockets, hardware: never in `validate`
     activated_ = true;
   }
+  recorder_->allocate();
+  pacer_->allocate();
   backend_->reset(initial_);
   info_ = backend_->describe();
   tick_ = 0;
@@ -165,6 +172,8 @@ void Runner::write_and_advance() noexcept {
   if (s != Status::ok) faults_.count(s);
   const std::int64_t written_ns = monotonic_ns();
   for (std::size_t k = 0; k < substeps_; ++k) {
+    // A stop request takes effect within ~1000 physics steps even inside one long tick.
+    if ((k & 1023u) == 1023u && stop_flag().load(std::memory_order_relaxed)) break;
     s = backend_->advance(physics_dt_);
     if (s != Status::ok) {
       faults_.count(s);
@@ -186,7 +195,7 @@ void Runner::finish_result() {
     result_.exit_code = kExitFell;
     result_.fell = true;
   } else if (stop_flag().load()) {
-    result_.exit_code = kExitFell;
+    result_.exit_code = kExitStopped;  // a user's stop, not a fall
     result_.fell = false;
   }
 }
@@ -196,6 +205,14 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   write_json(out_dir / "config.resolved.json", scenario_.resolved);
   const auto wall0 = std::chrono::steady_clock::now();
   start();
+  // The logs stream to disk while the run goes on (recorder.hpp); until the final summary
+  // replaces it, summary.json says that the run has not finished.
+  write_json(out_dir / "summary.json",
+             {{"complete", false}, {"scenario", scenario_.file}, {"control_period_s", scenario_.run.control_period_s},
+              {"message", "the run started and did not finish: it was interrupted (killed, or it crashed); "
+                          "log.csv and loop.csv hold the ticks up to shortly before"}});
+  recorder_->stream_to(out_dir / "log.csv");
+  pacer_->stream_to(out_dir / "loop.csv");
   while (tick()) {
   }
   // Whatever stopped the loop (end, fall, fault, watchdog, SIGINT/SIGTERM), the last command
@@ -208,8 +225,8 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   pacer_->stop();
   result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   finish_result();
-  recorder_->write_csv(out_dir / "log.csv");
-  pacer_->write_csv(out_dir / "loop.csv");
+  recorder_->close();
+  pacer_->close();
   write_json(out_dir / "summary.json", summary());
   return result_;
 }

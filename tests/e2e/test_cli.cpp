@@ -169,7 +169,26 @@ TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory
     CAPTURE(f);
     CHECK(std::filesystem::file_size(figs / f) > 1000);
   }
-  CHECK(read_file(figs / "figures.gp").find("slope 0.20 rad") != std::string::npos);  // runs labelled by slope
+  // Runs are labelled by slope. User text reaches gnuplot only as character codes
+  // (sprintf("%c%c", 115, 108)): decode every such call and look for the label in the text.
+  const std::string script = read_file(figs / "figures.gp");
+  std::string decoded;
+  for (auto p = script.find("sprintf(\""); p != std::string::npos; p = script.find("sprintf(\"", p + 1)) {
+    auto q = script.find('"', p + 9);
+    REQUIRE(q != std::string::npos);
+    for (++q; q < script.size() && script[q] == ',';) {
+      std::size_t used = 0;
+      decoded += static_cast<char>(std::stoi(script.substr(q + 1), &used));
+      q += 1 + used;
+    }
+    if (q >= script.size() || script[q] != ')') decoded += '|';
+    if (q + 1 < script.size() && script[q + 1] != '.') decoded += '\n';  // the end of one string
+  }
+  CHECK(decoded.find("slope 0.20 rad") != std::string::npos);
+  CHECK(script.find("slope 0.20 rad") == std::string::npos);  // never as script text
   CHECK(zmpctl::test::run_command(zmpctl_bin() + " plot " + figs.string() + "/nope", &output) == 2);
+  CHECK(output.find("nope: no such directory") != std::string::npos);
+  std::filesystem::create_directories(figs / "empty");
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " plot " + (figs / "empty").string(), &output) == 2);
   CHECK(output.find("no log.csv") != std::string::npos);
 }

@@ -134,10 +134,13 @@ TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming th
                                            &output);
   INFO(output);
   CHECK(rc == 1);
-  CHECK(output.find("error: fake produced no log (killed by signal 6") != std::string::npos);
+  CHECK(output.find("error: fake produced no complete log (killed by signal 6") != std::string::npos);
   CHECK(output.find((out / "fake" / "run.log").string()) != std::string::npos);
   CHECK(fs::exists(out / "report.md"));
-  CHECK(read_file(out / "report.md").find("no log: no log.csv/summary.json (killed by signal 6") != std::string::npos);
+  // The run streamed its log and summary.json ("complete": false) before it was killed: the
+  // report names it as interrupted, not compared.
+  CHECK(read_file(out / "report.md").find("interrupted run: summary.json says it did not finish (killed by signal 6") !=
+        std::string::npos);
 }
 
 TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and each engine's own step-size error") {

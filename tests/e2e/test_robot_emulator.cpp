@@ -295,10 +295,13 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
       &output);
   emulator.stop();
   INFO(output);
-  CHECK(rc == 1);
+  CHECK(rc == 130);  // a user's stop, not a fall
   const auto summary = read_json(out / "summary.json");
   MESSAGE("emulator under SCHED_FIFO: " << emulator.stats().realtime);
   CHECK(summary["message"].get<std::string>().find("signal") != std::string::npos);
+  CHECK(summary["stopped"] == true);
+  CHECK(summary["fell"] == false);
+  CHECK(summary["complete"] == true);
   CHECK(summary["ticks"].get<int>() > 200);
   CHECK(read_log(out / "log.csv").rows.size() == summary["log_rows"].get<std::size_t>());
   const EmulatorStats s = emulator.stats();

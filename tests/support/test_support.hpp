@@ -47,5 +47,8 @@ std::vector<ReferenceRow> read_reference(const std::string& name);
 /// A UDP port on 127.0.0.1 that was free a moment ago (bound to port 0 and released), for a test
 /// that must pass a port to a child process; tests running in parallel never share a fixed one.
 int free_udp_port();
+/// Run @p argv (argv[0] a path) without a shell, so that hostile strings reach the program as
+/// they are; exit code (-1 if killed by a signal), stdout+stderr into @p output.
+int run_argv(const std::vector<std::string>& argv, std::string* output = nullptr);
 
 }  // namespace zmpctl::test

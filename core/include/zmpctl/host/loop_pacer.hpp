@@ -32,7 +32,11 @@ class LoopPacer {
   const LoopStats& stats() const noexcept { return stats_; }
   const RealtimeSetup& realtime() const noexcept { return realtime_; }
   const Recorder& log() const noexcept { return log_; }
-  void write_csv(const std::filesystem::path& path) const { log_.write_csv(path); }
+  /// loop.csv (recorder.hpp): allocate its rows before the first tick, stream it while the
+  /// run goes on, close it after the loop.
+  void allocate() { log_.allocate(); }
+  void stream_to(const std::filesystem::path& path) { log_.stream_to(path); }
+  void close() { log_.close(); }
 
  private:
   bool paced_ = false;
