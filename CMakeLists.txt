@@ -4,6 +4,7 @@ project(zmpctl VERSION 0.1.0 LANGUAGES CXX)
 option(ZMPCTL_BUILD_TESTS "Build the doctest suite" ON)
 option(ZMPCTL_BUILD_BENCH "Build the Google Benchmark executable zmpctl-bench" ON)
 option(ZMPCTL_WITH_SIMBODY "Build the Simbody backend (skipped with a message if Simbody is not found)" ON)
+option(ZMPCTL_WITH_MUJOCO "Build the MuJoCo backend (skipped with a message if MuJoCo is not found)" ON)
 option(ZMPCTL_WERROR "Treat warnings in our own code as errors" ON)
 option(ZMPCTL_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 

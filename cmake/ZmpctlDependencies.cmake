@@ -37,3 +37,15 @@ if(ZMPCTL_WITH_SIMBODY)
     message(STATUS "zmpctl: Simbody ${Simbody_VERSION} found: building the simbody backend")
   endif()
 endif()
+
+# MuJoCo (Debian: libmujoco-dev 2.2, CMake package "mujoco", target mujoco::mujoco; its config
+# file needs libqhull-dev and libgl-dev): on by default, and when it is not installed the mujoco
+# backend is skipped with a message (sims/mujoco/CMakeLists.txt).
+set(ZMPCTL_MUJOCO_FOUND FALSE)
+if(ZMPCTL_WITH_MUJOCO)
+  find_package(mujoco 2.2 CONFIG QUIET)
+  if(mujoco_FOUND AND TARGET mujoco::mujoco)
+    set(ZMPCTL_MUJOCO_FOUND TRUE)
+    message(STATUS "zmpctl: MuJoCo ${mujoco_VERSION} found: building the mujoco backend")
+  endif()
+endif()

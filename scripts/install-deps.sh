@@ -6,6 +6,7 @@ packages=(
   build-essential cmake pkg-config
   libeigen3-dev libode-dev libboost-dev nlohmann-json3-dev doctest-dev
   libcli11-dev libvalijson-dev libbenchmark-dev gnuplot-nox libsimbody-dev
+  libmujoco-dev libqhull-dev libgl-dev
   clang libclang-rt-14-dev
 )
 missing=()

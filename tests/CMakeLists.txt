@@ -35,3 +35,12 @@ endfunction()
 zmpctl_test_suite(zmpctl-unit-tests unit)
 zmpctl_test_suite(zmpctl-conformance-tests conformance)
 zmpctl_test_suite(zmpctl-e2e-tests e2e)
+
+# Backends that are optional at configure time: the suites run on them only when they were built.
+if(TARGET zmpctl_mujoco)
+  foreach(suite zmpctl-conformance-tests zmpctl-e2e-tests)
+    if(TARGET ${suite})
+      target_compile_definitions(${suite} PRIVATE ZMPCTL_TEST_MUJOCO=1)
+    endif()
+  endforeach()
+endif()

@@ -270,7 +270,7 @@ int cmd_compare(const CompareOptions& o) {
   std::vector<std::string> plotted;
   for (const auto& s : c.signals)
     if (s == "cop" || s == "phi" || s.rfind("q.", 0) == 0) plotted.push_back(s);
-  ctx.figures = draw_compare_figures(out, runs, reference ? &*reference : nullptr, plotted, ctx.figures_note);
+  ctx.figures = draw_compare_figures(out, runs, reference ? &*reference : nullptr, c, plotted, ctx.figures_note);
   try {
     write_text(out / "comparison.json", compare::to_json(c, runs, ctx).dump(2) + "\n");
     write_text(out / "report.md", compare::report_markdown(c, runs, ctx));

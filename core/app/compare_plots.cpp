@@ -9,6 +9,7 @@ namespace zmpctl::app {
 std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& out_dir,
                                                   const std::vector<compare::RunData>& runs,
                                                   const compare::Reference* reference,
+                                                  const compare::Comparison& comparison,
                                                   const std::vector<std::string>& signals, std::string& note) {
   std::vector<compare::Figure> figures;
   if (std::system("command -v gnuplot > /dev/null 2>&1") != 0) {
@@ -50,6 +51,35 @@ std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& o
     gp << "set output '" << (dir / file).string() << "'\nset ylabel '" << s << " [" << unit << "]'\nset title '" << s
        << ": backends overlaid'\nplot " << plot << "\n";
     figures.push_back({s, "figures/" + file});
+
+    // The differences: one data file per signal (t, then A − B and band per pair), one figure.
+    std::vector<const compare::PairResult*> pairs;
+    for (const auto& p : comparison.pairs)
+      if (p.signal == s && !p.t_s.empty()) pairs.push_back(&p);
+    if (pairs.empty()) continue;
+    const std::string data = "diff_" + s + ".csv";
+    std::ofstream csv(dir / data);
+    csv.precision(10);
+    std::string plot_diff;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto& p = *pairs[k];
+      // Each pair on its own stamps (blocks separated by two blank lines: gnuplot's "index").
+      csv << "# " << p.a << " - " << p.b << ": t,diff,band\n";
+      for (std::size_t i = 0; i < p.t_s.size(); ++i)
+        csv << p.t_s[i] << ',' << p.diff[i] * scale << ',' << p.band_value[i] * scale << '\n';
+      csv << "\n\n";
+      const std::string color = colors[k % 5];
+      const std::string src = "'" + (dir / data).string() + "' index " + std::to_string(k);
+      plot_diff += std::string(plot_diff.empty() ? "" : ", \\\n     ") + src + " using 1:2 with lines lw 1.5 lc rgb '" + color +
+                   "' title '" + p.a + " - " + p.b + "', \\\n     " + src + " using 1:3 with lines dt 2 lw 1 lc rgb '" + color +
+                   "' title '+/- band', \\\n     " + src + " using 1:(-$3) with lines dt 2 lw 1 lc rgb '" + color +
+                   "' notitle";
+    }
+    const std::string diff_file = "diff_" + s + ".png";
+    gp << "set output '" << (dir / diff_file).string() << "'\nset ylabel 'difference of " << s << " [" << unit
+       << "]'\nset title '" << s << ": difference of each pair and its tolerance band (dashed)'\nplot " << plot_diff
+       << "\n";
+    figures.push_back({s + ": pairwise differences and bands", "figures/" + diff_file});
   }
   gp.close();
   const std::string cmd = "gnuplot '" + script.string() + "' > '" + (dir / "gnuplot.log").string() + "' 2>&1";

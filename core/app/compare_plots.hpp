@@ -1,6 +1,7 @@
 #pragma once
-// Overlay figures of `zmpctl compare` (gnuplot, PNG): one per signal, every backend's run at
-// its own physics step and the external reference if one maps to the signal.
+// Figures of `zmpctl compare` (gnuplot, PNG), per signal: the overlay of every backend's run at
+// its own physics step (and the external reference if one maps to the signal), and the
+// difference of each pair of sources against time inside its tolerance band (±band(t)).
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ namespace zmpctl::app {
 std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& out_dir,
                                                   const std::vector<compare::RunData>& runs,
                                                   const compare::Reference* reference,
+                                                  const compare::Comparison& comparison,
                                                   const std::vector<std::string>& signals, std::string& note);
 
 }  // namespace zmpctl::app

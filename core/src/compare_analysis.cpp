@@ -78,7 +78,7 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
   };
 
   const auto add_pair = [&](const std::string& a, const std::string& b, const std::string& s, const Series& sa,
-                            const Series& sb, std::vector<const Envelope*> self) {
+                            const Series& sb, const std::vector<const Envelope*>& self) {
     if (sa.t_s.empty() || sb.t_s.empty()) return;
     const Difference d = difference(sa, sb);
     PairResult p;
@@ -86,10 +86,15 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
     p.b = b;
     p.signal = s;
     p.stats = statistics(d, signal_floor(s));
-    p.band = check_band(d, Band{signal_floor(s), options.band_factor, std::move(self)});
+    p.band = check_band(d, Band{signal_floor(s), options.band_factor, self});
     p.t_begin_s = d.t_begin_s;
     p.t_end_s = d.t_end_s;
     p.interpolated = d.interpolated;
+    const Band band{signal_floor(s), options.band_factor, self};
+    p.t_s = d.t_s;
+    p.diff = d.diff;
+    p.band_value.reserve(d.t_s.size());
+    for (const double t : d.t_s) p.band_value.push_back(band.at(t));
     if (options.fail_above && p.stats.nrms > *options.fail_above) {
       char buf[64];
       std::snprintf(buf, sizeof buf, "%.4g", p.stats.nrms);
@@ -108,6 +113,12 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
         add_pair(r->backend, kReference, s, series(*r->log, s), ref, {env(r->backend, s)});
     }
   }
+
+  std::vector<std::string> engines;
+  for (const RunData* r : logged) engines.push_back(r->backend);
+  if (engines.size() >= 3)
+    for (const auto& s : c.signals)
+      if (Triangulation t = triangulate(s, engines, c.pairs); !t.verdict.empty()) c.triangulations.push_back(std::move(t));
 
   std::vector<std::vector<Event>> phases, supports;
   // The self-checks too: a switch that moves with the step size (or a fall at h/2 only) is

@@ -170,6 +170,12 @@ nlohmann::json to_json(const Comparison& c, const std::vector<RunData>& runs, co
     pairs.push_back(e);
   }
   j["pairs"] = pairs;
+  nlohmann::json tri = nlohmann::json::array();
+  for (const auto& t : c.triangulations)
+    tri.push_back({{"signal", t.signal}, {"engines", t.engines}, {"verdict", t.verdict},
+                   {"outlier", t.outlier.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.outlier)},
+                   {"from_t_s", t.from_t_s}, {"detail", t.detail}});
+  j["triangulation"] = tri;
   nlohmann::json self = nlohmann::json::array();
   for (const auto& s : c.self) {
     nlohmann::json e = stats_json(s.stats, s.signal);
@@ -236,6 +242,20 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
     }
     o << "\nTolerance band: " << kBandRule << "; k = " << num(c.band_factor) << " (the error of a first-order "
       << "integrator at h is ≈ 2·|run(h) − run(h/2)|, and two engines' errors can add); " << kFloors << ".\n\n";
+  }
+  if (!c.triangulations.empty()) {
+    o << "## Triangulation\n\nWith three or more engines, per signal: the engine that leaves its band against every "
+         "other while those agree among themselves is the **outlier** (from the first time it left a band); when "
+         "every pair leaves its band, all differ.\n\n| signal | verdict | from | detail |\n|---|---|---|---|\n";
+    for (const auto& t : c.triangulations) {
+      std::string verdict = t.verdict;
+      if (t.verdict == "outlier") verdict = "**outlier: " + t.outlier + "**";
+      if (t.verdict == "all differ") verdict = t.engines.size() == 3 ? "**all three differ**" : "**all differ**";
+      o << "| " << t.signal << " | " << verdict << " | "
+        << (std::isfinite(t.from_t_s) ? num(t.from_t_s, "%.3f") + " s" : std::string("—")) << " | " << t.detail
+        << " |\n";
+    }
+    o << '\n';
   }
   if (c.fail_above) {
     o << "`--fail-above " << num(*c.fail_above) << "`: ";

@@ -19,9 +19,14 @@ namespace zmpctl::conformance {
 inline std::string str(Status s) { return to_string(s); }
 inline std::string str(ContactMode m) { return to_string(m); }
 
-/// The backends the suite runs against.
+/// The backends the suite runs against (mujoco when it was built: ZMPCTL_TEST_MUJOCO).
 inline const std::vector<std::string>& backends() {
-  static const std::vector<std::string> names = {"ode", "simbody"};
+  static const std::vector<std::string> names = {
+      "ode", "simbody",
+#ifdef ZMPCTL_TEST_MUJOCO
+      "mujoco",
+#endif
+  };
   return names;
 }
 

@@ -9,9 +9,11 @@
 using namespace zmpctl;
 
 namespace {
-long allocations_over_ticks(const std::string& scenario, std::vector<std::string> set, int ticks) {
+long allocations_over_ticks(const std::string& scenario, std::vector<std::string> set, int ticks,
+                            const std::string& backend = "") {
   LoadOptions o;
   o.set = std::move(set);
+  o.backend = backend;
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/" + scenario).string(), o);
   Runner runner(sc, test::registry());
   runner.start();
@@ -35,3 +37,28 @@ TEST_CASE("a control tick allocates nothing: balance with real contact") {
 TEST_CASE("a control tick allocates nothing: balance with a welded foot on a slope") {
   CHECK(allocations_over_ticks("balance_welded.json", {"run.duration_s=5", "environment.slope_rad=0.2"}, 2000) == 0);
 }
+
+#ifdef ZMPCTL_TEST_MUJOCO
+// MuJoCo works in the mjData arena sized at mj_makeData (its stack for the solver's scratch), so
+// its step allocates nothing either; the weld switches of stepping.json (welded feet through
+// touchdown and lift-off) only change eq_active / eq_data / geom_conaffinity in place.
+TEST_CASE("a control tick allocates nothing: MuJoCo, balance with real contact and welded on a slope") {
+  CHECK(allocations_over_ticks("balance.json", {"run.duration_s=5"}, 2000, "mujoco") == 0);
+  CHECK(allocations_over_ticks("balance_welded.json", {"run.duration_s=5", "environment.slope_rad=0.2"}, 2000, "mujoco") == 0);
+}
+
+TEST_CASE("a control tick allocates nothing: MuJoCo, stepping with real contacts through the first lift-off") {
+  // stepping.json lifts the left foot at about 5 s: 2000 ticks from 4.9 s cross the lift-off.
+  LoadOptions o;
+  o.backend = "mujoco";
+  o.set = {"run.duration_s=6"};
+  const Scenario sc = load_scenario(test::source_path("configs/scenarios/stepping.json").string(), o);
+  Runner runner(sc, test::registry());
+  runner.start();
+  for (int i = 0; i < 49000; ++i) REQUIRE(runner.tick());
+  const test::AllocationCounter counter;
+  for (int i = 0; i < 2000; ++i)
+    if (!runner.tick()) break;
+  CHECK(counter.count() == 0);
+}
+#endif

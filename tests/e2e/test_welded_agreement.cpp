@@ -1,5 +1,5 @@
-// Cross-engine agreement in welded mode (issue 4): weight_shift.json with welded feet on ODE and
-// on Simbody, against MODEL.md §3.3 reference test D (DOP853, rtol 1e-10, welded massless feet).
+// Cross-engine agreement in welded mode (issues 4, 12): weight_shift.json with welded feet on ODE,
+// Simbody and MuJoCo, against MODEL.md §3.3 reference test D (DOP853, rtol 1e-10, welded massless feet).
 //
 // The robot is biped5_xf07_light_feet / biped5_xf10_light_feet: the 5-link robot of MODEL.md §2.1
 // with 1e-6 kg feet, so that the CoG (and with it φ and the static CoP) is MODEL.md's massless
@@ -79,17 +79,28 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
   }
 }
 
+// The engines: ODE, Simbody, and MuJoCo where it was built (ZMPCTL_TEST_MUJOCO).
+const std::vector<const char*>& engines() {
+  static const std::vector<const char*> names = {
+      "ode", "simbody",
+#ifdef ZMPCTL_TEST_MUJOCO
+      "mujoco",
+#endif
+  };
+  return names;
+}
+
 }  // namespace
 
-TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): ODE and Simbody follow MODEL.md 3.3") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): every engine follows MODEL.md 3.3") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.0, kD1);
   }
 }
 
-TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follow MODEL.md 3.3") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows MODEL.md 3.3") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, kD2);
   }
@@ -100,8 +111,8 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follo
 // first frame's measured CoP: Simbody's first frame carries the loads of the posture under zero
 // joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
 // measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
-TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE and Simbody follow MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows MODEL.md 3.3 from tau_f0 = -Q_phi/K_f") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, kD4, "biped5_xf10_light_feet");
   }

@@ -6,22 +6,50 @@
 using namespace zmpctl;
 using namespace zmpctl::compare;
 
-TEST_CASE("compare: phase switches of two runs aligned by order, with the time spread of each") {
+TEST_CASE("compare: phase switches of two runs aligned by name, with the time spread of each") {
   const auto a = nlohmann::json::parse(R"({"phases": [{"phase": "shift", "t_s": 0.0}, {"phase": "lift", "t_s": 1.0},
                                                      {"phase": "land", "t_s": 1.5}]})");
   const auto b = nlohmann::json::parse(R"({"phases": [{"phase": "shift", "t_s": 0.0}, {"phase": "lift", "t_s": 1.02},
                                                      {"phase": "fall", "t_s": 1.6}, {"phase": "end", "t_s": 2.0}]})");
   const auto rows = align_events({phase_events(a), phase_events(b)});
-  REQUIRE(rows.size() == 4);
+  // shift and lift pair up; land (A only), fall and end (B only) get rows of their own, in time order.
+  REQUIRE(rows.size() == 5);
   CHECK(rows[0].same);
   CHECK(rows[0].spread_s == doctest::Approx(0.0));
   CHECK(rows[1].same);
   CHECK(rows[1].spread_s == doctest::Approx(0.02));  // 1.02 − 1.0
-  CHECK_FALSE(rows[2].same);                         // land vs fall
-  CHECK(rows[2].spread_s == doctest::Approx(0.1));   // 1.6 − 1.5
-  CHECK_FALSE(rows[3].same);                         // only B has a 4th
+  CHECK_FALSE(rows[2].same);
+  CHECK(rows[2].cells[0]->name == "land");
+  CHECK_FALSE(rows[2].cells[1].has_value());
+  CHECK(rows[3].cells[1]->name == "fall");
   CHECK_FALSE(rows[3].cells[0].has_value());
-  CHECK(rows[3].cells[1]->name == "end");
+  CHECK(rows[4].cells[1]->name == "end");
+}
+
+TEST_CASE("compare: one extra brief support in one run does not shift the later rows") {
+  // Supports of three runs; B has a 20 ms "left" blip inside its second double support (a foot
+  // bouncing at touchdown). By position, every row after the blip would pair double with left
+  // and right with double; by name the blip gets its own row and the rest line up.
+  const std::vector<Event> a = {{0.0, "double"}, {1.0, "right"}, {2.0, "double"}, {3.0, "left"}, {4.0, "double"}};
+  const std::vector<Event> b = {{0.0, "double"}, {1.01, "right"}, {2.01, "double"}, {2.05, "left"},
+                                {2.07, "double"}, {3.02, "left"}, {4.02, "double"}};
+  const std::vector<Event> c = {{0.0, "double"}, {0.99, "right"}, {1.99, "double"}, {2.98, "left"}, {3.99, "double"}};
+  const auto rows = align_events({a, b, c});
+  REQUIRE(rows.size() == 7);
+  const char* names[] = {"double", "right", "double", "left", "double", "left", "double"};
+  const bool all[] = {true, true, true, false, false, true, true};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    CAPTURE(i);
+    REQUIRE(rows[i].cells.size() == 3);
+    CHECK(rows[i].same == all[i]);
+    for (const auto& cell : rows[i].cells)
+      if (cell) CHECK(cell->name == names[i]);
+  }
+  // The blip rows hold only B's events; the last row pairs 4.0, 4.02, 3.99.
+  CHECK(rows[3].cells[1]->t_s == doctest::Approx(2.05));
+  CHECK(rows[4].cells[1]->t_s == doctest::Approx(2.07));
+  CHECK(rows[6].spread_s == doctest::Approx(0.03));
+  CHECK(rows[2].cells[1]->t_s == doctest::Approx(2.01));  // B's double at 2.01 pairs with A's 2.0, not 2.07
 }
 
 TEST_CASE("compare: support switches read from the log's support column") {

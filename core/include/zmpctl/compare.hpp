@@ -117,12 +117,16 @@ std::vector<Event> phase_events(const nlohmann::json& summary);
 /// The support column's value at the first row and at every change.
 std::vector<Event> support_events(const LogTable& log);
 
-/// The i-th events of every source side by side.
+/// One switch of every source side by side.
 struct EventRow {
-  std::vector<std::optional<Event>> cells;  ///< one per source; empty where it has fewer events
-  bool same = true;                         ///< every source has this event, with the same name
+  std::vector<std::optional<Event>> cells;  ///< one per source; empty where that source has no such event
+  bool same = true;                         ///< every source has this event
   double spread_s = 0.0;                    ///< max t − min t over the sources that have it
 };
+/// Rows of events aligned by name, not by position: source by source, the alignment that pairs
+/// the most events of equal name in order (a longest common subsequence), among those the one
+/// with the smallest time differences; an event no other source has (an extra brief support, a
+/// fall) gets a row of its own, in time order, instead of shifting every later row.
 std::vector<EventRow> align_events(const std::vector<std::vector<Event>>& per_source);
 
 // ------------------------------------------------------------------------------------ model
@@ -198,7 +202,25 @@ struct PairResult {
   BandCheck band;
   double t_begin_s = NAN, t_end_s = NAN;
   bool interpolated = false;
+  /// A − B and band(t) on the compared stamps (for the difference figures; not in comparison.json).
+  std::vector<double> t_s, diff, band_value;
 };
+
+/// Triangulation of one signal over three or more engines: with each pair's verdict (band rule
+/// above), the engine that disagrees with every other while those agree among themselves is the
+/// outlier; when every pair disagrees, all differ.
+struct Triangulation {
+  std::string signal;
+  std::vector<std::string> engines;  ///< the engines compared on this signal
+  std::string verdict;               ///< "agree", "outlier", "all differ", "inconclusive"
+  std::string outlier;               ///< the outlier engine ("" unless verdict == "outlier")
+  double from_t_s = NAN;             ///< first time a pair of the verdict left its band (NaN for "agree")
+  std::string detail;                ///< one sentence: which pairs left their bands when
+};
+/// @p pairs: every pair result (other signals and the reference are ignored). Returns nothing
+/// (verdict "") when fewer than three of @p engines were compared on @p signal.
+Triangulation triangulate(const std::string& signal, const std::vector<std::string>& engines,
+                          const std::vector<PairResult>& pairs);
 
 struct SelfResult {
   std::string backend;
@@ -211,6 +233,7 @@ struct Comparison {
   std::vector<std::string> signals;
   std::vector<std::string> sources;    ///< backends (in --backends order) then "reference" if given
   std::vector<PairResult> pairs;       ///< per signal, per pair of sources that both have it
+  std::vector<Triangulation> triangulations;  ///< per signal, when three or more engines have a log
   std::vector<SelfResult> self;        ///< per backend with a self-check, per signal
   std::vector<std::string> phase_sources;  ///< runs with a log (backends and <backend>@half), for phases/supports
   std::vector<EventRow> phases, supports;
