@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 namespace zmpctl::app {
 

@@ -5,11 +5,11 @@ if(NOT ZMPCTL_MUJOCO_FOUND)
   return()
 endif()
 
-zmpctl_add_plugin(mujoco
+zmpctl_add_plugin(mujoco KIND backend
   SOURCES
     mujoco_backend.cpp
     mujoco_guard.cpp
     mujoco_mjcf.cpp
     mujoco_params.cpp
     mujoco_plugin.cpp
-  LIBS mujoco::mujoco)
+  LIBS mujoco::mujoco zmpctl_sim_common)

@@ -16,8 +16,12 @@
 #include "mujoco_guard.hpp"
 #include "mujoco_mjcf.hpp"
 #include "zmpctl/error.hpp"
-#include "zmpctl/sim_io.hpp"
-#include "zmpctl/weld_split.hpp"
+#include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/sim_io.hpp"
+#include "zmpctl/sim/weld_split.hpp"
+
+// The weld data layout below is MuJoCo 2.2.2's (anchor, relpose, torquescale); 2.2.1 had 7 fields.
+static_assert(mjNEQDATA == 11, "MuJoCo weld eq_data layout: this backend is written for MuJoCo 2.2.2");
 
 namespace zmpctl::mujoco {
 
@@ -51,30 +55,12 @@ void MujocoBackend::free_engine() noexcept {
 }
 
 void MujocoBackend::load(const RobotModel& model, const Environment& environment) {
-  const Vec2 g = environment.gravity_vector();
-  if (!std::isfinite(g.x) || !std::isfinite(g.y))
-    throw ConfigError(ConfigIssue{"", "/environment", "gravity is not finite", "finite slope_rad and gravity_mps2", "", ""});
   // MuJoCo's friction coefficient is a finite number (the contact's friction cone).
-  if (!(environment.friction >= 0.0) || !std::isfinite(environment.friction))
-    throw ConfigError(ConfigIssue{"", "/environment/friction", "invalid friction for MuJoCo",
+  if (std::isinf(environment.friction))
+    throw ConfigError(ConfigIssue{"", "/environment/friction", "infinite friction for MuJoCo",
                                   "a finite number >= 0", std::to_string(environment.friction),
                                   "MuJoCo has no infinite friction: give a large finite value, e.g. 100"});
-  if (!std::isfinite(environment.external_force_n.x) || !std::isfinite(environment.external_force_n.y))
-    throw ConfigError(ConfigIssue{"", "/environment/external_force_n", "external force is not finite",
-                                  "finite [x, y] in N", "", ""});
-  external_link_ = RobotModel::npos;
-  if (environment.external_force_n.x != 0.0 || environment.external_force_n.y != 0.0) {
-    external_link_ = model.link_index(environment.external_force_link);
-    if (external_link_ == RobotModel::npos) {
-      std::vector<std::string> names;
-      for (const Link& l : model.links()) names.push_back(l.name);
-      const std::string near = did_you_mean(environment.external_force_link, names);
-      throw ConfigError(ConfigIssue{"", "/environment/external_force_link", "unknown link",
-                                    "a link of robot \"" + model.name() + "\"",
-                                    "\"" + environment.external_force_link + "\"",
-                                    near.empty() ? "" : "did you mean \"" + near + "\"?"});
-    }
-  }
+  external_link_ = sim::check_environment(model, environment);
   ready_ = false;
   free_engine();
   model_.emplace(model);
@@ -231,21 +217,25 @@ void MujocoBackend::set_weld(std::size_t foot, bool on) noexcept {
   const Foot& f = m.feet()[foot];
   if (on) {
     // Weld the foot where it is now (its pose from qpos: d_->xpos is from before the last step).
-    // Body 1 is the world, body 2 the foot, whose frame is at its CoM: MuJoCo 2.2 holds
-    // p_world(data[0..2]) = x_foot and the vector part of conj(q_foot)·data[3..6] at zero.
+    // MuJoCo 2.2.2's weld data (mjNEQDATA = 11): anchor in body2's frame [0..2], the point of
+    // body1 it must meet, in body1's frame [3..5], the relative orientation [6..9] (zero when
+    // conj(q2)·q1·rel has no vector part), torquescale [10] (left as compiled, 1). Body 1 is the
+    // world, body 2 the foot, whose frame is at its CoM: anchor 0, the CoM's world position, and
+    // rel = q_foot.
     LinkPoses poses{};
     std::array<double, kMaxJoints> theta{};
     for (std::size_t j = 0; j < m.joints().size(); ++j) theta[j] = m.joints()[j].theta_from_q(d_->qpos[qpos_adr_[j]]);
     forward_kinematics(m, m.root_link(), root_pose(), std::span<const double>(theta.data(), m.joints().size()), poses);
     const Vec2 com = poses[f.link].apply(m.links()[f.link].com_m);
     double* data = m_->eq_data + mjNEQDATA * weld_eq_[foot];
-    data[0] = com.x;
-    data[1] = com.y;
-    data[2] = 0.0;
-    data[3] = std::cos(0.5 * poses[f.link].angle_rad);
-    data[4] = 0.0;
+    data[0] = data[1] = data[2] = 0.0;
+    data[3] = com.x;
+    data[4] = com.y;
     data[5] = 0.0;
-    data[6] = std::sin(0.5 * poses[f.link].angle_rad);
+    data[6] = std::cos(0.5 * poses[f.link].angle_rad);
+    data[7] = 0.0;
+    data[8] = 0.0;
+    data[9] = std::sin(0.5 * poses[f.link].angle_rad);
   }
   m_->eq_active[weld_eq_[foot]] = on ? 1 : 0;
   // A welded foot's cells do not touch the ground (the weld carries the foot, as on ODE/Simbody).
@@ -412,16 +402,12 @@ BackendInfo MujocoBackend::describe() const {
   info.name = "mujoco";
   info.engine = "MuJoCo";
   info.engine_version = mj_versionString();
-  info.capabilities = {"unilateral", "welded", "ground_truth", "external_force", "slope"};
+  info.capabilities = string_list(kCapabilities);
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
   info.physics_step_s = params_.physics_step_s;
   if (model_ && m_ && d_) {
-    for (std::size_t i = 0; i < model_->links().size(); ++i) {
-      info.links.push_back(built_links_[i]);
-      info.total_mass_kg += built_links_[i].mass_kg;
-      info.com_m = info.com_m + built_links_[i].mass_kg * built_links_[i].com_m;
-    }
-    if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
+    for (std::size_t i = 0; i < model_->links().size(); ++i) info.links.push_back(built_links_[i]);
+    summarise_mass(info);
     for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
       info.cells.push_back(BuiltCell{model_->load_cells()[c].name, built_cells_[c]});
     const unsigned long w = guard_state().warnings - warnings_at_reset_;

@@ -44,6 +44,9 @@ struct MujocoParams {
 /// schema cannot express (a time constant below two physics steps).
 MujocoParams parse_params(const nlohmann::json& params);
 
+/// Capabilities (descriptor and describe() read this one constant).
+inline constexpr const char* kCapabilities = R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])";
+
 /// Draft-07 JSON Schema of the parameters (additionalProperties false at every level).
 extern const char* const kParamsSchema;
 

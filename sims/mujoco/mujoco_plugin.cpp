@@ -17,7 +17,7 @@ zmpctl_plugin_descriptor mujoco_descriptor() {
       "MuJoCo 2.2 simulation (MJCF generated in memory: planar root, hinges, soft sphere-plane contacts "
       "or weld equalities, one mj_step per physics step)",
       zmpctl::mujoco::kParamsSchema,
-      R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])",
+      zmpctl::mujoco::kCapabilities,
   };
 }
 

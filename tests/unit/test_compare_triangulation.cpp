@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "zmpctl/compare.hpp"
+#include "zmpctl/compare/compare.hpp"
 
 using namespace zmpctl;
 using namespace zmpctl::compare;
