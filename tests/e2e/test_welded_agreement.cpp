@@ -1,5 +1,5 @@
-// Cross-engine agreement in welded mode (issue 4): weight_shift.json with welded feet on ODE and
-// on Simbody, against the double-support reference D1, D2, D4 (tools/reference/weight_shift.py:
+// Cross-engine agreement in welded mode (issue 4): weight_shift.json with welded feet on ODE,
+// Simbody and MuJoCo (where built), against the double-support reference D1, D2, D4 (tools/reference/weight_shift.py:
 // DOP853, rtol 1e-10, welded massless feet; samples in tests/data/reference/).
 //
 // The robot is biped5_xf07_light_feet / biped5_xf10_light_feet: the 5-link robot of
@@ -72,17 +72,28 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
   }
 }
 
+// The engines: ODE, Simbody, and MuJoCo where it was built (ZMPCTL_TEST_MUJOCO).
+const std::vector<const char*>& engines() {
+  static const std::vector<const char*> names = {
+      "ode", "simbody",
+#ifdef ZMPCTL_TEST_MUJOCO
+      "mujoco",
+#endif
+  };
+  return names;
+}
+
 }  // namespace
 
-TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): ODE and Simbody follow the reference") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): every engine follows the reference") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.0, samples("D1"));
   }
 }
 
-TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follow the reference") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows the reference") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, samples("D2"));
   }
@@ -93,8 +104,8 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): ODE and Simbody follo
 // first frame's measured CoP: Simbody's first frame carries the loads of the posture under zero
 // joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
 // measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
-TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): ODE and Simbody follow the reference from tau_f0 = -Q_phi/K_f") {
-  for (const char* b : {"ode", "simbody"}) {
+TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows the reference from tau_f0 = -Q_phi/K_f") {
+  for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, samples("D4"), "biped5_xf10_light_feet");
   }
