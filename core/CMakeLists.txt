@@ -14,10 +14,12 @@ install(TARGETS zmpctl_core EXPORT zmpctlTargets LIBRARY DESTINATION lib)
 install(DIRECTORY include/ DESTINATION include)
 install(EXPORT zmpctlTargets NAMESPACE zmpctl:: DESTINATION lib/cmake/zmpctl)
 
+add_subdirectory(analyze)
+
 # The command line.
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
-target_link_libraries(zmpctl PRIVATE zmpctl::core CLI11::CLI11)
+target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl::analyze CLI11::CLI11)
 set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib" INSTALL_RPATH "$ORIGIN/../lib")
 zmpctl_warnings(zmpctl)
 install(TARGETS zmpctl RUNTIME DESTINATION bin)

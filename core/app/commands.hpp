@@ -44,6 +44,17 @@ struct EmulateOptions {
 int cmd_emulate(const EmulateOptions& options);
 
 int cmd_validate(const RunOptions& options);
+
+struct AnalyzeCliOptions {
+  std::string config;
+  std::string phase;
+  std::vector<std::string> set;
+  std::string out;
+  std::string design;  ///< "poles=..." or "lqr"
+  std::string q, r;    ///< LQR weights
+};
+/// Linear analysis of each phase, figures, optional gain design (0 ok, 1 design fails its checks, 2 bad input).
+int cmd_analyze(const AnalyzeCliOptions& options);
 int cmd_plugins(bool json);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
 

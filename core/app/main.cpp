@@ -63,6 +63,16 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare->add_option("--jobs", cmp.jobs, "child processes at a time (default: one per core)")->check(CLI::PositiveNumber);
 
+  zmpctl::app::AnalyzeCliOptions an;
+  auto* analyze = app.add_subcommand("analyze", "linearise each phase's closed loop: poles, stability conditions, margins, root locus, step response; optional gain design");
+  analyze->add_option("config", an.config, "scenario file")->required();
+  analyze->add_option("--phase", an.phase, "analyse only this phase");
+  analyze->add_option("--set", an.set, "override a value: KEY=VALUE")->take_all();
+  analyze->add_option("--out", an.out, "output directory (default out/analyze-<scenario name>)");
+  analyze->add_option("--design", an.design, "gain design for each phase's balance law: poles=P1,P2,P3 (1/s) or lqr");
+  analyze->add_option("--q", an.q, "LQR state weights on [theta or phi, its rate, tau_f], e.g. 100,1,1");
+  analyze->add_option("--r", an.r, "LQR input weight, e.g. 1");
+
   zmpctl::app::EmulateOptions emu;
   emu.emulator.listen.clear();
   double delay_ms = 0.0, jitter_ms = 0.0, command_timeout_ms = emu.emulator.command_timeout_s * 1e3;
@@ -97,6 +107,7 @@ int main(int argc, char** argv) {
   if (*plugins) return zmpctl::app::cmd_plugins(plugins_json);
   if (*describe) return zmpctl::app::cmd_describe(describe_opts);
   if (*compare) return zmpctl::app::cmd_compare(cmp);
+  if (*analyze) return zmpctl::app::cmd_analyze(an);
   if (*emulate) {
     emu.emulator.delay_s = delay_ms * 1e-3;
     emu.emulator.jitter_s = jitter_ms * 1e-3;

@@ -1,0 +1,44 @@
+#pragma once
+// Internal: build the closed-loop model of one phase from the scenario (contacts, locked
+// joints, entry posture, law models, references).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "zmpctl/analyze/closed_loop.hpp"
+#include "zmpctl/interpolator.hpp"
+#include "zmpctl/plugin_loader.hpp"
+#include "zmpctl/scenario.hpp"
+
+namespace zmpctl::analyze {
+
+struct RefChannel {
+  std::string law, channel;
+  std::shared_ptr<Interpolator> interpolator;  // none: held at start
+  double start = 0.0, end = 0.0;
+  double sample(double t_s) const;
+};
+
+struct PhaseModel {
+  std::string phase;
+  bool ok = false;
+  std::string reason;                      // why it cannot be linearised
+  std::unique_ptr<ClosedLoop> loop;
+  std::vector<std::string> law_names, law_plugins;
+  std::size_t primary = static_cast<std::size_t>(-1);
+  std::vector<RefChannel> refs;            // in the loop's reference order
+  Eigen::VectorXd theta_entry;
+  bool initial_phase = false;
+  std::vector<std::string> locked, held_feet;
+  std::string base_foot;
+  nlohmann::json assumptions = nlohmann::json::array();
+  double half_length_m = 0.0;              // cop_balance: ℓ (toe–heel half distance)
+  std::size_t balance_joint = 0;           // cop_balance joint
+};
+
+PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry);
+
+/// The scenario's initial posture (as the runner computes it).
+Eigen::VectorXd initial_posture(const Scenario& scenario, std::size_t& base_link);
+
+}  // namespace zmpctl::analyze
