@@ -31,7 +31,7 @@ Eigen::VectorXd ode_accel(const Scenario& s, const Eigen::VectorXd& theta, const
   const double h = backend->physics_step_s();
   REQUIRE(backend->advance(h) == Status::ok);
   SensorFrame f;
-  backend->read(f);
+  REQUIRE(backend->read(f) != Status::not_finite);
   Eigen::VectorXd a(theta.size());
   for (Eigen::Index j = 0; j < theta.size(); ++j) a[j] = f.theta_dot_radps[static_cast<std::size_t>(j)] / h;
   if (cells) {

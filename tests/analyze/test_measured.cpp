@@ -1,6 +1,6 @@
 // Predictions of the linear model against runs on the ODE backend (the real command line):
 // the settle time of balance.json, with its paper gains and with gains designed for poles
-// -2, -20, -150, and the overshoot of the weight shift. The README's measured numbers are
+// -1, -15, -60, and the overshoot of the weight shift. The README's measured numbers are
 // also kept as data (tests/data/analyze/model_reference.json "measured").
 #include <cmath>
 #include <fstream>
@@ -64,7 +64,8 @@ Series run(const std::string& scenario_file, const std::vector<std::string>& set
 TEST_CASE("balance.json: predicted settle time vs ODE (paper gains, and gains designed 5x faster)") {
   const nlohmann::json measured = read_json("tests/data/analyze/model_reference.json").at("measured");
   const Scenario s = scenario("balance.json");
-  const auto a = analyse(s, "", analyze::parse_design("poles=-2,-20,-150", "", ""));
+  // Poles -1, -15, -60: ten times faster. (-2, -20, -150 tips the 0.05 kg foot on its real contacts: docs/analyze.md.)
+  const auto a = analyse(s, "", analyze::parse_design("poles=-1,-15,-60", "", ""));
   const auto& ph = phase_of(a, "balance");
   const double predicted = ph.at("response").at("settle_time_2pct_s").get<double>();
   CHECK(predicted == doctest::Approx(measured.at("balance_settle_2pct_s").get<double>()).epsilon(0.05));
@@ -95,7 +96,9 @@ TEST_CASE("balance.json: predicted settle time vs ODE (paper gains, and gains de
 TEST_CASE("weight_shift.json: predicted CoP overshoot vs ODE") {
   const nlohmann::json measured = read_json("tests/data/analyze/model_reference.json").at("measured");
   const Scenario s = scenario("weight_shift.json");
-  const auto& r = phase_of(analyse(s), "shift").at("response");
+  const auto& ph = phase_of(analyse(s), "shift");
+  // The linear model about the equilibrium at the reference's end (where the overshoot happens).
+  const auto& r = ph.contains("response_end_model") ? ph.at("response_end_model") : ph.at("response");
   const double predicted = r.at("peak").get<double>();
   const Series cop = run("weight_shift.json", {}, "analyze_weight_shift", "cop");
   const double peak = *std::max_element(cop.y.begin(), cop.y.end());

@@ -251,7 +251,10 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
     }
     const bool two = nr > 0 && pm.initial_phase && (r_end - r_start).norm() > 0.0;
     pj["operating_points"] = json::array();
-    if (two) pj["operating_points"].push_back(analyse_operating_point(pm, s, r_start, "start").json);
+    if (two) {
+      pj["operating_points"].push_back(analyse_operating_point(pm, s, r_start, "start").json);
+      pm.w_start_eq = pm.loop->w();
+    }
     OpAnalysis end_op = analyse_operating_point(pm, s, r_end, nr > 0 ? "end" : "rest");
     pj["operating_points"].push_back(end_op.json);
     if (!end_op.ok) {
@@ -266,6 +269,7 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
     fig.phase = phase.name;
     pj["root_locus"] = root_locus(pm, s, r_end, fig);
     pj["response"] = simulate_response(pm, s, two ? r_start : r_end, &fig);
+    if (two) pj["response_end_model"] = simulate_response(pm, s, r_end, nullptr);
     for (const auto& p : end_op.poles) fig.nominal_poles.push_back({p.real(), p.imag()});
     out.figures.push_back(fig);
 

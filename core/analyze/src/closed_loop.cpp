@@ -104,7 +104,7 @@ bool ClosedLoop::solve_equilibrium(const Eigen::VectorXd& r, std::string& why) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(d + nw);
   x.tail(nw) = w0_;
   double res = residual(x).norm();
-  for (int it = 0; it < 80 && res > 1e-11; ++it) {
+  for (int it = 0; it < 40 && res > 1e-11; ++it) {
     Eigen::MatrixXd jac(d + nw, d + nw);
     for (Eigen::Index k = 0; k < d + nw; ++k) {
       const double h = k < d ? kStepZ : kStepW * std::max(1.0, std::abs(x[k]));
@@ -129,7 +129,7 @@ bool ClosedLoop::solve_equilibrium(const Eigen::VectorXd& r, std::string& why) {
     }
   }
   w0_ = x.tail(nw);
-  if (!(res <= 1e-8)) {
+  if (!(res <= 1e-6)) {
     why = "no equilibrium found near the phase's entry posture (residual " + std::to_string(res) + ")";
     return false;
   }

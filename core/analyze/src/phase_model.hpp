@@ -34,6 +34,7 @@ struct PhaseModel {
   nlohmann::json assumptions = nlohmann::json::array();
   double half_length_m = 0.0;              // cop_balance: ℓ (toe–heel half distance)
   std::size_t balance_joint = 0;           // cop_balance joint
+  Eigen::VectorXd w_start_eq;              // law states at the reference's start equilibrium (first phase)
 };
 
 PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry);

@@ -174,6 +174,7 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   Eigen::VectorXd z0 = loop.basis().transpose() * (pm.theta_entry - theta_op);
   if (pm.initial_phase) {
     x0.head(d) = z0;
+    if (pm.w_start_eq.size() == w_start.size()) w_start = pm.w_start_eq;
     for (std::size_t l = 0; l < pm.law_plugins.size(); ++l)
       if (pm.law_plugins[l] == "cop_balance") w_start[static_cast<Eigen::Index>(loop.law_state_offset(l))] = 0.0;
   }
@@ -186,7 +187,7 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   X.segment(nx, nw) = w_start - w_op;
   for (Eigen::Index k = 0; k < np; ++k) {
     const auto jj = static_cast<Eigen::Index>(driven[static_cast<std::size_t>(k)]);
-    X[nx + nw + k] = pm.initial_phase ? 0.0 - u_op[jj] : 0.0;  // the torque before the first tick
+    X[nx + nw + k] = pm.initial_phase ? u_start[jj] - u_op[jj] : 0.0;  // the torque before the first tick (bumpless)
   }
   (void)u_start;
 
@@ -224,6 +225,8 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   ts.reserve(static_cast<std::size_t>(steps + 1));
   ys.reserve(static_cast<std::size_t>(steps + 1));
   double peak_tau = 0.0, y_max = -1e300, t_max = 0.0;
+  // The peak is taken in the direction of the reference's change (a shift to the right goes down).
+  const double dir = shift && !pm.refs.empty() && pm.refs[0].end < pm.refs[0].start ? -1.0 : 1.0;
   std::size_t peak_joint = 0;
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * T;
@@ -239,8 +242,8 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
       }
     ts.push_back(t);
     ys.push_back(y);
-    if (y > y_max) {
-      y_max = y;
+    if (dir * y > y_max) {
+      y_max = dir * y;
       t_max = t;
     }
     if (fig && k % every == 0) {
@@ -255,25 +258,27 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   }
   // Settling (MODEL.md §1.5): last time |y − y∞| exceeds 2 % of the change (and a fixed band).
   const double change = std::abs(shift ? (pm.refs.empty() ? 0.0 : pm.refs[0].end - pm.refs[0].start) : (y0 - y_final));
+  const double target = shift && !pm.refs.empty() ? pm.refs[0].end : y_final;
   auto last_outside = [&](double band) {
     for (std::size_t k = ys.size(); k-- > 0;)
-      if (std::abs(ys[k] - y_final) > band) return k + 1 < ts.size() ? ts[k + 1] : kNaN;
+      if (std::abs(ys[k] - target) > band) return k + 1 < ts.size() ? ts[k + 1] : kNaN;
     return 0.0;
   };
   j["signal"] = signal;
   j["unit"] = unit;
-  j["model"] = shift ? "discrete linear closed loop about the reference's start, driven by the reference profile"
+  j["model"] = shift ? "discrete linear closed loop about the equilibrium at reference " + std::to_string(loop.r()[0]) + ", driven by the reference profile"
                      : "discrete linear closed loop from the scenario's initial state";
   j["duration_s"] = duration;
   j["initial"] = y0;
   j["final"] = y_final;
   j["settle_time_2pct_s"] = change > 0.0 ? json(last_outside(0.02 * change)) : json(nullptr);
   if (!shift) j["settle_time_1mrad_s"] = last_outside(1e-3);
+  y_max *= dir;
   if (shift) {
     j["peak"] = y_max;
     j["peak_time_s"] = t_max;
-    j["overshoot"] = y_max - (pm.refs.empty() ? y_final : pm.refs[0].end);
-    j["overshoot_pct"] = change > 0.0 ? 100.0 * (y_max - pm.refs[0].end) / change : 0.0;
+    j["overshoot"] = dir * (y_max - (pm.refs.empty() ? y_final : pm.refs[0].end));
+    j["overshoot_pct"] = change > 0.0 ? 100.0 * dir * (y_max - pm.refs[0].end) / change : 0.0;
     j["within_1mm_after_s"] = last_outside(1e-3);
     j["final"] = pm.refs.empty() ? y_final : pm.refs[0].end;
   }
