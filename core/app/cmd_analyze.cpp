@@ -11,8 +11,8 @@
 
 #include "commands.hpp"
 #include "zmpctl/analyze/analysis.hpp"
-#include "zmpctl/plugin_loader.hpp"
-#include "zmpctl/runner.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/host/runner.hpp"
 
 namespace zmpctl::app {
 

@@ -13,7 +13,7 @@
 
 #include "test_support.hpp"
 #include "zmpctl/analyze/analysis.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 namespace zmpctl::test {
 

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "analysis_detail.hpp"
-#include "cop_balance_math.hpp"  // the plugin's own (5)–(7) algebra (header-only)
+#include "zmpctl/laws/cop_balance_math.hpp"  // the plugin's own (5)–(7) algebra (header-only)
 #include "zmpctl/law.hpp"
 
 namespace zmpctl::analyze {

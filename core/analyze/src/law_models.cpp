@@ -1,7 +1,7 @@
 // Law models: the control equations of plugins/law_*/ restated for linearisation.
 #include "zmpctl/analyze/law_models.hpp"
 
-#include "weight_shift_math.hpp"  // the plugin's own Jacobian and distribution (header-only)
+#include "zmpctl/laws/weight_shift_math.hpp"  // the plugin's own Jacobian and distribution (header-only)
 
 namespace zmpctl::analyze {
 

@@ -7,7 +7,7 @@
 #include <functional>
 #include <span>
 
-#include "zmpctl/posture.hpp"
+#include "zmpctl/host/posture.hpp"
 
 namespace zmpctl::analyze {
 

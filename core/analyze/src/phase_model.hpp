@@ -7,8 +7,8 @@
 
 #include "zmpctl/analyze/closed_loop.hpp"
 #include "zmpctl/interpolator.hpp"
-#include "zmpctl/plugin_loader.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 namespace zmpctl::analyze {
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <stdexcept>
 
-#include "zmpctl/weld_split.hpp"
+#include "zmpctl/sim/weld_split.hpp"
 
 namespace zmpctl::analyze {
 

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "zmpctl/plugin_loader.hpp"
-#include "zmpctl/scenario.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/host/scenario.hpp"
 
 namespace zmpctl::analyze {
 
