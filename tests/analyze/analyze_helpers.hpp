@@ -45,18 +45,18 @@ inline nlohmann::json analyse(const Scenario& s, const std::string& phase = "",
   return analyze::analyze_scenario(s, registry(), o).json;
 }
 
-inline const nlohmann::json& phase_of(const nlohmann::json& analysis, const std::string& phase) {
+inline nlohmann::json phase_of(const nlohmann::json& analysis, const std::string& phase) {
   for (const auto& p : analysis.at("phases"))
     if (p.at("phase") == phase) return p;
   FAIL("no phase " << phase);
-  return analysis;
+  return {};
 }
 
-inline const nlohmann::json& op_of(const nlohmann::json& phase, const std::string& name) {
+inline nlohmann::json op_of(const nlohmann::json& phase, const std::string& name) {
   for (const auto& o : phase.at("operating_points"))
     if (o.at("name") == name) return o;
   FAIL("no operating point " << name);
-  return phase;
+  return {};
 }
 
 inline std::vector<std::complex<double>> poles(const nlohmann::json& op, const char* key = "poles_continuous") {

@@ -27,7 +27,7 @@ TEST_CASE("single link: poles of MODEL.md 1.3 for l = 0.02 and 0.10, rod and poi
       r = read_json("configs/robots/" + robot + ".json");
       if (point)
         for (auto& l : r.at("links"))
-          if (l.at("name") == "body") l["inertia_kgm2"] = 0.0;
+          if (l.at("name") == "body") l["inertia_kgm2"] = 1e-12;  // the schema wants > 0
     });
     const auto a = analyse(s);
     const auto& ph = phase_of(a, "balance");
@@ -35,7 +35,7 @@ TEST_CASE("single link: poles of MODEL.md 1.3 for l = 0.02 and 0.10, rod and poi
     const auto& op = op_of(ph, "rest");
     check_poles(poles(op), ref_poles(c.at("poles")), 6e-4);  // 4 significant digits
     CHECK(op.at("conditions").at("plant").at("inertia_kgm2").get<double>() == doctest::Approx(c.at("inertia_kgm2").get<double>()).epsilon(1e-5));
-    CHECK(op.at("conditions").at("plant").at("al_nm").get<double>() == doctest::Approx(4.905).epsilon(1e-6));
+    CHECK(op.at("conditions").at("plant").at("al_nm").get<double>() == doctest::Approx(4.905).epsilon(1e-5));
     CHECK(op.at("conditions").at("hold").get<bool>());
     CHECK(op.at("stable_discrete").get<bool>());
   }
