@@ -18,7 +18,7 @@ constexpr double kRadius = 0.002;
 // Contact as the backend builds it by default: k = 1e6 N/m, c = 2e3 N s/m per point.
 constexpr double kStiffness = 1e6, kDamping = 2e3;
 
-// The ankle PD both benchmarks apply (paper gains, MODEL.md §1.2), upright reference.
+// The ankle PD both benchmarks apply (paper gains, docs/model.md §1.2), upright reference.
 double ankle_pd(double theta, double theta_dot) { return -500.0 * theta - 30.0 * theta_dot; }
 
 // configs/robots/single_link_l010.json built directly with ODE: foot (0.05 kg) and body

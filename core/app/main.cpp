@@ -59,13 +59,23 @@ int main(int argc, char** argv) {
   compare->add_option("--out", cmp.out, "output directory (default out/compare-<scenario name>)");
   compare->add_option("--reference", cmp.reference, "external reference time series (CSV with a t column), one more column in every table");
   compare->add_option("--reference-map", cmp.reference_map,
-                      "reference columns to signals, COL=SIGNAL,COL=- (ignore); default: log names and MODEL.md names (P, phi, thRA, FRO, ...)");
+                      "reference columns to signals, COL=SIGNAL,COL=- (ignore); default: log names and docs/model.md §3.3 names (P, phi, thRA, FRO, ...)");
   compare->add_option("--fail-above", cmp.fail_above, "exit 1 if any normalised RMS difference exceeds X")
       ->check(CLI::NonNegativeNumber);
   compare->add_flag("--no-self-check", cmp.no_self_check, "do not run each simulator again at half its physics step");
   compare->add_option("--band-factor", cmp.band_factor, "k of the tolerance band max(floor, k*self-error A, k*self-error B) (default 4)")
       ->check(CLI::PositiveNumber);
   compare->add_option("--jobs", cmp.jobs, "child processes at a time (default: one per core)")->check(CLI::PositiveNumber);
+
+  zmpctl::app::AnalyzeCliOptions an;
+  auto* analyze = app.add_subcommand("analyze", "linearise each phase's closed loop: poles, stability conditions, margins, root locus, step response; optional gain design");
+  analyze->add_option("config", an.config, "scenario file")->required();
+  analyze->add_option("--phase", an.phase, "analyse only this phase");
+  analyze->add_option("--set", an.set, "override a value: KEY=VALUE")->take_all();
+  analyze->add_option("--out", an.out, "output directory (default out/analyze-<scenario name>)");
+  analyze->add_option("--design", an.design, "gain design for each phase's balance law: poles=P1,P2,P3 (1/s) or lqr");
+  analyze->add_option("--q", an.q, "LQR state weights on [theta or phi, its rate, tau_f], e.g. 100,1,1");
+  analyze->add_option("--r", an.r, "LQR input weight, e.g. 1");
 
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
@@ -97,6 +107,7 @@ int main(int argc, char** argv) {
     if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
     if (*describe) return zmpctl::app::cmd_describe(describe_opts);
     if (*compare) return zmpctl::app::cmd_compare(cmp);
+    if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
     if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
     return zmpctl::kExitBadInput;

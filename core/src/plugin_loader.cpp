@@ -445,7 +445,7 @@ std::string schema_number(const json* schema, const char* key, const std::string
   return fallback;
 }
 
-// Lowercase first letter, no trailing period (STYLE.md #10).
+// Lowercase first letter, no trailing period.
 std::string tidy(std::string s) {
   while (!s.empty() && (s.back() == '.' || s.back() == ' ')) s.pop_back();
   if (!s.empty() && std::isupper(static_cast<unsigned char>(s[0])) &&

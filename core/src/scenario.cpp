@@ -347,7 +347,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
           s.initial.joint_angles_rad[j.name] =
               q->number(j.name, 0.0, range,
                         limited ? "radians; within the joint's angle_limits_rad in the robot file (" + s.robot.name() + ")"
-                                : "radians (paper angles, MODEL.md 2.2)");
+                                : "radians (paper angles, docs/model.md 2.2)");
         }
         q->finish();
       }

@@ -41,7 +41,7 @@ constexpr const char* kSchema = R"json({
     "kf": {"type": "number", "minimum": 0, "maximum": 10000, "default": 1,
            "description": "K_f of eq. (4), gain on tau_f = integral of (F_H - F_T) dt, N m per N s"},
     "toe_cell": {"type": "string", "maxLength": 128, "default": "",
-                 "description": "load cell T of Sec. II (toward +theta); empty: the inner cell of the foot attached by the joint (stance foot in stepping, MODEL.md 2.5)"},
+                 "description": "load cell T of Sec. II (toward +theta); empty: the inner cell of the foot attached by the joint (stance foot in stepping, docs/model.md 2.5)"},
     "heel_cell": {"type": "string", "maxLength": 128, "default": "",
                   "description": "load cell H of Sec. II (away from +theta); empty: the outer cell of the foot attached by the joint"},
     "allow_unstable": {"type": "boolean", "default": false,
@@ -146,7 +146,7 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
     const double theta = state.theta_rad[j];
     const double theta_dot = state.theta_dot_radps[j];
     const double tau_prev = std::isfinite(previous.tau_nm[j]) ? previous.tau_nm[j] : 0.0;
-    // Bumpless start (MODEL.md §1.2, §4): θ_d = θ, τ_f so that τ(t0) = τ(t0⁻).
+    // Bumpless start (docs/model.md §1.2, §4): θ_d = θ, τ_f so that τ(t0) = τ(t0⁻).
     theta_d_ = theta;
     tau_f_ = 0.0;
     if (g.kf > 0.0) {

@@ -1,13 +1,13 @@
 // Control law "cop_weight_shift": the double-support weight shift of paper Sec. III-B,
 //   τ_φ = −K_d φ' + K_p(φ_d − φ) + K_f τ_f,   τ_f' = P_d − P                     eq. (26)
-// (sign of the integrand as in (26)/(46), not (41)/(43); MODEL.md §3.1, §8.5), distributed to
+// (sign of the integrand as in (26)/(46), not (41)/(43); docs/model.md §3.1, §8.5), distributed to
 // the four joints [RA, RH, LH, LA] through the Jacobian of eq. (33)–(36) so that Jᵀτ = τ_φ
 // (eq. (37)), either by the paper-literal generalised inverse of eq. (38) with p = 0 or by the
-// load-weighted hip solution "HIPW" of MODEL.md §3.2 (the default).
+// load-weighted hip solution "HIPW" of docs/model.md §3.2 (the default).
 //
 // φ and φ' come from the State (eq. (25), computed by the estimator), P is state.cop_m and P_d
 // the reference channel "cop". The chain geometry (ℓ_B, L, x_f) is read from the robot model.
-// configure() also checks that the model's joint angles are the paper's (MODEL.md §2.2): the
+// configure() also checks that the model's joint angles are the paper's (docs/model.md §2.2): the
 // reference-pose angles match the anchors, and moving along J keeps the chain closed. The joints
 // may be listed [RA, RH, LH, LA] or, mirrored, [LA, LH, RH, RA]; the law uses the paper's order.
 #include <nlohmann/json.hpp>
@@ -54,9 +54,9 @@ constexpr const char* kSchema = R"json({
            "description": "K_f of eq. (26), gain on tau_f = integral of (P_d - P) dt, N m per (m s)"},
     "distribution": {"type": "string", "enum": ["hip_weighted", "pseudo_inverse"], "maxLength": 32,
                      "default": "hip_weighted",
-                     "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (MODEL.md 3.2); pseudo_inverse = eq. (38) with p = 0"},
+                     "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (docs/model.md 3.2); pseudo_inverse = eq. (38) with p = 0"},
     "w_min": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
-              "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (MODEL.md 3.2), dimensionless"},
+              "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (docs/model.md 3.2), dimensionless"},
     "null_space_blend_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0,
               "description": "bumpless transfer of the internal (null-space) torques: at phase entry the difference between the last applied joint torques and this law's distribution (a null-space vector of J^T, it does not change tau_phi) is added and decays with this time constant, s; 0 = off. With real contacts it keeps a lightly loaded landed foot's leg supported while the weight shift loads it"}
   }
@@ -142,14 +142,14 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     if (!std::isfinite(tau_phi_prev)) tau_phi_prev = 0.0;
     // Start of a run: no law has applied a torque to these joints yet, and the robot stands at
     // rest in its initial posture. Continue from the generalised force that holds it there,
-    // τ_φ = −Q_φ(φ0) = dV/dφ (MODEL.md §3.3: τ_f0 = −Q_φ(φ0)/K_f), instead of from zero.
+    // τ_φ = −Q_φ(φ0) = dV/dφ (docs/model.md §3.3: τ_f0 = −Q_φ(φ0)/K_f), instead of from zero.
     bool any_applied = false;
     for (std::size_t k = 0; k < 4; ++k)
       any_applied = any_applied || previous.driven[joint_[k]] || previous.tau_nm[joint_[k]] != 0.0;
     if (!any_applied) tau_phi_prev = holding_tau_phi(state, jac);
     const double phi = std::isfinite(state.phi_rad) ? state.phi_rad : 0.0;
     const double phi_dot = std::isfinite(state.phi_dot_radps) ? state.phi_dot_radps : 0.0;
-    // Bumpless start (MODEL.md §3.1 REC): φ_d = φ, so the K_p term vanishes and
+    // Bumpless start (docs/model.md §3.1 REC): φ_d = φ, so the K_p term vanishes and
     // τ_φ(t0) = −K_d φ' + K_f τ_f = τ_φ,prev.
     phi_d_ = phi;
     tau_f_ = 0.0;
@@ -214,7 +214,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   }
 
   /// RA–RH share the right leg, RH–LH the body, LH–LA the left leg; the feet are the other
-  /// links of RA and LA; the right ankle lies toward −x (MODEL.md §0).
+  /// links of RA and LA; the right ankle lies toward −x (docs/model.md §0).
   void check_chain(const zmpctl::PluginSetup& ctx, const std::string& at, const std::string& hint) {
     const RobotModel& model = ctx.model();
     auto shared = [&](std::size_t a, std::size_t b) {
@@ -243,13 +243,13 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     if (anchor(model, 0).x >= anchor(model, 3).x)
       throw ConfigError(ConfigIssue{
           ctx.file(), at, "the first joint must be the right ankle",
-          "the right ankle at smaller x than the left ankle (x points to the robot's left, MODEL.md 0)",
+          "the right ankle at smaller x than the left ankle (x points to the robot's left, docs/model.md 0)",
           "\"" + model.joints()[joint_[0]].name + "\" at x = " + num(anchor(model, 0).x) + " m, \"" +
               model.joints()[joint_[3]].name + "\" at x = " + num(anchor(model, 3).x) + " m",
           hint});
   }
 
-  /// ℓ_B, L, x_f from the anchors in the reference pose (MODEL.md §2.1).
+  /// ℓ_B, L, x_f from the anchors in the reference pose (docs/model.md §2.1).
   void read_geometry(const zmpctl::PluginSetup& ctx, const std::string& at) {
     const RobotModel& model = ctx.model();
     const double half_body = 0.5 * norm(anchor(model, 2) - anchor(model, 1));
@@ -271,7 +271,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   }
 
   /// θ at q = 0 must be the paper's angles of the reference pose, from the anchors
-  /// (MODEL.md §2.2: θ_RA = −a_R, θ_LA = a_L, θ_RH = π/2 + a_B − a_R, θ_LH = π/2 − a_B + a_L).
+  /// (docs/model.md §2.2: θ_RA = −a_R, θ_LA = a_L, θ_RH = π/2 + a_B − a_R, θ_LH = π/2 − a_B + a_L).
   void check_reference_angles(const zmpctl::PluginSetup& ctx, const std::string& at) const {
     const RobotModel& model = ctx.model();
     const Vec2 ra = anchor(model, 0), rh = anchor(model, 1), lh = anchor(model, 2), la = anchor(model, 3);
@@ -287,7 +287,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
         throw ConfigError(ConfigIssue{
             ctx.file(), at + "/" + std::to_string(k),
             "joint \"" + j.name + "\" (" + kRole[k] + ") does not measure the paper's angle",
-            "theta = " + num(expected[k]) + " rad at q = 0 (reference pose, MODEL.md 2.2)",
+            "theta = " + num(expected[k]) + " rad at q = 0 (reference pose, docs/model.md 2.2)",
             "angle_offset_rad = " + num(found),
             "fix angle_offset_rad of \"" + j.name + "\" in the robot file"});
     }
@@ -321,11 +321,11 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
       if (gap(flipped) <= tolerance) culprit = model.joints()[joint_[k]].name;
     }
     throw ConfigError(ConfigIssue{
-        ctx.file(), at, "the joint angle signs do not match the paper's (MODEL.md 2.2)",
+        ctx.file(), at, "the joint angle signs do not match the paper's (docs/model.md 2.2)",
         "moving along J of eq. (33) keeps the left foot fixed to O(eps^2)",
         "a step of " + num(kEps) + " rad in phi moves the left foot by " + num(g) + " m",
-        culprit.empty() ? "check angle_sign of the four joints in the robot file (MODEL.md 2.2 hinge table)"
-                        : "angle_sign of \"" + culprit + "\" looks inverted (MODEL.md 2.2 hinge table)"});
+        culprit.empty() ? "check angle_sign of the four joints in the robot file (docs/model.md 2.2 hinge table)"
+                        : "angle_sign of \"" + culprit + "\" looks inverted (docs/model.md 2.2 hinge table)"});
   }
 
   /// Potential energy of gravity and the constant external force at the angles @p theta, with

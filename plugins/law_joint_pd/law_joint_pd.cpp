@@ -1,5 +1,5 @@
 // Control law "joint_pd": PD on one joint with reference-velocity feed-forward,
-//   τ = K_p(θ_ref − θ) + K_d(θ_ref' − θ')          (MODEL.md §4.1, hip PD of Sec. IV-C/IV-E)
+//   τ = K_p(θ_ref − θ) + K_d(θ_ref' − θ')          (docs/model.md §4.1, hip PD of Sec. IV-C/IV-E)
 // or, without feed-forward, τ = K_p(θ_ref − θ) − K_d θ'. Optionally adds the "nonlinear
 // compensation" of Sec. IV-E as a static gravity (+ constant external force) compensation:
 // the torque that holds the links on the far side of the joint from base_link, evaluated each
@@ -46,7 +46,7 @@ constexpr const char* kSchema = R"json({
     "bumpless_rate_tau_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0.05,
                             "description": "time constant with which the rate part of the bumpless bias, Kd theta'(t0), fades, s; 0 = braking at once"},
     "feedforward": {"type": "boolean", "default": true,
-                    "description": "true: the D term acts on the rate error theta_ref' - theta' (MODEL.md 4.1); false: tau = Kp e - Kd theta'"},
+                    "description": "true: the D term acts on the rate error theta_ref' - theta' (docs/model.md 4.1); false: tau = Kp e - Kd theta'"},
     "gravity_compensation": {
       "type": "object",
       "additionalProperties": false,
@@ -175,7 +175,7 @@ class JointPdLaw final : public zmpctl::ControlLaw {
 
   /// Static torque τ (conjugate to θ) that holds the far side: it must receive −M, M being the
   /// moment of gravity (and the external force) about the joint. The hinge applies +u to the
-  /// child and −u to the parent, and u = s·τ for θ = s·q + c (model.hpp, MODEL.md §2.2).
+  /// child and −u to the parent, and u = s·τ for θ = s·q + c (model.hpp, docs/model.md §2.2).
   double gravity_torque(const zmpctl::State& state) const noexcept {
     const RobotModel& m = model();
     const std::size_t j = joint();

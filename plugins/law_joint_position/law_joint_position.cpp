@@ -1,5 +1,5 @@
 // Control law "joint_position": the experiment's position-control variant of the stance ankle
-// (paper Sec. V-B, MODEL.md §4 "POS"): PD on a reference trajectory without feed-forward,
+// (paper Sec. V-B, docs/model.md §4 "POS"): PD on a reference trajectory without feed-forward,
 //   τ = K_p(θ_ref − θ) − K_d θ'          (K_p = 500, K_d = 30)
 // on one joint. The reference rate is ignored on purpose (joint_pd has the feed-forward form).
 #include <nlohmann/json.hpp>

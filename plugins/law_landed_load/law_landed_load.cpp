@@ -1,5 +1,5 @@
 // Control law "landed_load": the stance ankle during the HOLD after touchdown (paper Sec. V-B,
-// MODEL.md §4 HOLD), keeping the landed foot lightly but surely loaded:
+// docs/model.md §4 HOLD), keeping the landed foot lightly but surely loaded:
 //   τ = −K_d θ' + K_p(θ_0 − θ) + τ_I,   τ_I' = −s K_i clamp(F_L − F_d, ±e_max)
 // on one joint, with θ_0 the angle at entry, τ_I bumpless (τ continuous at entry), F_L the
 // load on the landed foot's cells and F_d the target.

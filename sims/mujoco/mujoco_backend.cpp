@@ -267,7 +267,7 @@ void MujocoBackend::update_cell_forces() noexcept {
   }
   // Welded feet: the weld's generalised force J^T f on the planar root's dofs is the ground's
   // wrench on the foot (slide x, slide y: the force; root hinge: the moment about the hinge's
-  // anchor), exact whatever rows MuJoCo uses for the weld; split into the cells (MODEL.md §2.5).
+  // anchor), exact whatever rows MuJoCo uses for the weld; split into the cells (docs/model.md §2.5).
   const auto& feet = m.feet();
   const int nv = m_->nv;
   for (std::size_t f = 0; f < feet.size(); ++f) {

@@ -1,5 +1,5 @@
 #pragma once
-// The MuJoCo physics backend (MODEL.md §5): the planar robot of a RobotModel as MJCF generated in
+// The MuJoCo physics backend (docs/model.md §5): the planar robot of a RobotModel as MJCF generated in
 // memory (mujoco_mjcf.hpp), soft sphere-plane contacts at the load cells or weld equalities of
 // the feet, one mj_step per physics step. MuJoCo's errors longjmp back (mujoco_guard.hpp); its
 // silent reset on divergence (mjWARN_BADQACC: time back to 0) is a run-time fault.

@@ -1,7 +1,7 @@
 #pragma once
 // The MJCF text of a RobotModel (MuJoCo 2.2 XML), generated in memory and loaded through a
-// virtual file system. The plane of motion is MuJoCo's x-y plane: x lateral, y up (MODEL.md §0),
-// angles about +z; gravity is a vector (the slope as tilted gravity, MODEL.md §1.4) and the
+// virtual file system. The plane of motion is MuJoCo's x-y plane: x lateral, y up (docs/model.md §0),
+// angles about +z; gravity is a vector (the slope as tilted gravity, docs/model.md §1.4) and the
 // ground plane's normal is +y.
 #include <string>
 

@@ -27,7 +27,7 @@ struct SoftConstraint {
 
 /// Plain parameters, defaults applied.
 struct MujocoParams {
-  double physics_step_s = 1e-4;  ///< mjOption.timestep (MODEL.md §5: <= 0.1 ms)
+  double physics_step_s = 1e-4;  ///< mjOption.timestep (docs/model.md §5: <= 0.1 ms)
   IntegratorKind integrator = IntegratorKind::euler;
   /// Ground contact of each load cell's sphere (unilateral mode, released feet).
   SoftConstraint contact;

@@ -1,5 +1,5 @@
-# ODE backend: zmpctl_ode.so (MODEL.md §5). ODE headers stay inside this folder: they must
-# never meet Simbody's headers in one translation unit (DESIGN.md).
+# ODE backend: zmpctl_ode.so (docs/model.md §5). ODE headers stay inside this folder: they must
+# never meet Simbody's headers in one translation unit (docs/architecture.md).
 zmpctl_add_plugin(ode KIND backend
   SOURCES
     ode_backend.cpp

@@ -314,7 +314,7 @@ void OdeBackend::update_cell_forces() {
   for (std::size_t c = 0; c < cells.size(); ++c)
     cell_force_n_[c] = in_contact_[c] ? contact_feedback_[c].f1[1] : 0.0;  // ground on foot, +y
   // Welded feet: split the weld reaction (force at the CoM, torque about the CoM) into the
-  // vertical forces at the two cells (MODEL.md §2.5 with foot mass).
+  // vertical forces at the two cells (docs/model.md §2.5 with foot mass).
   const auto& feet = m.feet();
   for (std::size_t f = 0; f < feet.size(); ++f) {
     if (!welded_[f]) continue;

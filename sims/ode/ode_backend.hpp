@@ -1,5 +1,5 @@
 #pragma once
-// The ODE physics backend (MODEL.md §5): a planar robot built from the engine-neutral
+// The ODE physics backend (docs/model.md §5): a planar robot built from the engine-neutral
 // RobotModel, stepped with dWorldStep, with unilateral sphere contacts at the load cells or
 // welded feet.
 #include <ode/ode.h>

@@ -7,7 +7,7 @@ namespace zmpctl::ode {
 /// Plain parameters, defaults applied (the host validates against kParamsSchema and fills its
 /// defaults, nested ones included, before the backend is created).
 struct OdeParams {
-  double physics_step_s = 1e-4;  ///< fixed dWorldStep size; MODEL.md §5 asks for ≤ 0.1 ms
+  double physics_step_s = 1e-4;  ///< fixed dWorldStep size; docs/model.md §5 asks for ≤ 0.1 ms
   double erp = 0.2;              ///< global joint error reduction (hinges, welds, plane)
   double cfm = 1e-10;            ///< global constraint force mixing (ODE's double default)
   /// Ground contact at each load cell as a spring-damper normal constraint (turned into

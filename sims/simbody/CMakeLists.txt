@@ -1,5 +1,5 @@
-# Simbody backend: zmpctl_simbody.so (MODEL.md §5). Simbody's headers stay inside this folder:
-# they must never meet ODE's headers in one translation unit (DESIGN.md).
+# Simbody backend: zmpctl_simbody.so (docs/model.md §5). Simbody's headers stay inside this folder:
+# they must never meet ODE's headers in one translation unit (docs/architecture.md).
 if(NOT ZMPCTL_SIMBODY_FOUND)
   message(STATUS "zmpctl: Simbody not found (or ZMPCTL_WITH_SIMBODY=OFF): skipping the simbody backend")
   return()

@@ -1,7 +1,7 @@
 #pragma once
 // The robot's non-gravity forces as one SimTK Force::Custom: the joint (hinge) torques held
 // between writes, the constant external force, and the compliant ground contact at each load
-// cell (MODEL.md §5): a sphere of radius r on the cell against the plane y = 0, with a linear
+// cell (docs/model.md §5): a sphere of radius r on the cell against the plane y = 0, with a linear
 // spring-damper normal force N = max(0, k δ + c δ') (unilateral, no adhesion, as ODE's soft
 // contact) and elasto-plastic Coulomb friction along x: a stick spring to an anchor point on
 // the ground, F_t = −k_t (x − a) − c_t x', saturated at |F_t| ≤ μ N; the anchor slides when the

@@ -1,5 +1,5 @@
 #pragma once
-// The Simbody physics backend (MODEL.md §5): the planar robot of a RobotModel as a SimTK
+// The Simbody physics backend (docs/model.md §5): the planar robot of a RobotModel as a SimTK
 // multibody tree (a Planar mobilizer on each root link, Pin mobilizers for the joints), compliant
 // point contacts at the load cells or planar welds of the feet, advanced in lockstep by a SimTK
 // integrator. Simbody's headers stay behind the Engine pimpl (only sims/simbody/*.cpp see them).

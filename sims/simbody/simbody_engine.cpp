@@ -299,7 +299,7 @@ void Engine::after_step() {
   update_anchors(e.matter, e.data, s);
   for (std::size_t c = 0; c < e.data.n_cells; ++c)
     cell_force_n_[c] = cell_contact(e.matter, e.data, c, s).normal_n;  // ground on foot, +y
-  // Welded feet: the weld reaction, split into the foot's two cells (MODEL.md §2.5). Simbody
+  // Welded feet: the weld reaction, split into the foot's two cells (docs/model.md §2.5). Simbody
   // reports constraint forces with the sign opposite to applied forces, at the body origin,
   // in Ground; the ground's force on the foot is their negative.
   // The integrator leaves its state realized through Velocity only; the reaction needs the

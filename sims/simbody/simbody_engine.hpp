@@ -24,7 +24,7 @@ enum class Health { ok, not_finite, runaway };
 class Engine {
  public:
   /// Build the system: a Planar mobilizer on each root link, Pin mobilizers for the joints,
-  /// gravity g_vec (MODEL.md §1.4), the robot force element and a disabled planar weld per foot.
+  /// gravity g_vec (docs/model.md §1.4), the robot force element and a disabled planar weld per foot.
   Engine(const RobotModel& model, const Environment& environment, const SimbodyParams& params,
          std::size_t external_link);
   ~Engine();

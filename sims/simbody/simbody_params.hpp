@@ -28,7 +28,7 @@ const char* to_string(IntegratorKind k) noexcept;
 /// Plain parameters, defaults applied.
 struct SimbodyParams {
   /// Lockstep period: advance(dt) integrates exactly dt; with fixed steps this is the step size,
-  /// with error control the largest internal step (MODEL.md §5: ≤ 0.1 ms).
+  /// with error control the largest internal step (docs/model.md §5: ≤ 0.1 ms).
   double physics_step_s = 1e-4;
   IntegratorKind integrator = IntegratorKind::rkmerson;
   /// false: fixed steps of physics_step_s (no error test); true: error-controlled internal steps

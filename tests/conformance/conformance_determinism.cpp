@@ -1,4 +1,4 @@
-// Conformance 6: the same run twice gives bit-identical frames (DESIGN.md: simulators run in
+// Conformance 6: the same run twice gives bit-identical frames (docs/architecture.md: simulators run in
 // lockstep, the same result every run).
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-// Conformance 5b: Coulomb friction on a slope (MODEL.md §0: tilted gravity g(−sin α, −cos α),
+// Conformance 5b: Coulomb friction on a slope (docs/model.md §0: tilted gravity g(−sin α, −cos α),
 // downhill is −x). With μ > tan α the foot holds; with μ < tan α the robot slides downhill with
 // a = g (sin α − μ cos α) (a rigid body on two sliding contacts, friction μ N opposing the slip).
 #include <cmath>
@@ -10,7 +10,7 @@ using namespace zmpctl;
 
 namespace {
 
-// Foot x (link 0 frame origin, on the sole) after standing, leaning at θ = α (balanced, MODEL.md
+// Foot x (link 0 frame origin, on the sole) after standing, leaning at θ = α (balanced, docs/model.md
 // §1.4) with the ankle PD, at the times in @p at.
 std::array<double, 4> foot_x(zc::Rig& rig, double alpha, const std::array<double, 4>& at) {
   rig.reset(zc::initial(alpha));

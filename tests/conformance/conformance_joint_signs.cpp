@@ -1,7 +1,7 @@
 // Conformance 4b: the sign of every joint's angle and torque on the 5-link robot against
-// MODEL.md §2.2 (biped5_xf07). With gravity off and the robot at rest, θ'' = M(θ)⁻¹ τ, and the
+// docs/model.md §2.2 (biped5_xf07). With gravity off and the robot at rest, θ'' = M(θ)⁻¹ τ, and the
 // diagonal of M⁻¹ is positive, so a positive generalised torque τ_j alone must make θ_j grow,
-// whatever the other links do. The engine's link rotations must follow MODEL.md's hinge table
+// whatever the other links do. The engine's link rotations must follow docs/model.md's hinge table
 // (q = child − parent angle, θ = s·q + c), and the angles the backend reports must equal the
 // geometric definitions of §2.2 evaluated on the ground-truth link poses.
 #include <cmath>
@@ -13,7 +13,7 @@ using namespace zmpctl;
 
 namespace {
 
-// MODEL.md §2.2 hinge table, for the parent→child direction of biped5_xf07.json.
+// docs/model.md §2.2 hinge table, for the parent→child direction of biped5_xf07.json.
 struct TableRow {
   const char* joint;
   const char* parent;
@@ -27,7 +27,7 @@ constexpr TableRow kTable[] = {
     {"left_ankle", "left_leg", "left_foot", -1.0},     // LA leg→foot: θ = −q
 };
 
-// θ of MODEL.md §2.2 from absolute CCW link angles (feet not necessarily flat).
+// θ of docs/model.md §2.2 from absolute CCW link angles (feet not necessarily flat).
 std::array<double, 4> paper_angles(const RobotModel& m, const LinkPoses& p) {
   const double a_fr = p[m.link_index("right_foot")].angle_rad, a_r = p[m.link_index("right_leg")].angle_rad;
   const double a_b = p[m.link_index("body")].angle_rad;
@@ -37,7 +37,7 @@ std::array<double, 4> paper_angles(const RobotModel& m, const LinkPoses& p) {
 
 }  // namespace
 
-TEST_CASE("conformance: 5-link joint angles and torques have the signs of MODEL.md 2.2") {
+TEST_CASE("conformance: 5-link joint angles and torques have the signs of docs/model.md 2.2") {
   const RobotModel model = RobotModel::from_file(test::source_path("configs/robots/biped5_xf07.json").string());
   for (const TableRow& row : kTable) {
     const std::size_t j = model.joint_index(row.joint);

@@ -1,4 +1,4 @@
-// Conformance 5: slope as tilted gravity g·(−sin α, −cos α) (MODEL.md §0, §1.4).
+// Conformance 5: slope as tilted gravity g·(−sin α, −cos α) (docs/model.md §0, §1.4).
 //
 // Sign: in the slope frame an upright body has gravity pulling toward −x (downhill), so with
 // zero torque it falls toward −x and θ decreases: eq. (1) with F_x = −M g sin α gives
@@ -42,7 +42,7 @@ TEST_CASE("conformance: on a slope the body balances at theta_f = alpha with zer
     while (rig.frame.t_s < 0.2) rig.step_ok(0.0);
     const double drift = rig.frame.theta_rad[0] - env.slope_rad;
     MESSAGE(name << ": started at theta = alpha, after 0.2 s theta - alpha = " << drift);
-    // The printed sign of (51) would put the equilibrium at 0.192378 (MODEL.md §1.4): starting
+    // The printed sign of (51) would put the equilibrium at 0.192378 (docs/model.md §1.4): starting
     // 7.6 mrad from it the body would have moved by ~ 7.6e-3 (cosh(1.2) − 1) = 6 mrad.
     CHECK(std::fabs(drift) < 1e-5);
     // The CoM is over the ankle along the true vertical: F_H = F_T.

@@ -100,7 +100,7 @@ TEST_CASE("conformance: leaning, the toe/heel split balances the moment of the t
 }
 
 TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four cells equally") {
-  // MODEL.md §2.5: in static equilibrium P = r_G sin(φ − α)/cos α, so at φ = α the CoP is at
+  // docs/model.md §2.5: in static equilibrium P = r_G sin(φ − α)/cos α, so at φ = α the CoP is at
   // the ankle midpoint; with zero ankle torques each foot's inner and outer cell share equally
   // (F_RI = F_RO, eq. (18)), and by symmetry of the parallelogram so do the feet.
   const RobotModel model =
@@ -116,7 +116,7 @@ TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four 
         Environment env = zc::environment(mode);
         env.slope_rad = alpha;
         zc::Rig rig(name, model, env);
-        // φ = α in the parallelogram: θ_RA = α, θ_LA = −α, hips π/2 ± α (MODEL.md §2.2).
+        // φ = α in the parallelogram: θ_RA = α, θ_LA = −α, hips π/2 ± α (docs/model.md §2.2).
         const std::array<double, 4> theta0 = {alpha, M_PI / 2 + alpha, M_PI / 2 - alpha, -alpha};
         InitialState init;
         init.base_link = model.link_index("right_foot");

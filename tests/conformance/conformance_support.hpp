@@ -1,6 +1,6 @@
 #pragma once
 // Shared rig of the backend conformance suite: every check runs against each backend in
-// backends(), created through the real plugin loader (STYLE.md #12).
+// backends(), created through the real plugin loader.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -43,7 +43,7 @@ inline const std::vector<std::string>& backends() {
 }
 
 /// Parameters each backend is tested with: its defaults (the scenario-level physics step of
-/// 0.1 ms, MODEL.md §5).
+/// 0.1 ms, docs/model.md §5).
 inline nlohmann::json backend_params(const std::string& name) {
   (void)name;
   return nlohmann::json::object();
@@ -152,7 +152,7 @@ inline InitialState initial(double theta0, Vec2 base_position = {}) {
   return init;
 }
 
-/// Ankle PD of the single-link robot (paper gains, MODEL.md §1.2: K_p = 500 > A L = 4.9).
+/// Ankle PD of the single-link robot (paper gains, docs/model.md §1.2: K_p = 500 > A L = 4.9).
 inline double ankle_pd(const SensorFrame& f, double theta_d) {
   return 500.0 * (theta_d - f.theta_rad[0]) - 30.0 * f.theta_dot_radps[0];
 }

@@ -1,4 +1,4 @@
-// Conformance 4: the sign and size of an ankle torque (MODEL.md §1.1, eqs (1), (10)–(11)) in
+// Conformance 4: the sign and size of an ankle torque (docs/model.md §1.1, eqs (1), (10)–(11)) in
 // welded mode.
 #include "conformance_support.hpp"
 
@@ -25,7 +25,7 @@ TEST_CASE("conformance: a positive ankle torque accelerates θ positively by tau
     const double accel = rig.frame.theta_dot_radps[0] / t;
     MESSAGE(name << ": tau = 1 N m: theta' = " << rig.frame.theta_dot_radps[0] << " rad/s after " << t
                  << " s, theta'' = " << accel << ", tau / I = " << tau / kInertiaAnkle);
-    CHECK(rig.frame.theta_rad[0] > 0.0);  // leans toward T (+x), MODEL.md §1.1
+    CHECK(rig.frame.theta_rad[0] > 0.0);  // leans toward T (+x), docs/model.md §1.1
     // 1 %: with the foot welded and no gravity, I θ'' = τ exactly (eq. (1)); the centripetal
     // terms are O(θ'^2) ~ 1e-3 of that here.
     CHECK(accel == doctest::Approx(tau / kInertiaAnkle).epsilon(0.01));

@@ -1,5 +1,5 @@
 // Conformance: welded feet. The load cells of a welded foot come from the weld reaction
-// (MODEL.md §2.5); at rest they must agree with statics and with what real contacts measure
+// (docs/model.md §2.5); at rest they must agree with statics and with what real contacts measure
 // after the weld is released.
 #include "conformance_support.hpp"
 

@@ -40,7 +40,7 @@ Trace run_balance(const std::string& scenario, std::vector<std::string> set) {
   return tr;
 }
 
-/// Last time |θ − θ_f| exceeds @p band (MODEL.md §1.5's definition of settling time).
+/// Last time |θ − θ_f| exceeds @p band (docs/model.md §1.5's definition of settling time).
 double settling_time(const Trace& tr, double theta_f, double band) {
   double ts = 0.0;
   for (std::size_t i = 0; i < tr.t.size(); ++i)
@@ -86,7 +86,7 @@ std::vector<double> reference_theta(double half_length_m, double slope, const st
 
 }  // namespace
 
-// ℓ = 0.10 rows of MODEL.md §1.5, real (unilateral) contact: the contacts stay loaded.
+// ℓ = 0.10 rows of docs/model.md §1.5, real (unilateral) contact: the contacts stay loaded.
 TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the reference (l = 0.10, real contact)") {
   const std::vector<Row> rows = reference_rows(0.10);
   for (const Row& r : rows) {
@@ -95,7 +95,7 @@ TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the referenc
                                                  "initial.joint_angles_rad.ankle=" + std::to_string(r.theta0),
                                                  "run.duration_s=120"});
     REQUIRE(tr.result.exit_code == kExitOk);
-    // Settled posture: θ = θ_f = α exactly (tilted gravity, MODEL.md §1.4), CoP = 0. The slow
+    // Settled posture: θ = θ_f = α exactly (tilted gravity, docs/model.md §1.4), CoP = 0. The slow
     // pole is −0.0996 1/s, so after 120 s the residual is 0.2·e^(−12) ≈ 1e-6 rad.
     CHECK(std::abs(tr.theta.back() - r.slope) < 2e-5);
     CHECK(std::abs(tr.cop.back()) < 1e-5);                        // m; F_H = F_T
@@ -104,14 +104,14 @@ TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the referenc
     const double band2 = 0.02 * std::abs(r.theta0 - r.slope);
     CHECK(settling_time(tr, r.slope, band2) == doctest::Approx(r.ts2).epsilon(0.03));
     CHECK(settling_time(tr, r.slope, 1e-3) == doctest::Approx(r.ts_mrad).epsilon(0.03));
-    // Real contact: both cells keep a load (MODEL.md table: min(F_H, F_T) ≥ 6.68 N).
+    // Real contact: both cells keep a load (docs/model.md table: min(F_H, F_T) ≥ 6.68 N).
     double min_f = 1e9;
     for (std::size_t i = 100; i < tr.t.size(); ++i) min_f = std::min({min_f, tr.f_toe[i], tr.f_heel[i]});
     CHECK(min_f > 3.0);
   }
 }
 
-// ℓ = 0.02 rows, welded foot: forces from the ankle reaction (MODEL.md §1.6, §2.5).
+// ℓ = 0.02 rows, welded foot: forces from the ankle reaction (docs/model.md §1.6, §2.5).
 TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of the reference") {
   const std::vector<Row> rows = reference_rows(0.02);
   for (const Row& r : rows) {
@@ -127,7 +127,7 @@ TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of the r
     CHECK(settling_time(tr, r.slope, band2) == doctest::Approx(r.ts2).epsilon(0.03));
     CHECK(settling_time(tr, r.slope, 1e-3) == doctest::Approx(r.ts_mrad).epsilon(0.03));
     if (r.slope == 0.2) {
-      // θ(t) samples of MODEL.md §1.5 for α = 0.2, ℓ = 0.02 (rod inertia).
+      // θ(t) samples of docs/model.md §1.5 for α = 0.2, ℓ = 0.02 (rod inertia).
       const std::vector<double> ts = {0.5, 1, 2, 5, 10};
       const std::vector<double> ref = reference_theta(0.02, 0.2, ts);
       for (int k = 0; k < 5; ++k) {

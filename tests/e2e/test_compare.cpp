@@ -220,9 +220,9 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   CHECK_FALSE(fs::exists(out / "ode@half" / "log.csv"));  // --no-self-check: the earlier self-check is removed
 }
 
-TEST_CASE("compare: an external reference (MODEL.md test D1) is one more column, mapped from MODEL.md's names") {
+TEST_CASE("compare: an external reference (docs/model.md test D1) is one more column, mapped from docs/model.md's names") {
   const auto out = zmpctl::test::temp_dir("cmp-reference");
-  // MODEL.md §3.3 test D1 (x_f = 0.07, α = 0): its samples (φ [rad], P) at t = 1, 2.5, 4, 5 s, in
+  // docs/model.md §3.3 test D1 (x_f = 0.07, α = 0): its samples (φ [rad], P) at t = 1, 2.5, 4, 5 s, in
   // the layout of ds_timeseries_*.csv (SI units); for the parallelogram θ_RA = φ.
   const fs::path ref = out / "d1.csv";
   std::ofstream(ref) << "t,phi,P,thRA\n0,0,0,0\n1,0.0254,0.00355,0.0254\n2.5,0.1722,0.02587,0.1722\n"
@@ -244,7 +244,7 @@ TEST_CASE("compare: an external reference (MODEL.md test D1) is one more column,
   CHECK((*cop)["skipped_nan"].get<int>() == 1);
   CHECK((*cop)["interpolated"] == false);
   // P follows the reference within test_weight_shift_reference.cpp's 0.5 mm; φ within 4 mrad
-  // (the robot's 20 g feet move φ by up to 3.5 mrad from MODEL.md's massless feet).
+  // (the robot's 20 g feet move φ by up to 3.5 mrad from docs/model.md's massless feet).
   CHECK((*cop)["max_abs"].get<double>() < 5e-4);
   const auto* phi = find(c["pairs"], "a", "ode", "signal", "phi");
   REQUIRE(phi);

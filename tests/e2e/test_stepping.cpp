@@ -1,5 +1,5 @@
 // End-to-end: in-place lateral stepping (paper Sec. IV) composed in JSON, on ODE with real
-// contacts (stepping.json, the feasible variant of MODEL.md §4.2), on flat ground and on a
+// contacts (stepping.json, the feasible variant of docs/model.md §4.2), on flat ground and on a
 // slope with the same file; the paper's central claim; the composition claim; no allocation.
 #include <doctest/doctest.h>
 
@@ -133,17 +133,17 @@ void check_holds(const Run& r, bool flat) {
 
 }  // namespace
 
-TEST_CASE("stepping.json on flat ground: four steps, no fall, CoP inside the stance foot, MODEL.md 4.3 events") {
+TEST_CASE("stepping.json on flat ground: four steps, no fall, CoP inside the stance foot, docs/model.md 4.3 events") {
   const Run& r = flat();
   check_run(r);
   check_holds(r, true);
-  // MODEL.md §4.3 "physical (60/55 mm, 0.3 rad), α=0": lift-off 4.951 s, touchdown 16.323 s
+  // docs/model.md §4.3 "physical (60/55 mm, 0.3 rad), α=0": lift-off 4.951 s, touchdown 16.323 s
   // (indicative: they depend on the profile and seek choices, which this file shares).
   CHECK(entry(r, "stance_left") == doctest::Approx(4.951).epsilon(0.02));
   CHECK(entry(r, "hold_left") == doctest::Approx(16.323).epsilon(0.02));
 }
 
-TEST_CASE("stepping.json on a 0.2 rad slope, same file: four steps, no fall, MODEL.md 4.3 events") {
+TEST_CASE("stepping.json on a 0.2 rad slope, same file: four steps, no fall, docs/model.md 4.3 events") {
   const Run& r = slope();
   check_run(r);
   check_holds(r, false);
@@ -174,7 +174,7 @@ TEST_CASE("the paper's claim: the CoP profile is invariant to the slope while ph
   // "nearly the same" against a profile that swings ±70 mm: within 5 mm RMS.
   CHECK(rms_cop < 0.005);
   // The body tilts by about the slope (Sec. V-C, Fig. 6(c)); the parallelogram closed form of
-  // MODEL.md §3.3 gives a tilt change of 0.2 − 0.007 rad for the weight-shift posture.
+  // docs/model.md §3.3 gives a tilt change of 0.2 − 0.007 rad for the weight-shift posture.
   CHECK(dphi == doctest::Approx(0.2).epsilon(0.1));
 }
 

@@ -1,6 +1,6 @@
 // End-to-end: stepping.json with real contacts on MuJoCo (issue 12), flat and on a 0.2 rad slope,
 // one step per side (the file's own switch: /phases/hold_left/exits/0/when/all/1/at_least = 1)
-// to keep the runtime modest. Checked against ODE's events for the same file (MODEL.md §4.3
+// to keep the runtime modest. Checked against ODE's events for the same file (docs/model.md §4.3
 // "physical (60/55 mm, 0.3 rad)": lift-off 4.951 / 4.938 s, touchdown 16.323 / 16.372 s on
 // α = 0 / 0.2), and physically: no fall, the CoP inside the stance foot in single support.
 #include <doctest/doctest.h>

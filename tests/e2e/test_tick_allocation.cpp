@@ -1,4 +1,4 @@
-// The per-tick control path allocates nothing (STYLE.md #14): a counting operator new
+// The per-tick control path allocates nothing: a counting operator new
 // (tests/support/test_main.cpp) around Runner::tick(), which runs estimator, phase machine,
 // laws, interpolators, actuator output, recorder and the backend's read/write/advance.
 #include <doctest/doctest.h>

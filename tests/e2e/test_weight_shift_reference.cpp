@@ -1,18 +1,18 @@
 // End-to-end: the Sec. III double-support weight shift (configs/scenarios/weight_shift.json,
 // law (26) with K_d = 5, K_p = 10, K_f = 100, HIPW distribution, real unilateral contacts on
 // ODE, control and physics at 0.1 ms), run through the real loader, plugins and backend, against
-// reference test D of MODEL.md §3.3 (DOP853 rtol 1e-10, welded massless feet).
+// reference test D of docs/model.md §3.3 (DOP853 rtol 1e-10, welded massless feet).
 //
 // Differences between the reference and this run, and what they do to the numbers:
-// * Foot mass. MODEL.md's feet are massless; the robot files have m_f = 0.02 kg feet at the ankles
+// * Foot mass. docs/model.md's feet are massless; the robot files have m_f = 0.02 kg feet at the ankles
 //   (y = 0). The feet do not move, so they add nothing to the numerator of x_G and nothing to the
 //   gravity torque Q_φ, but they add 2·m_f to the total mass: with ρ' = (2mℓ + ML)/(2(2m+M+2m_f))
-//   = 0.0744048 m instead of ρ = 0.075 m (MODEL.md §2.3), a static CoP of 50 mm needs the CoG of
+//   = 0.0744048 m instead of ρ = 0.075 m (docs/model.md §2.3), a static CoP of 50 mm needs the CoG of
 //   the moving links at 50·5.04/5 = 50.4 mm. That moves φ(∞) by +2.83 mrad (D1), +2.77 (D2),
 //   +2.89 (D3), +2.87 (D4) — computed below by static_equilibrium(). So φ is compared against the
 //   equilibrium *with* the robot's foot mass, which this file derives independently (its own
-//   four-bar closure and CoG, checked against MODEL.md's massless numbers to 1e-5), never against
-//   MODEL.md's massless φ with a tolerance wide enough to hide 2.8 mrad.
+//   four-bar closure and CoG, checked against docs/model.md's massless numbers to 1e-5), never against
+//   docs/model.md's massless φ with a tolerance wide enough to hide 2.8 mrad.
 //   P, by contrast, is what the loop regulates: the feet change P·F_all's numerator by nothing
 //   and F_all by 0.8 %, and the integrator drives P to P_d whatever the mass, so the time course
 //   of P is nearly unchanged (≤ 0.8 % of the 5 mm tracking error ≈ 0.04 mm).
@@ -23,8 +23,8 @@
 //   every number below; the contact checks start at 10 ms.
 // * Discrete control. A zero-order hold at 0.1 ms delays the loop by ~50 µs: a phase lag of
 //   1.7·5e-5 ≈ 1e-4 rad on the slow mode and of 35·5e-5 ≈ 2e-3 rad on the fast pole. Negligible.
-// * The reference times are given at 10 ms resolution (MODEL.md's samples).
-// * Start on the x_f = 0.10 slope (D4): MODEL.md starts with τ_f0 = −Q_φ(φ0)/K_f = −5.256e-4
+// * The reference times are given at 10 ms resolution (docs/model.md's samples).
+// * Start on the x_f = 0.10 slope (D4): docs/model.md starts with τ_f0 = −Q_φ(φ0)/K_f = −5.256e-4
 //   (static equilibrium at φ = α). The runner starts every law from zero previous torques, so
 //   the bumpless start of cop_weight_shift gives τ_f0 = 0 and the robot starts 0.0526 N·m
 //   (≈ 1.06 mm of CoP) out of balance. For the parallelogram and for α = 0, Q_φ(φ0) = 0 and the
@@ -34,7 +34,7 @@
 // Tolerances (the same for all four cases unless said otherwise):
 // * settled P: 0.1 mm over the last 2 s of the run (a window longer than the 1.7 rad/s mode's
 //   period, so the check does not depend on the phase of the residual oscillation). The decay rate
-//   of that mode follows from MODEL.md's own columns, σ ≈ ln(P_max − 50 mm)/(t_settle − t_Pmax):
+//   of that mode follows from docs/model.md's own columns, σ ≈ ln(P_max − 50 mm)/(t_settle − t_Pmax):
 //   0.29 1/s (D1, D2; the pole is −0.284), 0.29 (D3), 0.146 1/s (D4). From 1 mm at t_settle, the
 //   reference's amplitude at the start of the window is then ≤ 0.01 mm (D1, D2, D3 at 30 s) and
 //   0.03 mm (D4 at 45 s), so 0.1 mm is not a limit set by run length.
@@ -50,7 +50,7 @@
 //   hundredths of a mm in the peak heights; 10 % allows one such jump.
 // * P(t) samples: 0.5 mm (the foot-mass and contact effects above are estimated at ≈ 0.1 mm;
 //   0.5 mm leaves room for the estimator's velocity filtering and the reference's rounding).
-//   φ(t) samples: MODEL.md's φ mapped to the foot-mass robot by sin(φ'−α) = k·sin(φ−α),
+//   φ(t) samples: docs/model.md's φ mapped to the foot-mass robot by sin(φ'−α) = k·sin(φ−α),
 //   k = (2m+M+2m_f)/(2m+M) = 1.008 (exact for a static posture, quasi-static otherwise), within
 //   1.5 mrad — the φ-equivalent of 0.2 mm of P — while the unmapped difference is up to 3.5 mrad.
 #include <doctest/doctest.h>
@@ -69,7 +69,7 @@ using namespace zmpctl;
 
 namespace {
 
-// MODEL.md §2.1 (the paper's Sec. IV-E values). The robot files must be this robot.
+// docs/model.md §2.1 (the paper's Sec. IV-E values). The robot files must be this robot.
 constexpr double kG = 9.81;
 constexpr double kM = 2.5;     // body
 constexpr double kMLeg = 1.25; // each leg
@@ -82,7 +82,7 @@ constexpr double kPd = 0.05;   // final CoP reference, m
 // ---------------------------------------------------------------------------------------------
 // Independent static equilibrium of the closed chain (not the code under test): ankles at
 // (∓x_f, 0), right hip RH = (−x_f + L sin θ_RA, L cos θ_RA), left hip at distance 2ℓ_B from RH
-// and L from the left ankle (upper intersection), θ_LA = atan2(x_f − x_LH, y_LH) (MODEL.md §2.2).
+// and L from the left ankle (upper intersection), θ_LA = atan2(x_f − x_LH, y_LH) (docs/model.md §2.2).
 struct ChainPose {
   double theta_ra = 0.0, theta_la = 0.0, theta_rh = 0.0, theta_lh = 0.0;
   double phi = 0.0;
@@ -127,7 +127,7 @@ struct Equilibrium {
   double tau_phi = 0.0;  // static generalised force dV/dφ needed to hold the posture, N·m
 };
 
-/// The posture at rest with static CoP x_G − y_G tan α = P_d (MODEL.md §2.5), by bisection on θ_RA.
+/// The posture at rest with static CoP x_G − y_G tan α = P_d (docs/model.md §2.5), by bisection on θ_RA.
 Equilibrium static_equilibrium(double x_f, double alpha, double m_f, double p_d = kPd) {
   const double offset = std::asin((x_f - kLB) / kL);  // θ_RA of the upright reference pose
   double lo = alpha + offset - 0.3, hi = alpha + offset + 0.6;
@@ -148,7 +148,7 @@ Equilibrium static_equilibrium(double x_f, double alpha, double m_f, double p_d 
   return e;
 }
 
-/// Jᵀτ of eq. (33)–(37) for [RA, RH, LH, LA] (MODEL.md §2.4).
+/// Jᵀτ of eq. (33)–(37) for [RA, RH, LH, LA] (docs/model.md §2.4).
 double tau_phi_of(const std::array<double, 4>& theta, const std::array<double, 4>& tau) {
   const double j1 = 2 * kLB * std::sin(theta[2]), j2 = kL * std::sin(theta[2] + theta[1]);
   const double j3 = 2 * kLB * std::sin(theta[1]);
@@ -180,7 +180,7 @@ Trace run_weight_shift(std::vector<std::string> set, int log_every = 1) {
   o.set = set;
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/weight_shift.json").string(), o);
   const RobotModel& model = sc.robot;
-  // This is MODEL.md's robot (§2.1), with feet of some small mass.
+  // This is docs/model.md's robot (§2.1), with feet of some small mass.
   REQUIRE(model.links().size() == 5);
   REQUIRE(model.links()[model.link_index("body")].mass_kg == doctest::Approx(kM));
   REQUIRE(model.links()[model.link_index("right_leg")].mass_kg == doctest::Approx(kMLeg));
@@ -219,7 +219,7 @@ Trace run_weight_shift(std::vector<std::string> set, int log_every = 1) {
   for (int k = 0; k < 4; ++k) tr.theta_end[k] = st.theta_rad[model.joint_index(kJoints[k])];
   tr.phi_dot_end = st.phi_dot_radps;
   // Independent of the load cells: the static CoP of the final posture from the joint angles,
-  // with the right foot flat at its reference place (MODEL.md §2.5: P = x_G − y_G tan α).
+  // with the right foot flat at its reference place (docs/model.md §2.5: P = x_G − y_G tan α).
   LinkPoses poses{};
   forward_kinematics(model, model.link_index("right_foot"), Pose2{},
                      std::span<const double>(st.theta_rad.data(), model.joints().size()), poses);
@@ -246,7 +246,7 @@ double at(const Trace& tr, const std::vector<double>& v, double t) {
   return v.back();
 }
 
-/// Last time |P − P_d| ≥ band (MODEL.md §3.3: "|P−50| < 1 mm after").
+/// Last time |P − P_d| ≥ band (docs/model.md §3.3: "|P−50| < 1 mm after").
 double settling_time(const Trace& tr, double band) {
   double ts = 0.0;
   for (std::size_t i = 0; i < tr.t.size(); ++i)
@@ -262,7 +262,7 @@ struct Case {
   std::string name;
   std::vector<std::string> set;
   double alpha, x_f, duration_s;
-  double phi_inf_massless;  // MODEL.md §3.3 φ(∞)
+  double phi_inf_massless;  // docs/model.md §3.3 φ(∞)
   std::array<double, 4> theta_inf_massless;  // RA, RH, LH, LA
   double tau_phi_inf_massless;
   double t38, p_max_mm, t_p_max, t_settle_1mm;  // from the reference (with_reference)
@@ -304,7 +304,7 @@ void check_case(const Case& c) {
   REQUIRE(tr.alpha == doctest::Approx(c.alpha));
   REQUIRE(tr.x_f == doctest::Approx(c.x_f));
 
-  // --- Independent equilibria. With massless feet they must be MODEL.md's table (this checks
+  // --- Independent equilibria. With massless feet they must be docs/model.md's table (this checks
   // the derivation in this file, not zmpctl); with the robot's feet they are what zmpctl must reach.
   const Equilibrium e0 = static_equilibrium(c.x_f, c.alpha, 0.0);
   CHECK(std::abs(e0.pose.phi - c.phi_inf_massless) < 1e-5);
@@ -315,14 +315,14 @@ void check_case(const Case& c) {
   CHECK(std::abs(e0.tau_phi - c.tau_phi_inf_massless) < 1e-4);
   const Equilibrium e = static_equilibrium(c.x_f, c.alpha, tr.foot_mass);
   if (c.x_f == kLB) {
-    // Parallelogram closed form with ρ' (MODEL.md §2.3): φ(∞) = α + asin(P_d cos α / (2ρ')).
+    // Parallelogram closed form with ρ' (docs/model.md §2.3): φ(∞) = α + asin(P_d cos α / (2ρ')).
     const double rho = (2 * kMLeg * kLc + kM * kL) / (2 * (2 * kMLeg + kM + 2 * tr.foot_mass));
     CHECK(std::abs(e.pose.phi - (c.alpha + std::asin(kPd * std::cos(c.alpha) / (2 * rho)))) < 1e-9);
   }
   const double foot_shift = e.pose.phi - e0.pose.phi;  // 2.77–2.89 mrad for 0.02 kg feet
   INFO("foot-mass shift of phi(inf) = ", foot_shift * 1e3, " mrad; phi(inf) with feet = ", e.pose.phi);
 
-  // --- Settled state (MODEL.md §3.3: P(∞) = 50 mm), over the last 2 s.
+  // --- Settled state (docs/model.md §3.3: P(∞) = 50 mm), over the last 2 s.
   const double p_end = tr.cop.back();
   double p_dev = 0.0, phi_dev = 0.0;
   for (std::size_t i = 0; i < tr.t.size(); ++i)
@@ -348,7 +348,7 @@ void check_case(const Case& c) {
   for (int k = 0; k < 4; ++k) tau_end[k] = tr.tau[k].back();
   CHECK(std::abs(tau_phi_of(tr.theta_end, tau_end) - e.tau_phi) < 0.01);
 
-  // --- Transient (MODEL.md §3.3 columns).
+  // --- Transient (docs/model.md §3.3 columns).
   CHECK(first_crossing(tr, 0.038) == doctest::Approx(c.t38).epsilon(0.02));
   const auto imax = static_cast<std::size_t>(std::max_element(tr.cop.begin(), tr.cop.end()) - tr.cop.begin());
   CHECK(std::abs(tr.cop[imax] * 1e3 - c.p_max_mm) < 1.0);
@@ -363,7 +363,7 @@ void check_case(const Case& c) {
     CHECK(std::abs(at(tr, tr.phi, s.t) - phi_mapped) < 1.5e-3);
   }
 
-  // --- HIPW (MODEL.md §3.2): ankle torques zero throughout, every contact loaded (no foot rolls),
+  // --- HIPW (docs/model.md §3.2): ankle torques zero throughout, every contact loaded (no foot rolls),
   // double support throughout. The robot is released at rest on unloaded soft contacts: their
   // load builds up over the first ~2 ms (the right foot touches one tick before the left) and
   // settles within ~10 ms, a contact-onset transient that the welded reference does not have, so
@@ -388,34 +388,34 @@ void check_case(const Case& c) {
 
 }  // namespace
 
-// D1: parallelogram, flat ground. MODEL.md's minimum contact force with HIPW is 2.57 N (right
+// D1: parallelogram, flat ground. docs/model.md's minimum contact force with HIPW is 2.57 N (right
 // foot, at the overshoot); > 1 N asserts that all four cells stay clearly loaded.
-TEST_CASE("weight_shift.json D1 (x_f = 0.07, alpha = 0) matches MODEL.md 3.3 on ODE with real contacts") {
+TEST_CASE("weight_shift.json D1 (x_f = 0.07, alpha = 0) matches docs/model.md 3.3 on ODE with real contacts") {
   check_case(with_reference({"D1", {}, 0.0, 0.07, 30.0, 0.339837, {0.339837, 1.910633, 1.230959, -0.339837}, -2.4525,
                              0, 0, 0, 0, {}, 1.0},
                             true));
 }
 
-// D2: parallelogram on the 0.2 rad slope (MODEL.md: min contact force 2.51 N).
-TEST_CASE("weight_shift.json D2 (x_f = 0.07, alpha = 0.2) matches MODEL.md 3.3 on ODE with real contacts") {
+// D2: parallelogram on the 0.2 rad slope (docs/model.md: min contact force 2.51 N).
+TEST_CASE("weight_shift.json D2 (x_f = 0.07, alpha = 0.2) matches docs/model.md 3.3 on ODE with real contacts") {
   check_case(with_reference({"D2", {"environment.slope_rad=0.2"}, 0.2, 0.07, 30.0, 0.532798,
                              {0.532798, 2.103594, 1.037998, -0.532798}, -2.4036, 0, 0, 0, 0, {}, 1.0},
                             true));
 }
 
-// D3: trapezoid (x_f = 0.10), flat ground. MODEL.md gives no minimum force for D3/D4; the feet
+// D3: trapezoid (x_f = 0.10), flat ground. docs/model.md gives no minimum force for D3/D4; the feet
 // span [80, 120] mm, far from the 50 mm CoP, so only "loaded" (> 0.5 N, well above contact
 // noise) is asserted.
-TEST_CASE("weight_shift.json D3 (x_f = 0.10, alpha = 0) matches MODEL.md 3.3 on ODE with real contacts") {
+TEST_CASE("weight_shift.json D3 (x_f = 0.10, alpha = 0) matches docs/model.md 3.3 on ODE with real contacts") {
   check_case(with_reference({"D3", kXf10, 0.0, 0.10, 30.0, 0.344698, {0.509513, 2.239383, 1.231840, -0.179883}, -2.5567,
                              0, 0, 0, 0, {}, 0.5},
                             true));
 }
 
 // D4: trapezoid on the slope. The slowest case (|P−50| < 1 mm only after 19.24 s), so 45 s. No
-// P(t) samples: the run starts with τ_f0 = 0, not MODEL.md's −5.256e-4 (see the file comment);
+// P(t) samples: the run starts with τ_f0 = 0, not docs/model.md's −5.256e-4 (see the file comment);
 // that start is also why D4 crosses 38 mm ~1.4 % early while D1–D3 are within 0.3 %.
-TEST_CASE("weight_shift.json D4 (x_f = 0.10, alpha = 0.2) matches MODEL.md 3.3 on ODE with real contacts") {
+TEST_CASE("weight_shift.json D4 (x_f = 0.10, alpha = 0.2) matches docs/model.md 3.3 on ODE with real contacts") {
   std::vector<std::string> set = kXf10;
   set.push_back("environment.slope_rad=0.2");
   check_case(with_reference(
@@ -423,11 +423,11 @@ TEST_CASE("weight_shift.json D4 (x_f = 0.10, alpha = 0.2) matches MODEL.md 3.3 o
       false));
 }
 
-// Paper-literal eq. (38) with p = 0 (MODEL.md §3.2): τ = τ_φ/4·[1, 1, −1, −1] for the
+// Paper-literal eq. (38) with p = 0 (docs/model.md §3.2): τ = τ_φ/4·[1, 1, −1, −1] for the
 // parallelogram. Welded feet: the motion is the same as with HIPW (the distribution only changes
 // null-space loads), and the right-outer contact force goes tensile. Quasi-statically (§2.5 with
 // P·F_all = −τ_φ, feet at the ankles): F_RO = F_all·[1/4 − P(1/x_f + 1/ℓ_f)/8], which is
-// −7.445 N at P = 50 mm for massless feet and −9.55 N at P_max = 55.35 mm — MODEL.md's "−9.56 N"
+// −7.445 N at P = 50 mm for massless feet and −9.55 N at P_max = 55.35 mm — docs/model.md's "−9.56 N"
 // is this minimum over the run (§3.3: "Minimum contact forces ... With MP, −9.56 N"), reached at
 // the overshoot, not the settled value at 50 mm. dF_RO/dP = −F_all(1/x_f + 1/ℓ_f)/8 ≈ −0.40 N/mm,
 // so the 1 mm P_max tolerance above is 0.4 N of F_RO.
@@ -453,7 +453,7 @@ TEST_CASE("weight_shift.json with the literal pseudo-inverse (welded feet) needs
   CHECK(tr.tau[2].back() == doctest::Approx(-t_ra).epsilon(1e-6));
   CHECK(tr.tau[3].back() == doctest::Approx(-t_ra).epsilon(1e-6));
   CHECK(4 * t_ra == doctest::Approx(-tr.cop.back() * tr.total_weight).epsilon(0.01));
-  // Contact forces from the weld reaction (MODEL.md §2.5): settled and the minimum over the run.
+  // Contact forces from the weld reaction (docs/model.md §2.5): settled and the minimum over the run.
   const double x_f = kLB;
   const double f_ro_static = tr.total_weight * (0.25 - tr.cop.back() * (1 / x_f + 1 / kLf) / 8);
   CHECK(std::abs(tr.f[0].back() - f_ro_static) < 0.1);

@@ -1,5 +1,5 @@
 // doctest main plus a counting global operator new, so any test can prove that a code path
-// allocates nothing (STYLE.md #14).
+// allocates nothing.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 

@@ -4,8 +4,8 @@
 
 namespace zmpctl::test {
 
-// The 5-link lateral model of MODEL.md §2.1 (x_f = ℓ_B = 0.07, parallelogram), rooted at the
-// body. Joint order RA, RH, LH, LA; angle signs from the hinge table of MODEL.md §2.2 for the
+// The 5-link lateral model of docs/model.md §2.1 (x_f = ℓ_B = 0.07, parallelogram), rooted at the
+// body. Joint order RA, RH, LH, LA; angle signs from the hinge table of docs/model.md §2.2 for the
 // parent→child directions used here (leg→foot at the ankles, body→leg at the hips).
 inline nlohmann::json five_link_json() {
   return nlohmann::json::parse(R"({

@@ -64,7 +64,7 @@ TEST_CASE("compare: unknown reference columns and bad map entries are errors nam
   // The single-link robot has no right ankle: thRA cannot be resolved.
   const RobotModel single = RobotModel::from_file(test::source_path("configs/robots/single_link_l010.json").string());
   CHECK_THROWS_WITH(map_reference({"t", "thRA"}, "", single, "ref.csv"),
-                    doctest::Contains("a MODEL.md name that robot \"single_link_l010\" has no joint or cell for"));
+                    doctest::Contains("a docs/model.md §3.3 name that robot \"single_link_l010\" has no joint or cell for"));
 }
 
 TEST_CASE("compare: analyse() judges each pair against the engines' self-checks; the reference adds a column") {

@@ -47,7 +47,7 @@ struct Rig {
     lo = model.cell_index("LO");
   }
 
-  /// Parallelogram posture at sway φ (MODEL.md §2.4: J ≡ [1, 1, −1, −1]).
+  /// Parallelogram posture at sway φ (docs/model.md §2.4: J ≡ [1, 1, −1, −1]).
   zmpctl::SensorFrame frame(double phi, double f_ro, double f_ri, double f_li, double f_lo) const {
     zmpctl::SensorFrame f;
     f.theta_rad[ra] = phi;
@@ -213,7 +213,7 @@ TEST_CASE("cop_estimator: sway angle eq. (25) and CoM eq. (21)-(23) on the 5-lin
   CHECK(s.phi_dot_radps == doctest::Approx((0.2 - 0.6) / 2.0));    // eq. (28)
 
   // Parallelogram at φ = 0.339837 (test D1): x_G = 2ρ sin φ, y_G = 2ρ cos φ, eq. (21)–(23)
-  // with σ = 0; with foot masses only the denominator of ρ changes (MODEL.md §2.3).
+  // with σ = 0; with foot masses only the denominator of ρ changes (docs/model.md §2.3).
   const double phi = 0.339837;
   const auto g = rig.frame(phi, 5, 5, 5, 5);
   CHECK(rig.est->update(g, s) == zmpctl::Status::ok);

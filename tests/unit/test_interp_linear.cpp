@@ -1,5 +1,5 @@
 // Interpolator "linear" through the real loader: endpoints, continuity, the POS ankle profile
-// of paper Sec. V-B / MODEL.md §4, then_rate, analytic rate, no allocation, schema.
+// of paper Sec. V-B / docs/model.md §4, then_rate, analytic rate, no allocation, schema.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -45,11 +45,11 @@ TEST_CASE("linear: endpoints and continuity of to / hold / delta segments") {
 }
 
 TEST_CASE("linear: POS ankle profile, -0.2 rad in 3 s, hold 2 s, +0.2 rad in 3 s") {
-  // MODEL.md §4 "POS": θ_SA(t_SS) − 0.2·a(t'), a ramps 0→1 in 3 s, holds 2 s, returns in 3 s.
+  // docs/model.md §4 "POS": θ_SA(t_SS) − 0.2·a(t'), a ramps 0→1 in 3 s, holds 2 s, returns in 3 s.
   auto in = make_interpolator("linear", {{"segments", {{{"delta", -0.2}, {"duration_s", 3.0}},
                                                        {{"hold_s", 2.0}},
                                                        {{"delta", 0.2}, {"duration_s", 3.0}}}}});
-  const double t0 = 4.144, th0 = 0.3398;  // lift-off time and stance-ankle angle, MODEL.md §4.3
+  const double t0 = 4.144, th0 = 0.3398;  // lift-off time (docs/model.md §4.3) and a start angle (D1's settled θ_RA, §3.3)
   in->start(t0, th0);
   auto a = [](double tp) {  // the ramp a(t') written out by hand
     if (tp <= 0) return 0.0;

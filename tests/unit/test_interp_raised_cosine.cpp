@@ -1,4 +1,4 @@
-// Interpolator "raised_cosine" through the real loader: midpoint, the MODEL.md §4 support-hip
+// Interpolator "raised_cosine" through the real loader: midpoint, the docs/model.md §4 support-hip
 // profile θ0 + 0.9·½(1 − cos(2π t'/10)), the seek after the profile (then_rate), analytic rate,
 // no allocation.
 #include <doctest/doctest.h>
@@ -33,9 +33,9 @@ TEST_CASE("raised_cosine: the midpoint is half way, ends have zero rate") {
   CHECK(std::abs(in->sample(6.0 - 1e-9).rate) < 1e-8);
 }
 
-TEST_CASE("raised_cosine: reproduces the MODEL.md support-hip profile") {
+TEST_CASE("raised_cosine: reproduces the docs/model.md support-hip profile") {
   auto in = make_interpolator("raised_cosine", {{"segments", kHipSegments}});
-  const double t_ss = 4.144, th0 = 1.910633;  // SS entry time and θ_SH, MODEL.md §3.3/§4.3
+  const double t_ss = 4.144, th0 = 1.910633;  // SS entry time (docs/model.md §4.3) and a start angle (D1's settled θ_RH, §3.3)
   in->start(t_ss, th0);
   for (double tp : {0.0, 0.4, 1.3, 2.5, 3.9, 5.0, 6.1, 6.7, 8.25, 9.0, 9.99, 10.0}) {
     INFO("t' = " << tp);
@@ -51,7 +51,7 @@ TEST_CASE("raised_cosine: reproduces the MODEL.md support-hip profile") {
 }
 
 TEST_CASE("raised_cosine: then_rate seek keeps flexing at 0.1 rad/s blended in with 0.5 s") {
-  // MODEL.md §4 REC "seek": after t' = 10 s keep flexing the support hip at 0.1 rad/s, the
+  // docs/model.md §4 REC "seek": after t' = 10 s keep flexing the support hip at 0.1 rad/s, the
   // reference velocity blended in with a 0.5 s time constant, until a guard (touchdown) fires.
   auto in = make_interpolator("raised_cosine",
                               {{"segments", kHipSegments}, {"then_rate", -0.1}, {"then_tau_s", 0.5}});

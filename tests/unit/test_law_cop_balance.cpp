@@ -1,6 +1,6 @@
 // Law "cop_balance" (eq. (4)) against independent references: the Routh–Hurwitz conditions
-// (5)–(7) for the MODEL.md §1.3 table; the closed loop on a linearised plant, simulated here
-// through the real plugin, against the MODEL.md poles and against eigenvalues computed here;
+// (5)–(7) for the docs/model.md §1.3 table; the closed loop on a linearised plant, simulated here
+// through the real plugin, against the docs/model.md poles and against eigenvalues computed here;
 // the bumpless start; the stability refusal; no allocation in update().
 #include <doctest/doctest.h>
 
@@ -30,7 +30,7 @@ namespace {
 namespace cb = zmpctl::cop_balance;
 
 constexpr double kM = 2.5, kL = 0.2, kG = 9.81;
-constexpr double kI = 4.0 / 3.0 * kM * kL * kL;  // uniform rod about its end, MODEL.md §1.5
+constexpr double kI = 4.0 / 3.0 * kM * kL * kL;  // uniform rod about its end, docs/model.md §1.5
 constexpr double kAL = kM * kG * kL;             // 4.905 N·m
 const cb::Gains kPaperGains{30.0, 500.0, 1.0};   // Sec. IV-E
 
@@ -123,7 +123,7 @@ TEST_CASE("cop_balance: descriptor and schema") {
   zmpctl::test::check_plugin_descriptor("cop_balance", "law");
 }
 
-TEST_CASE("cop_balance: conditions (5)-(7) for the MODEL.md 1.3 table") {
+TEST_CASE("cop_balance: conditions (5)-(7) for the docs/model.md 1.3 table") {
   for (double ell : {0.02, 0.10}) {
     INFO("l = " << ell);
     const cb::Plant plant{kI, kAL, ell};
@@ -143,7 +143,7 @@ TEST_CASE("cop_balance: conditions (5)-(7) for the MODEL.md 1.3 table") {
     const cb::Gains fast_f{30.0, 500.0, 1.01 * ell / kI * 30.0};
     CHECK_FALSE(cb::stability_conditions(fast_f, plant).eq6);
   }
-  // The plugin's polynomial equals the one written here from MODEL.md §1.3.
+  // The plugin's polynomial equals the one written here from docs/model.md §1.3.
   const cb::Plant p{kI, kAL, 0.02};
   const auto a = cb::characteristic_polynomial(kPaperGains, p);
   CHECK(a[0] == doctest::Approx(kI * 0.02));
@@ -152,10 +152,10 @@ TEST_CASE("cop_balance: conditions (5)-(7) for the MODEL.md 1.3 table") {
   CHECK(a[3] == doctest::Approx(1.0 * kAL));
 }
 
-TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs MODEL.md") {
+TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs docs/model.md") {
   struct Case {
     double ell;
-    std::array<double, 3> model_poles;  // MODEL.md §1.3, rod inertia
+    std::array<double, 3> model_poles;  // docs/model.md §1.3, rod inertia
     double t1, t2;                      // window for the observed decay rate
   };
   for (const Case& c : {Case{0.02, {-150.39, -24.10, -0.5075}, 2.0, 8.0},
@@ -192,15 +192,15 @@ TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs MODEL.m
     REQUIRE(xs[0] > 0.0);
     REQUIRE(xs[1] > 0.0);
     const double observed = std::log(xs[1] / xs[0]) / (c.t2 - c.t1);
-    MESSAGE("l = " << c.ell << ": observed slow decay " << observed << " 1/s (MODEL.md "
+    MESSAGE("l = " << c.ell << ": observed slow decay " << observed << " 1/s (docs/model.md "
                    << c.model_poles[2] << ", eigenvalue " << sm[2].real() << ")");
     CHECK(observed == doctest::Approx(c.model_poles[2]).epsilon(2e-3));
     CHECK(observed == doctest::Approx(sm[2].real()).epsilon(1e-3));
   }
 }
 
-TEST_CASE("cop_balance: the closed loop follows the MODEL.md test S samples") {
-  // Reference test S samples (MODEL.md §1.5, l = 0.02, alpha = 0, theta0 = 0.05, nonlinear
+TEST_CASE("cop_balance: the closed loop follows the docs/model.md test S samples") {
+  // Reference test S samples (docs/model.md §1.5, l = 0.02, alpha = 0, theta0 = 0.05, nonlinear
   // plant): theta(1 s) = 0.03117, theta(5 s) = 0.00409, theta(20 s) = 0.00000.
   const auto model = single_link(0.02);
   const zmpctl::Environment env;
@@ -210,7 +210,7 @@ TEST_CASE("cop_balance: the closed loop follows the MODEL.md test S samples") {
   const LinearLoop loop{kI, kAL, 0.02, 1e-4};
   const auto xs = loop.run(*law, 0.05, {1.0, 5.0, 20.0}, model.cell_index("toe"), model.cell_index("heel"));
   // The nonlinear reference (sin θ) and this linear plant differ by O(θ³) ≈ 1e-4 relative.
-  MESSAGE("test S samples: theta(1 s) = " << xs[0] << " (MODEL.md 0.03117), theta(5 s) = " << xs[1]
+  MESSAGE("test S samples: theta(1 s) = " << xs[0] << " (docs/model.md 0.03117), theta(5 s) = " << xs[1]
                                          << " (0.00409), theta(20 s) = " << xs[2] << " (0.00000)");
   CHECK(xs[0] == doctest::Approx(0.03117).epsilon(2e-3));
   CHECK(xs[1] == doctest::Approx(0.00409).epsilon(5e-3));
@@ -354,7 +354,7 @@ TEST_CASE("cop_balance: on a stance ankle of the 5-link model the check uses the
       CHECK(number_after_eq(eq6->expected) == doctest::Approx(kf_max).epsilon(1e-5));
     }
   }
-  // The paper's gains are stable for this plant (MODEL.md §1.3 gives the lift-off posture).
+  // The paper's gains are stable for this plant (docs/model.md §1.3 gives the lift-off posture).
   auto paper = make_law(nlohmann::json::object());
   CHECK_NOTHROW(paper->configure(ctx, joints));
 }

@@ -1,11 +1,11 @@
 // Law "cop_weight_shift" (eq. (26) + (33)–(38)) against independent references:
 //  (a) the Jacobian (33)–(36) vs finite differences of the closed 4-bar chain, solved here with
-//      plain trigonometry (MODEL.md §2.4), and MODEL.md's worked values;
-//  (b) the two torque distributions vs MODEL.md §3.2 at the D1 settled posture, and Jᵀτ = τ_φ;
-//  (c) through the real loader on biped5_xf07/xf10: the integrator sign (MODEL.md §3.1), the
+//      plain trigonometry (docs/model.md §2.4), and docs/model.md's worked values;
+//  (b) the two torque distributions vs docs/model.md §3.2 at the D1 settled posture, and Jᵀτ = τ_φ;
+//  (c) through the real loader on biped5_xf07/xf10: the integrator sign (docs/model.md §3.1), the
 //      cop_valid hold, the bumpless start, refusals (joint count, order, angle conventions),
 //      no allocation in update();
-//  (d) the closed loop on a reduced 1-DoF parallelogram plant written here vs MODEL.md §3.3 D1/D2.
+//  (d) the closed loop on a reduced 1-DoF parallelogram plant written here vs docs/model.md §3.3 D1/D2.
 #include <doctest/doctest.h>
 
 #include <nlohmann/json.hpp>
@@ -34,10 +34,10 @@ namespace {
 namespace ws = zmpctl::weight_shift;
 using Vec4 = ws::Vec4;
 constexpr double kPi = std::numbers::pi;
-constexpr double kLB = 0.07, kL = 0.20;  // ℓ_B, L (MODEL.md §2.1)
+constexpr double kLB = 0.07, kL = 0.20;  // ℓ_B, L (docs/model.md §2.1)
 
 // ---------------------------------------------------------------------------------------------
-// Independent closed-chain solver (MODEL.md §2.2 conventions), written without the plugin's math.
+// Independent closed-chain solver (docs/model.md §2.2 conventions), written without the plugin's math.
 struct P2 {
   double x, y;
 };
@@ -127,7 +127,7 @@ Vec4 out4(const zmpctl::JointTorques& out, const std::array<std::size_t, 4>& j) 
   return {out.tau_nm[j[0]], out.tau_nm[j[1]], out.tau_nm[j[2]], out.tau_nm[j[3]]};
 }
 
-/// Parallelogram posture at sway φ (x_f = ℓ_B: legs parallel, body level, MODEL.md §2.4).
+/// Parallelogram posture at sway φ (x_f = ℓ_B: legs parallel, body level, docs/model.md §2.4).
 Vec4 parallelogram(double phi) { return {phi, kPi / 2 + phi, kPi / 2 - phi, -phi}; }
 
 }  // namespace
@@ -168,11 +168,11 @@ TEST_CASE("cop_weight_shift: Jacobian (33)-(36) vs finite differences of the clo
         for (std::size_t k = 0; k < 4; ++k) CHECK(jac[k] == doctest::Approx(k < 2 ? 1.0 : -1.0).epsilon(1e-12));
     }
     MESSAGE("x_f = " << xf << ": max |J - finite difference| over phi in {0, 0.2, -0.3, 0.5} = " << worst
-                     << " (MODEL.md 2.4: <= 4e-10)");
+                     << " (docs/model.md 2.4: <= 4e-10)");
     CHECK(worst < 1e-8);
     worst_overall = std::max(worst_overall, worst);
   }
-  // MODEL.md §2.4 worked values, x_f = 0.10 at φ = 0.
+  // docs/model.md §2.4 worked values, x_f = 0.10 at φ = 0.
   const Vec4 th = chain_from_phi(0.10, 0.0);
   CHECK(th[0] == doctest::Approx(0.150568).epsilon(1e-6));
   CHECK(th[1] == doctest::Approx(1.721365).epsilon(1e-6));
@@ -184,7 +184,7 @@ TEST_CASE("cop_weight_shift: Jacobian (33)-(36) vs finite differences of the clo
   MESSAGE("x_f = 0.10, phi = 0: J = [" << jac[0] << ", " << jac[1] << ", " << jac[2] << ", " << jac[3] << "]");
 }
 
-TEST_CASE("cop_weight_shift: HIPW and the pseudo-inverse vs MODEL.md 3.2 at the D1 posture") {
+TEST_CASE("cop_weight_shift: HIPW and the pseudo-inverse vs docs/model.md 3.2 at the D1 posture") {
   const ws::Geometry g{kLB, kL, 0.07};
   const Vec4 th = {0.339837, 1.910633, 1.230959, -0.339837};  // D1 settled posture
   const double tau_phi = -2.4525, p_d = 0.05;
@@ -286,7 +286,7 @@ TEST_CASE("cop_weight_shift: integrator sign, HIPW split and cop_valid hold (bip
 }
 
 TEST_CASE("cop_weight_shift: geometry from the trapezoid model biped5_xf10") {
-  // Reference pose of biped5_xf10 is the φ = 0 posture of MODEL.md §2.4, where
+  // Reference pose of biped5_xf10 is the φ = 0 posture of docs/model.md §2.4, where
   // J = [1, 1.428571, −1.428571, −1]; x_f = 0.10 enters the HIPW weights.
   const auto model = robot("biped5_xf10");
   const zmpctl::Environment env;
@@ -417,7 +417,7 @@ TEST_CASE("cop_weight_shift: refusals name the file and pointer") {
   CHECK_NOTHROW(ok->configure(ctx, j));
   const auto xf10 = robot("biped5_xf10");
   CHECK_NOTHROW(ok->configure(zmpctl::SetupContext{xf10, env, 1e-3, "s", "/l"}, chain_joints(xf10)));
-  // Other parent/child directions (rooted at the body, MODEL.md 2.2 hinge table, other column).
+  // Other parent/child directions (rooted at the body, docs/model.md 2.2 hinge table, other column).
   const auto body_rooted = zmpctl::RobotModel::from_json(zmpctl::test::five_link_json(), "five_link_test.json");
   CHECK_NOTHROW(ok->configure(zmpctl::SetupContext{body_rooted, env, 1e-3, "s", "/l"}, chain_joints(body_rooted)));
   // Parameters outside the schema are refused by the loader.
@@ -455,7 +455,7 @@ TEST_CASE("cop_weight_shift: update() allocates nothing") {
 namespace {
 
 /// Reduced 1-DoF model of the welded parallelogram (x_f = ℓ_B) in φ, written here from the
-/// mechanics (MODEL.md §2.1, §3.1, §3.3): legs of mass m, CoM at ℓ, I_c = mL²/12; body M translating
+/// mechanics (docs/model.md §2.1, §3.1, §3.3): legs of mass m, CoM at ℓ, I_c = mL²/12; body M translating
 /// on a circle of radius L; massless feet; tilted gravity g·(−sin α, −cos α).
 ///   M_φ φ'' = K sin(φ − α) + τ_φ,   M_φ = M L² + 2(I_c + mℓ²),   K = (2mℓ + M L) g
 ///   P·F_all = −τ_φ (angular momentum about the ankle midpoint),
@@ -493,7 +493,7 @@ LoopResult run_ds_loop(double alpha, double dt, const std::vector<double>& times
   auto law = make_law(nlohmann::json::object());  // paper gains, HIPW
   law->configure(zmpctl::SetupContext{model, env, dt, "test", "/law"}, j);
   const ParallelogramPlant plant{alpha};
-  // Start at rest, balanced: φ0 = α, P = 0, τ_f0 = 0 (MODEL.md §3.3).
+  // Start at rest, balanced: φ0 = α, P = 0, τ_f0 = 0 (docs/model.md §3.3).
   double phi = alpha, phi_dot = 0.0, tau_phi_applied = 0.0, t = 0.0;
   auto state = [&] {
     zmpctl::State s;
@@ -545,7 +545,7 @@ LoopResult run_ds_loop(double alpha, double dt, const std::vector<double>& times
 
 }  // namespace
 
-TEST_CASE("cop_weight_shift: closed loop on the reduced parallelogram plant vs MODEL.md D1/D2") {
+TEST_CASE("cop_weight_shift: closed loop on the reduced parallelogram plant vs docs/model.md D1/D2") {
   struct Case {
     const char* name;
     double alpha, phi_end, tau_phi_end, t_lift, p_max, t_p_max;
@@ -618,7 +618,7 @@ TEST_CASE("cop_weight_shift: the mirrored joint list [LA, LH, RH, RA] drives the
   }
 }
 
-TEST_CASE("cop_weight_shift: a run starts from the generalised force that holds the robot at rest (MODEL.md 3.3 D4)") {
+TEST_CASE("cop_weight_shift: a run starts from the generalised force that holds the robot at rest (docs/model.md 3.3 D4)") {
   // D4 (x_f = 0.10, α = 0.2) at t = 0: φ0 = α, the balanced posture of ds_timeseries_xf10_a2.csv
   // row 0, and τ_f0 = −Q_φ(φ0)/K_f = −5.256272e-4 with K_f = 100, i.e. τ_φ0 = −0.05256272 N·m.
   // With nothing applied before (zero previous torques, no joint driven), the law's first τ_φ
@@ -640,7 +640,7 @@ TEST_CASE("cop_weight_shift: a run starts from the generalised force that holds 
   const Vec4 jac = ws::jacobian(ws::Geometry{kLB, kL, 0.10}, th);
   double tau_phi = 0.0;
   for (std::size_t k = 0; k < 4; ++k) tau_phi += jac[k] * tau[k];
-  MESSAGE("tau_phi at the start: " << tau_phi << " N m (MODEL.md: " << 100.0 * -5.256272024242117e-4 << ")");
+  MESSAGE("tau_phi at the start: " << tau_phi << " N m (docs/model.md: " << 100.0 * -5.256272024242117e-4 << ")");
   CHECK(tau_phi == doctest::Approx(100.0 * -5.256272024242117e-4).epsilon(1e-4));
   // And a later phase entry (something applied before) continues from what was applied.
   zmpctl::JointTorques applied{};

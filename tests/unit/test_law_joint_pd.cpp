@@ -1,5 +1,5 @@
 // Laws "joint_pd" (PD with reference-velocity feed-forward and optional static gravity
-// compensation, MODEL.md §4.1) and "joint_position" (the experiment's position PD, Sec. V-B),
+// compensation, docs/model.md §4.1) and "joint_position" (the experiment's position PD, Sec. V-B),
 // through the real loader, against formulas and static torques computed here by hand: on the
 // 5-link model biped5_xf07 and on a 2-link model built inline; no allocation in update().
 #include <doctest/doctest.h>

@@ -1,4 +1,4 @@
-// Robot descriptions and kinematics against MODEL.md: the sign conventions of §2.2, the
+// Robot descriptions and kinematics against docs/model.md: the sign conventions of §2.2, the
 // closure (29) and the sway angle (20) = (25), at the settled postures of tests D1 and D3.
 #include <doctest/doctest.h>
 
@@ -19,7 +19,7 @@ RobotModel robot(const std::string& name) {
 std::array<double, kMaxJoints> thetas(double ra, double rh, double lh, double la) { return {ra, rh, lh, la}; }
 }  // namespace
 
-TEST_CASE("the single-link robot: M = 2.5 kg, I about the ankle = 4/3 M L^2 (MODEL.md 1.5)") {
+TEST_CASE("the single-link robot: M = 2.5 kg, I about the ankle = 4/3 M L^2 (docs/model.md 1.5)") {
   const RobotModel m = robot("single_link_l010");
   LinkPoses poses;
   const std::array<double, kMaxJoints> th{};
@@ -28,7 +28,7 @@ TEST_CASE("the single-link robot: M = 2.5 kg, I about the ankle = 4/3 M L^2 (MOD
   CHECK(s.mass_kg == doctest::Approx(2.5));
   CHECK(s.inertia_about_point_kgm2 == doctest::Approx(4.0 / 3.0 * 2.5 * 0.04));
   CHECK(s.com_m.y == doctest::Approx(0.2));
-  // θ positive leans the body toward +x (the toe, MODEL.md 1.1): CoM at (L sin θ, L cos θ).
+  // θ positive leans the body toward +x (the toe, docs/model.md 1.1): CoM at (L sin θ, L cos θ).
   std::array<double, kMaxJoints> lean{0.3};
   forward_kinematics(m, m.link_index("foot"), Pose2{}, lean, poses);
   const Vec2 com = poses[m.link_index("body")].apply(m.links()[m.link_index("body")].com_m);
@@ -36,7 +36,7 @@ TEST_CASE("the single-link robot: M = 2.5 kg, I about the ankle = 4/3 M L^2 (MOD
   CHECK(com.y == doctest::Approx(0.2 * std::cos(0.3)));
 }
 
-TEST_CASE("5-link x_f = 0.07: D1's settled posture closes the loop and gives phi = asin(1/3) (MODEL.md 2.2, 2.3, 3.3)") {
+TEST_CASE("5-link x_f = 0.07: D1's settled posture closes the loop and gives phi = asin(1/3) (docs/model.md 2.2, 2.3, 3.3)") {
   const RobotModel m = robot("biped5_xf07");
   const auto th = thetas(0.339837, 1.910633, 1.230959, -0.339837);
   CHECK(-th[0] + th[1] + th[2] - th[3] == doctest::Approx(M_PI).epsilon(1e-6));  // closure (29)
@@ -44,7 +44,7 @@ TEST_CASE("5-link x_f = 0.07: D1's settled posture closes the loop and gives phi
   forward_kinematics(m, m.link_index("right_foot"), Pose2{}, th, poses);
   const Pose2& lf = poses[m.link_index("left_foot")];
   // Walking the tree from the right foot lands the left foot flat at its place.
-  CHECK(std::abs(lf.angle_rad) < 1e-5);  // MODEL.md gives the angles to 6 decimals
+  CHECK(std::abs(lf.angle_rad) < 1e-5);  // docs/model.md gives the angles to 6 decimals
   CHECK(std::abs(lf.position.x) < 1e-5);
   const Vec2 left_ankle = lf.apply(m.joints()[m.joint_index("left_ankle")].anchor_m);
   CHECK(left_ankle.x == doctest::Approx(0.07).epsilon(1e-5));
@@ -59,7 +59,7 @@ TEST_CASE("5-link x_f = 0.07: D1's settled posture closes the loop and gives phi
   CHECK(std::hypot(g.x, g.y) == doctest::Approx(0.15 * 5.0 / 5.04).epsilon(1e-4));  // feet of 0.02 kg at y = 0
 }
 
-TEST_CASE("5-link x_f = 0.10: D3's settled posture closes the trapezoid (MODEL.md 2.4, 3.3)") {
+TEST_CASE("5-link x_f = 0.10: D3's settled posture closes the trapezoid (docs/model.md 2.4, 3.3)") {
   const RobotModel m = robot("biped5_xf10");
   // The reference pose is the upright trapezoid: θ = (0.150568, 1.721365, 1.721365, 0.150568).
   LinkPoses poses;

@@ -1,4 +1,4 @@
-// Phase templates: a left/right phase is written once and mirrored (MODEL.md §0: x → −x),
+// Phase templates: a left/right phase is written once and mirrored (docs/model.md §0: x → −x),
 // checked against the mirrored phase written out by hand.
 #include <doctest/doctest.h>
 

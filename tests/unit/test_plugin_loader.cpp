@@ -1,5 +1,5 @@
 // The host side of the plugin ABI, against real shared libraries built by
-// tests/plugins_broken (STYLE.md #13): one good law (test_ok), one whose constructor throws,
+// tests/plugins_broken: one good law (test_ok), one whose constructor throws,
 // and one library or file per way a handshake can fail.
 #include <doctest/doctest.h>
 #include <dlfcn.h>

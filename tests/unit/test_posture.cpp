@@ -1,4 +1,4 @@
-// The balanced initial posture (MODEL.md §3.3: at rest with P = 0, φ0 = α for any geometry).
+// The balanced initial posture (docs/model.md §3.3: at rest with P = 0, φ0 = α for any geometry).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -27,9 +27,9 @@ TEST_CASE("balanced posture of the 5-link model: phi = slope by eq. (25), feet f
       const PostureResult p = balanced_posture(m, env, m.link_index("right_foot"), guess);
       REQUIRE(p.converged);
       const auto& th = p.theta_rad;
-      CHECK((th[0] - th[3]) / 2 == doctest::Approx(alpha).epsilon(1e-9).scale(1.0));  // φ0 = α, MODEL.md 2.5
+      CHECK((th[0] - th[3]) / 2 == doctest::Approx(alpha).epsilon(1e-9).scale(1.0));  // φ0 = α, docs/model.md 2.5
       CHECK(-th[0] + th[1] + th[2] - th[3] == doctest::Approx(M_PI));                   // closure (29)
-      // Static CoP in closed form: P = x_G − y_G tan α (MODEL.md 2.5).
+      // Static CoP in closed form: P = x_G − y_G tan α (docs/model.md 2.5).
       LinkPoses poses;
       forward_kinematics(m, m.link_index("right_foot"), Pose2{}, std::span<const double>(th.data(), 4), poses);
       const Vec2 g = center_of_mass(m, poses);
@@ -38,7 +38,7 @@ TEST_CASE("balanced posture of the 5-link model: phi = slope by eq. (25), feet f
     }
 }
 
-TEST_CASE("balanced posture of the single link is theta = slope (theta_f = alpha, MODEL.md 1.4)") {
+TEST_CASE("balanced posture of the single link is theta = slope (theta_f = alpha, docs/model.md 1.4)") {
   const RobotModel m = robot("single_link_l010");
   Environment env;
   env.slope_rad = 0.2;

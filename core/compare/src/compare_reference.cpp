@@ -1,5 +1,5 @@
 // External reference time series for `zmpctl compare --reference CSV`: which of its columns
-// is which log signal (explicit map, log names, or MODEL.md's names for the 5-link model).
+// is which log signal (explicit map, log names, or docs/model.md's names for the 5-link model).
 #include <algorithm>
 #include <map>
 
@@ -16,7 +16,7 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-/// MODEL.md's column names, from the robot's feet: the ankle is the foot's joint, the hip
+/// docs/model.md's column names, from the robot's feet: the ankle is the foot's joint, the hip
 /// the leg's other joint; inner/outer cells as the foot declares them.
 std::map<std::string, std::string> model_md_names(const RobotModel& robot) {
   std::map<std::string, std::string> m = {{"P", "cop"}, {"phi", "phi"}};
@@ -98,12 +98,12 @@ std::vector<ReferenceColumn> map_reference(const std::vector<std::string>& heade
     } else if (col == "tauf") {
       out.push_back({col, "", "ignored: the integrator state of eq. (26) is not logged"});
     } else if (auto mt = model_md.find(col); mt != model_md.end() && is_signal(mt->second)) {
-      out.push_back({col, mt->second, "MODEL.md name"});
+      out.push_back({col, mt->second, "docs/model.md §3.3 name"});
     } else {
       const bool md = std::find(std::begin(kModelMdNames), std::end(kModelMdNames), col) != std::end(kModelMdNames);
       issues.add({file, "column " + col,
-                  md ? "a MODEL.md name that robot \"" + robot.name() + "\" has no joint or cell for"
-                     : "unknown column (neither a log signal nor a MODEL.md name)",
+                  md ? "a docs/model.md §3.3 name that robot \"" + robot.name() + "\" has no joint or cell for"
+                     : "unknown column (neither a log signal nor a docs/model.md §3.3 name)",
                   "", "", fix_hint});
     }
   }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file JointTorques (what laws produce) and ActuatorCommand (what reaches a backend).
-/// Torques are the generalised torques τ_i conjugate to the paper angles θ_i (MODEL.md §2.2).
+/// Torques are the generalised torques τ_i conjugate to the paper angles θ_i (docs/model.md §2.2).
 #include <array>
 #include <cstdint>
 

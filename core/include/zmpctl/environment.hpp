@@ -1,5 +1,5 @@
 #pragma once
-/// @file Environment of a scenario: slope (as tilted gravity, MODEL.md §1.4), constant
+/// @file Environment of a scenario: slope (as tilted gravity, docs/model.md §1.4), constant
 /// external force, friction and contact mode.
 #include <string>
 
@@ -20,7 +20,7 @@ struct Environment {
   double friction = 1.0;        ///< Coulomb coefficient μ
   ContactMode contact = ContactMode::unilateral;
 
-  /// g_vec = g·(−sin α, −cos α) in the slope (ground) frame, MODEL.md §0.
+  /// g_vec = g·(−sin α, −cos α) in the slope (ground) frame, docs/model.md §0.
   Vec2 gravity_vector() const noexcept;
 };
 

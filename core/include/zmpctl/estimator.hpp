@@ -2,7 +2,7 @@
 /// @file StateEstimator: SensorFrame → State (CoP by eq. (14)/(18), sway angle φ by
 /// eq. (25), filtered velocities, contact/support flags, total vertical force).
 ///
-/// Lifecycle (STYLE.md #3/#4): configure (throws ConfigError) → reset (at the first frame) →
+/// Lifecycle: configure (throws ConfigError) → reset (at the first frame) →
 /// update per tick. The public methods are not virtual: they check the stage, the model's
 /// size against the fixed capacities and the control period once, then call the protected
 /// do_* an estimator implements.

@@ -2,7 +2,7 @@
 /// @file Interpolator: a reference signal of time (ramp, minimum jerk, raised cosine, hold),
 /// started from the state at phase entry so that references adapt to the terrain.
 ///
-/// Lifecycle (STYLE.md #3/#4): configure (throws) → start(t0, y0) at phase entry → sample per
+/// Lifecycle: configure (throws) → start(t0, y0) at phase entry → sample per
 /// tick. The public methods are not virtual: they check the stage and the control period,
 /// then call the protected do_* an interpolator implements.
 #include <cmath>

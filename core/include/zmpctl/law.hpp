@@ -2,7 +2,7 @@
 /// @file ControlLaw: State + references → joint torques (CoP balance eq. (4)/(17), weight
 /// shift eq. (26)+(38), joint PD, position control).
 ///
-/// Lifecycle (STYLE.md #3/#4): configure(ctx, joints) once (throws ConfigError) → start(state,
+/// Lifecycle: configure(ctx, joints) once (throws ConfigError) → start(state,
 /// previous) at each entry into a phase that uses the law (bumpless initialisation) → update
 /// per tick. The public methods are not virtual: they check the stage, the number of joints
 /// and the control period once, then call the protected do_* a law implements. A law writes

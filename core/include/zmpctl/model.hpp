@@ -2,13 +2,13 @@
 /// @file RobotModel: an immutable, engine-neutral description of a planar robot, read from
 /// configs/robots/*.json. Every backend builds its engine model from this description.
 ///
-/// Frames (model/MODEL.md §0): x lateral (toward the robot's left foot), y up, angles CCW
+/// Frames (docs/model.md §0): x lateral (toward the robot's left foot), y up, angles CCW
 /// about z. All positions are given in the *reference pose*: every link frame coincides with
 /// the ground frame and every engine hinge angle q is zero. A link's CoM, a joint's anchor
 /// and a load cell's position are therefore both world and link-local coordinates there.
 ///
 /// Joint angles: the engine measures q = (child angle − parent angle), CCW. The paper's
-/// angle θ (MODEL.md §2.2) is θ = angle_sign·q + angle_offset_rad, and the generalised
+/// angle θ (docs/model.md §2.2) is θ = angle_sign·q + angle_offset_rad, and the generalised
 /// torque τ conjugate to θ is applied as the engine hinge torque u = angle_sign·τ.
 #include <nlohmann/json_fwd.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Helpers for a plugin's constructor to read its (already schema-validated) parameter
-/// object into a plain Params struct (STYLE.md #11). Errors are ConfigErrors with the pointer
+/// object into a plain Params struct. Errors are ConfigErrors with the pointer
 /// relative to the params object; the host prefixes the file and the block.
 ///
 /// A parameter's default lives in one place, the plugin's schema: the host fills every

@@ -1,6 +1,6 @@
 #pragma once
 /// @file SensorFrame: what a real robot can measure, nothing more — encoder angles and
-/// velocities (as paper angles θ, MODEL.md §2.2), the vertical force on each load cell,
+/// velocities (as paper angles θ, docs/model.md §2.2), the vertical force on each load cell,
 /// and status flags. Fixed-size, so reading a frame never allocates.
 #include <array>
 #include <cstdint>

@@ -2,7 +2,7 @@
 /// @file SetupContext: what a plugin may look at while it is configured (before any tick);
 /// PluginSetup: the part of it a configured plugin keeps (its own copy of the model and the
 /// environment, the control period, where its block is) with name look-ups that fail with a
-/// did-you-mean; Stage: the lifecycle stage every plugin base checks (STYLE.md #4).
+/// did-you-mean; Stage: the lifecycle stage every plugin base checks.
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file State: the estimator's output, consumed by guards and laws. Frames and signs of
-/// model/MODEL.md §0: CoP and CoM x from the ankle midpoint (or the single ankle),
+/// docs/model.md §0: CoP and CoM x from the ankle midpoint (or the single ankle),
 /// positive toward the left foot; φ the sway angle of eq. (20)/(25).
 #include <array>
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Loop pacing (DESIGN.md): real-time backends run on the steady clock with absolute
+/// @file Loop pacing (docs/architecture.md): real-time backends run on the steady clock with absolute
 /// deadlines one control period apart (sleeping to each, skipping and counting the slots that
 /// passed while the loop was late), under SCHED_FIFO when permitted; simulators run as fast as
 /// they can, and their "deadline" is one period of wall time per tick. Every tick's timing goes

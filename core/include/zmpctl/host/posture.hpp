@@ -1,7 +1,7 @@
 #pragma once
 /// @file The balanced initial posture: at rest, every foot flat at its reference placement
 /// and the static CoP at a target (0 = the ankle midpoint), computed from the environment so
-/// that one scenario serves every slope (MODEL.md §3.3: start at φ = α, P = 0).
+/// that one scenario serves every slope (docs/model.md §3.3: start at φ = α, P = 0).
 #include <array>
 #include <span>
 
@@ -11,7 +11,7 @@
 namespace zmpctl {
 
 /// Static CoP (ground frame x) of the robot in the given poses under gravity and the
-/// constant external force: P = −[Σ r_i × m_i g + r_F × F]_z / R_y (MODEL.md §2.5).
+/// constant external force: P = −[Σ r_i × m_i g + r_F × F]_z / R_y (docs/model.md §2.5).
 double static_cop(const RobotModel& model, const Environment& env, std::span<const double> theta,
                   std::size_t base_link);
 

@@ -2,7 +2,7 @@
 /// @file Runner: owns time. Owns its Scenario; builds the run from it (host/run_setup.hpp:
 /// plugins, checks, initial posture, log schema) without side effects outside the process,
 /// so that `validate` can build a Runner and stop there. run() activates the backend (binds
-/// sockets, starts the dry read), then ticks the lockstep loop of DESIGN.md, each tick in the
+/// sockets, starts the dry read), then ticks the lockstep loop of docs/architecture.md, each tick in the
 /// order it happens:
 ///   read → estimate → fault / fall checks → phase (exits) → laws → actuator limits →
 ///   record → stop conditions → write → advance → pace (host/loop_pacer.hpp)
@@ -28,7 +28,7 @@
 
 namespace zmpctl {
 
-/// Exit codes of the command line (DESIGN.md, docs/exit_codes.md): 0 ran to the end, 1 fell
+/// Exit codes of the command line (docs/exit_codes.md): 0 ran to the end, 1 fell
 /// or a run-time fault stopped it, 2 bad input, 130 stopped by SIGINT/SIGTERM (not a fall).
 enum ExitCode : int { kExitOk = 0, kExitFell = 1, kExitBadInput = 2, kExitStopped = 130 };
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file Cross-engine comparison: the math behind `zmpctl compare` (DESIGN.md, issue 4).
+/// @file Cross-engine comparison: the math behind `zmpctl compare` (docs/compare.md).
 ///
 /// Signals (cop, phi, com_x, q.*, tau.*, f.* of log.csv) of two sources — two backends, or a
 /// backend and an external reference time series — are put on common time stamps (the
@@ -156,7 +156,7 @@ struct ReferenceColumn {
 /// Map the columns of an external reference to log signals. In order of precedence:
 /// 1. @p explicit_map "COL=SIGNAL,COL=-,…" (- ignores a column);
 /// 2. a column named like a log signal (cop, phi, q.right_ankle, …) is that signal;
-/// 3. MODEL.md's names for the 5-link model: P → cop, phi → phi, thRA/thRH/thLH/thLA →
+/// 3. docs/model.md's names for the 5-link model: P → cop, phi → phi, thRA/thRH/thLH/thLA →
 ///    q.<right ankle, right hip, left hip, left ankle>, tauRA… → tau.<same>, FRO/FRI/FLI/FLO
 ///    → f.<right outer, right inner, left inner, left outer>, joints and cells found from the
 ///    robot's feet (ankle = the foot's joint, hip = the leg's other joint); tauf (the

@@ -1,6 +1,6 @@
 #pragma once
 // Closed-loop algebra of the ankle law (4) on the linearised single-link plant (1), paper
-// Sec. II, re-derived in model/MODEL.md §1.3. Header-only and dependency-free so that the
+// Sec. II, re-derived in docs/model.md §1.3. Header-only and dependency-free so that the
 // unit test can include it directly.
 //
 // Linearisation about the equilibrium (13), x = Δθ, z = Δτ_f:
@@ -24,7 +24,7 @@ struct Plant {
   double half_length_m = 0.0;  ///< ℓ, ankle to toe/heel contact
 };
 
-/// Coefficients {a3, a2, a1, a0} of a3 s³ + a2 s² + a1 s + a0 (MODEL.md §1.3).
+/// Coefficients {a3, a2, a1, a0} of a3 s³ + a2 s² + a1 s + a0 (docs/model.md §1.3).
 inline std::array<double, 4> characteristic_polynomial(const Gains& g, const Plant& p) noexcept {
   const double i = p.inertia_kgm2, l = p.half_length_m, al = p.al_nm;
   return {i * l, g.kd * l - i * g.kf, (g.kp - al) * l, g.kf * al};
@@ -54,7 +54,7 @@ inline bool cubic_is_hurwitz(const std::array<double, 4>& a) noexcept {
 }
 
 /// First-order estimate of the slow closed-loop pole, −K_f A L / ((K_p − A L) ℓ), 1/s
-/// (MODEL.md §1.3; the reason the law is slow, paper Sec. V-C).
+/// (docs/model.md §1.3; the reason the law is slow, paper Sec. V-C).
 inline double slow_pole_estimate(const Gains& g, const Plant& p) noexcept {
   return -g.kf * p.al_nm / ((g.kp - p.al_nm) * p.half_length_m);
 }

@@ -1,7 +1,7 @@
 #pragma once
 // Kinematics and torque distribution of the double-support weight-shift law, paper Sec. III-B
 // (eqs. (25), (33)–(38)), with the sign conventions and the "HIPW" choice of the null-space
-// vector p of model/MODEL.md §2.2, §2.4 and §3.2. Header-only and dependency-free so that the
+// vector p of docs/model.md §2.2, §2.4 and §3.2. Header-only and dependency-free so that the
 // unit test can include it directly.
 //
 // Joint order everywhere: θ = [θ_RA, θ_RH, θ_LH, θ_LA] (paper Sec. III-B-3). Ankles are
@@ -17,14 +17,14 @@ namespace zmpctl::weight_shift {
 using Vec4 = std::array<double, 4>;
 enum : std::size_t { kRA = 0, kRH = 1, kLH = 2, kLA = 3 };
 
-/// Lengths of the closed chain, all in m (MODEL.md §2.1).
+/// Lengths of the closed chain, all in m (docs/model.md §2.1).
 struct Geometry {
   double half_body_m = 0.07;    ///< ℓ_B: half the hip-to-hip distance
   double leg_m = 0.20;          ///< L: ankle to hip of each leg
   double half_stance_m = 0.07;  ///< x_f: half the ankle-to-ankle distance
 };
 
-/// Gains of eq. (26) (printed as the "gains of (38)", MODEL.md §8.4).
+/// Gains of eq. (26) (printed as the "gains of (38)", docs/model.md §8.4).
 struct Gains {
   double kd = 5.0;    ///< K_d, N·m·s/rad
   double kp = 10.0;   ///< K_p, N·m/rad
@@ -34,7 +34,7 @@ struct Gains {
 /// φ = (θ_RA − θ_LA)/2, eq. (25). Also φ' from θ'.
 inline double sway_angle(const Vec4& theta) noexcept { return 0.5 * (theta[kRA] - theta[kLA]); }
 
-/// J(θ) of eq. (33)–(36): θ' = J φ'. Depends only on the hip angles (MODEL.md §2.4).
+/// J(θ) of eq. (33)–(36): θ' = J φ'. Depends only on the hip angles (docs/model.md §2.4).
 /// Singular when J1 + J3 = 0 (both hips at 0 or π); the result is then not finite.
 inline Vec4 jacobian(const Geometry& g, double theta_rh, double theta_lh) noexcept {
   const double j1 = 2.0 * g.half_body_m * std::sin(theta_lh);   // eq. (34)
@@ -61,7 +61,7 @@ inline Vec4 pseudo_inverse(const Vec4& jac, double tau_phi) noexcept {
   return {s * jac[0], s * jac[1], s * jac[2], s * jac[3]};
 }
 
-/// Expected foot-load weights of HIPW (MODEL.md §3.2), from the CoP reference P_d (m):
+/// Expected foot-load weights of HIPW (docs/model.md §3.2), from the CoP reference P_d (m):
 /// w_R = clip((x_f − P_d)/(2x_f), w_min, 1), w_L = clip((x_f + P_d)/(2x_f), w_min, 1).
 struct HipWeights {
   double right = 0.5;

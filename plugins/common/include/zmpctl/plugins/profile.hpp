@@ -13,7 +13,7 @@
 /// σ = ½(1 − cos πs). σ(0) = 0, σ(1) = 1 for every shape, so the value is continuous.
 ///
 /// After the last segment (t_e, y_e) the reference holds y_e, or, with then_rate r ≠ 0,
-/// keeps moving ("seek", MODEL.md §4): its rate is blended in from 0 to r with the time
+/// keeps moving ("seek", docs/model.md §4): its rate is blended in from 0 to r with the time
 /// constant τ = then_tau_s (τ = 0: the rate steps to r):
 ///   y' = r·(1 − e^{−(t−t_e)/τ}),   y = y_e + r·[(t − t_e) − τ·(1 − e^{−(t−t_e)/τ})].
 /// Before t0 the value is y0 and the rate 0.
@@ -50,7 +50,7 @@ inline ShapeValue minimum_jerk(double s) noexcept {
 }
 
 /// σ = ½(1 − cos πs): zero velocity at both ends. Two segments {+a, T}, {−a, T} give
-/// a·½(1 − cos(2πt/(2T))), the hip profile of MODEL.md §4.
+/// a·½(1 − cos(2πt/(2T))), the hip profile of docs/model.md §4.
 inline ShapeValue raised_cosine(double s) noexcept {
   constexpr double pi = std::numbers::pi;
   return {0.5 * (1.0 - std::cos(pi * s)), 0.5 * pi * std::sin(pi * s)};
@@ -124,7 +124,7 @@ inline constexpr const char* kParamsSchema = R"json({
     },
     "then_rate": {
       "type": "number", "minimum": -100, "maximum": 100, "default": 0,
-      "description": "rate at which the reference keeps moving after the last segment (seek, MODEL.md 4), unit of the channel per s (rad/s, m/s); 0 holds the last value"
+      "description": "rate at which the reference keeps moving after the last segment (seek, docs/model.md 4), unit of the channel per s (rad/s, m/s); 0 holds the last value"
     },
     "then_tau_s": {
       "type": "number", "minimum": 0, "maximum": 100, "default": 0,

@@ -1,6 +1,6 @@
 #pragma once
 // The two per-tick conversions every simulated backend makes between the engine and the
-// framework (MODEL.md §2.2 sign conventions): a command → engine hinge torques, and the engine's
+// framework (docs/model.md §2.2 sign conventions): a command → engine hinge torques, and the engine's
 // hinge readings and cell forces → a SensorFrame in paper angles θ. Engine-specific is only how
 // a hinge angle and rate are read. Neither allocates nor throws.
 #include <array>

@@ -1,5 +1,5 @@
 #pragma once
-// Load-cell forces of a welded foot from the weld reaction (MODEL.md §2.5, generalised to a
+// Load-cell forces of a welded foot from the weld reaction (docs/model.md §2.5, generalised to a
 // foot with mass): the ground wrench on the foot is replaced by two vertical forces at the
 // foot's cells plus a horizontal force along the line through them.
 #include "zmpctl/types/vec2.hpp"
