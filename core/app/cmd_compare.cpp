@@ -262,6 +262,7 @@ int cmd_compare(const CompareOptions& o) {
       collect(dir, st[k], r.log, r.summary, r.failure);
     const std::string& failure = half ? r.half_failure : r.failure;
     std::cout << "  " << dir.filename().string() << ": " << st[k].describe()
+              << (st[k].exited && st[k].code == kExitUnmet ? " (ran to its end, but did not meet its success checks)" : "")
               << (failure.empty() ? "" : " — " + failure) << '\n';
     if (!failure.empty()) {
       crashed = true;

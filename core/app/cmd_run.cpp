@@ -48,8 +48,13 @@ int cmd_run(const RunOptions& options) {
               << "  t_end = " << r.t_end_s << " s, " << r.ticks << " ticks, wall " << r.wall_time_s << " s, steps "
               << r.steps_completed << "\n"
               << "  final: phi = " << runner->state().phi_rad << " rad, cop = " << runner->state().cop_m * 1e3
-              << " mm\n"
-              << "  outputs: " << (out / "log.csv").string() << ", " << (out / "summary.json").string() << ", "
+              << " mm\n";
+    if (!r.success.empty()) {
+      std::size_t passed = 0;
+      for (const auto& c : r.success) passed += c.passed ? 1 : 0;
+      std::cout << "  success: " << passed << " of " << r.success.size() << " checks passed\n";
+    }
+    std::cout << "  outputs: " << (out / "log.csv").string() << ", " << (out / "summary.json").string() << ", "
               << (out / "config.resolved.json").string() << '\n';
     if (!r.message.empty()) std::cerr << "zmpctl run: " << r.message << '\n';
     return r.exit_code;

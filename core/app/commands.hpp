@@ -1,6 +1,7 @@
 #pragma once
 // The zmpctl subcommands. Each returns the process exit code (0 ok, 1 fell/fault, 2 bad input,
-// 3 internal error, 130 stopped by SIGINT/SIGTERM; docs/exit_codes.md).
+// 3 internal error, 4 ran to its end but did not meet the scenario's success checks, 130 stopped
+// by SIGINT/SIGTERM; docs/exit_codes.md).
 #include <CLI/CLI.hpp>
 
 #include <filesystem>

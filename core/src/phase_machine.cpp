@@ -335,6 +335,10 @@ const std::string& PhaseMachine::phase_name(std::uint32_t index) const {
   return index < names_.size() ? names_[index] : end;
 }
 
+std::uint64_t PhaseMachine::entries(std::uint32_t phase) const noexcept {
+  return phase < impl_->entries.size() ? impl_->entries[phase] : 0;
+}
+
 std::uint32_t PhaseMachine::channel_id(const std::string& channel) const { return impl_->channel(channel); }
 
 double PhaseMachine::reference(std::uint32_t channel) const noexcept {

@@ -1,6 +1,7 @@
 // summary.json and the explanation of an early stop (host/run_report.hpp).
 #include "zmpctl/host/run_report.hpp"
 
+#include <cmath>
 #include <cstdio>
 
 #include "zmpctl/host/runner.hpp"
@@ -99,7 +100,7 @@ nlohmann::json run_summary(const Runner& runner) {
   s["exit_code"] = result.exit_code;
   s["fell"] = result.fell;
   s["message"] = result.message;
-  s["ran_to_end"] = result.exit_code == kExitOk;
+  s["ran_to_end"] = result.exit_code == kExitOk || result.exit_code == kExitUnmet;
   s["complete"] = true;  // written at the end of the run (an interrupted run has "complete": false)
   s["stopped"] = result.exit_code == kExitStopped;  // SIGINT/SIGTERM, not a fall
   s["t_end_s"] = runner.state().t_s;
@@ -108,6 +109,24 @@ nlohmann::json run_summary(const Runner& runner) {
   s["physics_step_s"] = runner.physics_step_s();
   s["wall_time_s"] = result.wall_time_s;
   s["steps_completed"] = result.steps_completed;
+  if (!sc.success.empty()) {
+    // Each check as written, whether it passed and what was measured; null for both when the
+    // checks were not evaluated (the run fell, faulted or was stopped).
+    nlohmann::json checks = nlohmann::json::array();
+    for (std::size_t i = 0; i < sc.success.size(); ++i) {
+      nlohmann::json c = {{"check", sc.success[i].given}, {"passed", nullptr}, {"value", nullptr}};
+      if (i < result.success.size()) {
+        const SuccessOutcome& o = result.success[i];
+        c["passed"] = o.passed;
+        const bool count = sc.success[i].kind == SuccessCheckSpec::Kind::steps_at_least ||
+                           sc.success[i].kind == SuccessCheckSpec::Kind::reached;
+        if (count) c["value"] = static_cast<std::uint64_t>(o.value);
+        else if (std::isfinite(o.value)) c["value"] = o.value;
+      }
+      checks.push_back(c);
+    }
+    s["success"] = checks;
+  }
   nlohmann::json history = nlohmann::json::array();
   for (std::size_t i = 0; i < phases.history_size(); ++i) {
     const auto& e = phases.history(i);

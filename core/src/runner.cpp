@@ -35,6 +35,11 @@ Runner::Runner(Scenario scenario, const PluginRegistry& registry)
   IssueList issues;
   RunPlugins plugins = build_plugins(scenario_, registry, issues);
   initial_ = initial_posture(scenario_, issues);
+  {
+    std::vector<std::string> phase_names;  // the phase machine's indices: the scenario's order
+    for (const auto& p : scenario_.phases) phase_names.push_back(p.name);
+    success_ = SuccessChecks(scenario_, phase_names, issues);
+  }
   issues.throw_if_any();
 
   backend_ = std::move(plugins.backend);
@@ -197,6 +202,14 @@ void Runner::finish_result() {
   } else if (stop_flag().load()) {
     result_.exit_code = kExitStopped;  // a user's stop, not a fall
     result_.fell = false;
+  } else if (result_.exit_code == kExitOk && !success_.empty()) {
+    // Ran to its end: the scenario's success checks decide whether that is a success.
+    result_.success = success_.evaluate(state_, *phases_);
+    const std::string failed = success_failure_message(scenario_, result_.success, state_.t_s);
+    if (!failed.empty()) {
+      result_.exit_code = kExitUnmet;
+      result_.message = failed;
+    }
   }
 }
 

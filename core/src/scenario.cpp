@@ -8,6 +8,7 @@
 #include "json_reader.hpp"
 #include "json_text.hpp"
 #include "phase_templates.hpp"
+#include "zmpctl/host/signal.hpp"
 
 namespace zmpctl {
 
@@ -180,6 +181,89 @@ GuardSpec read_guard(const nlohmann::json& j, const std::string& file, const std
   }
   r.finish();
   return g;
+}
+
+constexpr const char* kSuccessForms =
+    "one of {\"steps_at_least\": n}, {\"signal\": S, \"below\" | \"above\" | \"abs_below\": x}, {\"reached\": phase}";
+
+/// "success": [check, ...]. Signal names are resolved against @p robot (nullptr: the robot did
+/// not load, and its own error is enough); phase names are checked once the phases are read.
+std::vector<SuccessCheckSpec> read_success(const nlohmann::json& j, const std::string& file, const RobotModel* robot,
+                                           IssueList& issues) {
+  std::vector<SuccessCheckSpec> checks;
+  if (!j.is_array()) {
+    issues.add({file, "/success", "wrong type",
+                "an array of checks, e.g. [{\"steps_at_least\": 4}, {\"signal\": \"phi\", \"abs_below\": 0.01}]",
+                detail::describe_json(j), ""});
+    return checks;
+  }
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    SuccessCheckSpec c;
+    c.pointer = "/success/" + std::to_string(i);
+    c.given = j[i];
+    const std::size_t issues_before = issues.issues().size();
+    JsonReader r(j[i], file, c.pointer, issues);
+    if (!r.ok()) continue;
+    r.allow("description");
+    std::vector<std::string> kinds;
+    for (const char* k : {"steps_at_least", "signal", "reached"})
+      if (r.has(k)) kinds.emplace_back(k);
+    if (kinds.size() > 1) {
+      r.error(kinds[1], "a check has one kind", kSuccessForms, "both \"" + kinds[0] + "\" and \"" + kinds[1] + "\"",
+              "write each check as its own entry of the list");
+      continue;
+    }
+    // A key that is none of these is reported by finish() as unknown, with did-you-mean; the
+    // structural messages below are only for objects whose keys are all known.
+    static const std::vector<std::string> kKeys = {"description", "steps_at_least", "signal", "reached",
+                                                   "below", "above", "abs_below"};
+    bool unknown = false;
+    for (auto it = j[i].begin(); it != j[i].end(); ++it)
+      unknown = unknown || std::find(kKeys.begin(), kKeys.end(), it.key()) == kKeys.end();
+    if (kinds.empty()) {
+      for (const auto& k : kKeys) r.allow(k);  // an unknown key is named by finish(), with did-you-mean
+      if (!unknown) r.error("", "missing the kind of check", kSuccessForms, detail::describe_json(j[i]));
+      r.finish();
+      continue;
+    }
+    const std::string& kind = kinds.front();
+    if (kind == "steps_at_least") {
+      c.kind = SuccessCheckSpec::Kind::steps_at_least;
+      c.value = r.number("steps_at_least", std::nullopt, Range::between(0.0, 1e9),
+                         "steps completed (the swing foot rose and landed again)");
+      if (c.value != std::floor(c.value))
+        r.error("steps_at_least", "not an integer", "a non-negative integer", detail::describe_json(j[i].at("steps_at_least")));
+    } else if (kind == "reached") {
+      c.kind = SuccessCheckSpec::Kind::reached;
+      c.name = r.string("reached", std::nullopt);
+    } else {
+      c.name = r.string("signal", std::nullopt);
+      std::vector<std::string> tests;
+      for (const char* k : {"below", "above", "abs_below"})
+        if (r.has(k)) tests.emplace_back(k);
+      if (tests.empty() && unknown) {
+        for (const char* k : {"below", "above", "abs_below"}) r.allow(k);  // finish() names the unknown key
+      } else if (tests.size() != 1) {
+        r.error(tests.empty() ? "" : tests[1], "a signal check needs exactly one of \"below\", \"above\" or \"abs_below\"",
+                "{\"signal\": S, \"below\": x}", detail::describe_json(j[i]), "");
+        for (const char* k : {"below", "above", "abs_below"}) r.allow(k);
+      } else {
+        const std::string& t = tests.front();
+        c.kind = t == "below" ? SuccessCheckSpec::Kind::below
+                 : t == "above" ? SuccessCheckSpec::Kind::above
+                                : SuccessCheckSpec::Kind::abs_below;
+        c.value = r.number(t, std::nullopt, t == "abs_below" ? Range::positive() : Range::any(),
+                           "the signal's value at the end of the run, in its SI unit");
+      }
+      SignalRef probe;
+      if (robot && j[i].at("signal").is_string() && !SignalRef::resolve(c.name, *robot, probe))
+        issues.add({file, c.pointer + "/signal", "unknown signal", "a signal such as cop, phi, com_x, theta.<joint>",
+                    "\"" + c.name + "\"", did_you_mean_hint(c.name, SignalRef::all_names(*robot))});
+    }
+    r.finish();
+    if (issues.issues().size() == issues_before) checks.push_back(std::move(c));
+  }
+  return checks;
 }
 
 }  // namespace
@@ -475,6 +559,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     }
     ph->finish();
   }
+  if (const auto* success = root.raw("success")) s.success = read_success(*success, file, robot_ok ? &s.robot : nullptr, issues);
   root.finish();
 
   // Phase graph: targets exist, the initial phase exists.
@@ -499,6 +584,16 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
         const std::string near = did_you_mean_hint(e.to, names);
         issues.add({file, e.pointer + "/to", "unknown target phase", "a phase name or \"end\"", "\"" + e.to + "\"",
                     near});
+      }
+
+  // Success checks name phases that exist (or "end").
+  if (!s.phases.empty())
+    for (const auto& c : s.success)
+      if (c.kind == SuccessCheckSpec::Kind::reached && !c.name.empty() && c.name != "end" && !s.phase(c.name)) {
+        std::vector<std::string> names{"end"};
+        for (const auto& q : s.phases) names.push_back(q.name);
+        issues.add({file, c.pointer + "/reached", "unknown phase", "the name of a phase under /phases, or \"end\"",
+                    "\"" + c.name + "\"", did_you_mean_hint(c.name, names)});
       }
 
   // Mark issues that come from --set so the user knows where to look.

@@ -193,7 +193,7 @@ TEST_CASE("composition: the switch threshold and the number of steps are JSON, n
   CHECK(low.cop[i - 1] == doctest::Approx(0.045).epsilon(0.03));
   CHECK(base.cop[i - 1] < 0.045);  // the unchanged file has not switched yet at that time
   // One step per side instead of two: settle after the first right step.
-  const Run one = run_stepping({"phases.hold_left.exits.0.when.all.1.at_least=1", "run.duration_s=45"});
+  const Run one = run_stepping({"phases.hold_left.exits.0.when.all.1.at_least=1", "run.duration_s=45", "success.0.steps_at_least=2"});
   CHECK(one.result.exit_code == kExitOk);
   CHECK(one.result.steps_completed == 2);
   CHECK(entry(one, "settle") < 40.0);

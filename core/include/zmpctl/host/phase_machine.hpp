@@ -56,6 +56,8 @@ class PhaseMachine {
   double phase_start_s() const noexcept { return entered_s_; }
   /// Steps completed: exits taken on a guard that tests a touchdown.
   std::uint64_t steps() const noexcept { return steps_; }
+  /// Times @p phase was entered since start() (counted even when the history is full).
+  std::uint64_t entries(std::uint32_t phase) const noexcept;
   /// The reference value of the first reference channel of the current phase named
   /// @p channel (e.g. "cop" for cop_ref in the log); NaN if the phase has none.
   double reference(std::uint32_t channel_id) const noexcept;

@@ -25,12 +25,15 @@
 #include "zmpctl/host/plugin_loader.hpp"
 #include "zmpctl/host/recorder.hpp"
 #include "zmpctl/host/scenario.hpp"
+#include "zmpctl/host/success_checks.hpp"
 
 namespace zmpctl {
 
-/// Exit codes of the command line (DESIGN.md, docs/exit_codes.md): 0 ran to the end, 1 fell
-/// or a run-time fault stopped it, 2 bad input, 130 stopped by SIGINT/SIGTERM (not a fall).
-enum ExitCode : int { kExitOk = 0, kExitFell = 1, kExitBadInput = 2, kExitStopped = 130 };
+/// Exit codes of the command line (docs/exit_codes.md): 0 ran to the end (and met its success
+/// checks), 1 fell or a run-time fault stopped it, 2 bad input, 4 ran to the end but did not meet
+/// its success checks, 130 stopped by SIGINT/SIGTERM (not a fall). 3 (internal error) is the
+/// command line's own (core/app/commands.hpp).
+enum ExitCode : int { kExitOk = 0, kExitFell = 1, kExitBadInput = 2, kExitUnmet = 4, kExitStopped = 130 };
 
 struct RunResult {
   int exit_code = kExitOk;
@@ -40,6 +43,9 @@ struct RunResult {
   std::uint64_t ticks = 0;
   int steps_completed = 0;
   double wall_time_s = 0.0;
+  /// One per check of the scenario's "success" list, in its order; empty when the scenario has
+  /// none or the checks were not evaluated (the run fell, faulted or was stopped).
+  std::vector<SuccessOutcome> success;
 };
 
 class Runner {
@@ -102,6 +108,7 @@ class Runner {
   std::unique_ptr<Recorder> recorder_;
   std::unique_ptr<LoopPacer> pacer_;
   FallDetector falls_;
+  SuccessChecks success_;
   BackendInfo info_;
   std::vector<PluginInfo> plugins_used_;
 

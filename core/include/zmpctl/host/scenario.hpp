@@ -86,6 +86,17 @@ struct FallSpec {
   double max_joint_speed_radps = 200.0;  ///< beyond this the simulation is a runaway
 };
 
+/// One check of the scenario's "success" list: what the run must have done for its end to count
+/// as a success (exit 0). Evaluated once, when the run has ended without a fall, a fault or a
+/// stop (host/success_checks.hpp); a run that fails one exits 4.
+struct SuccessCheckSpec {
+  enum class Kind { steps_at_least, below, above, abs_below, reached } kind = Kind::steps_at_least;
+  double value = 0.0;    ///< steps (steps_at_least) or the threshold (below, above, abs_below)
+  std::string name;      ///< the signal (below, above, abs_below) or the phase, or "end" (reached)
+  nlohmann::json given;  ///< the check as written, reported in summary.json
+  std::string pointer;   ///< where it is written, e.g. /success/1
+};
+
 struct RunSpec {
   double duration_s = 10.0;
   double control_period_s = 1e-3;
@@ -107,6 +118,7 @@ struct Scenario {
   InitialSpec initial;
   std::vector<PhaseSpec> phases;
   FallSpec fall;
+  std::vector<SuccessCheckSpec> success;  ///< "success": checks of the run's end (none: exit 0 at the end)
   std::string description;
   bool robot_loaded = false;  ///< false only when loaded with LoadOptions::collect and the robot had errors
 

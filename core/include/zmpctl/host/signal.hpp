@@ -23,6 +23,7 @@ class SignalRef {
 
   /// Resolve @p name against @p model; returns false (and leaves *this unchanged) if unknown.
   static bool resolve(const std::string& name, const RobotModel& model, SignalRef& out);
+  Kind kind() const noexcept { return kind_; }
   /// Every signal name valid for @p model (for error hints).
   static std::vector<std::string> all_names(const RobotModel& model);
 
