@@ -10,6 +10,7 @@ namespace zmpctl::app {
 std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& out_dir,
                                                   const std::vector<compare::RunData>& runs,
                                                   const compare::Reference* reference,
+                                                  const compare::Comparison& comparison,
                                                   const std::vector<std::string>& signals, std::string& note) {
   std::vector<compare::Figure> figures;
   const std::filesystem::path gnuplot = find_gnuplot();
@@ -72,6 +73,38 @@ std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& o
     gp << "set output " << gnuplot_string((dir / file).string()) << "\nset ylabel " << signal << " . ' [' . "
        << gnuplot_string(unit) << " . ']'\nset title " << signal << " . ': backends overlaid'\nplot " << plot << "\n";
     figures.push_back({s, "figures/" + file});
+
+    // The differences: one data file per signal (t, then A − B and band per pair), one figure.
+    std::vector<const compare::PairResult*> pairs;
+    for (const auto& p : comparison.pairs)
+      if (p.signal == s && !p.t_s.empty()) pairs.push_back(&p);
+    if (pairs.empty()) continue;
+    // User text (the output folder, backend and signal names) reaches gnuplot only through
+    // gnuplot_string(): character codes, never script text.
+    const std::string data = (plain ? "diff_" + s : "diff_signal" + std::to_string(k - 1)) + ".csv";
+    std::ofstream csv(dir / data);
+    csv.precision(10);
+    std::string plot_diff;
+    const std::string src_file = "(" + gnuplot_string((dir / data).string()) + ")";
+    for (std::size_t pk = 0; pk < pairs.size(); ++pk) {
+      const auto& p = *pairs[pk];
+      // Each pair on its own stamps (blocks separated by two blank lines: gnuplot's "index").
+      csv << "# pair " << pk << ": t,diff,band\n";
+      for (std::size_t i = 0; i < p.t_s.size(); ++i)
+        csv << p.t_s[i] << ',' << p.diff[i] * scale << ',' << p.band_value[i] * scale << '\n';
+      csv << "\n\n";
+      const std::string color = colors[pk % 5];
+      const std::string src = src_file + " index " + std::to_string(pk);
+      plot_diff += std::string(plot_diff.empty() ? "" : ", \\\n     ") + src + " using 1:2 with lines lw 1.5 lc rgb '" + color +
+                   "' title " + gnuplot_string(p.a + " - " + p.b) + ", \\\n     " + src +
+                   " using 1:3 with lines dt 2 lw 1 lc rgb '" + color + "' title '+/- band', \\\n     " + src +
+                   " using 1:(-$3) with lines dt 2 lw 1 lc rgb '" + color + "' notitle";
+    }
+    const std::string diff_file = (plain ? "diff_" + s : "diff_signal" + std::to_string(k - 1)) + ".png";
+    gp << "set output " << gnuplot_string((dir / diff_file).string()) << "\nset ylabel 'difference of ' . " << signal
+       << " . ' [' . " << gnuplot_string(unit) << " . ']'\nset title " << signal
+       << " . ': difference of each pair and its tolerance band (dashed)'\nplot " << plot_diff << "\n";
+    figures.push_back({s + ": pairwise differences and bands", "figures/" + diff_file});
   }
   gp.close();
   if (!gp) {
