@@ -28,6 +28,7 @@ Outcome run_mujoco(double slope) {
   LoadOptions o;
   o.backend = "mujoco";
   o.set = {"phases.hold_left.exits.0.when.all.1.at_least=1", "run.duration_s=45",
+           "success.0.steps_at_least=2",  // one step per side: two steps, not the file's four
            "environment.slope_rad=" + std::to_string(slope)};
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/stepping.json").string(), o);
   Runner runner(sc, test::registry());

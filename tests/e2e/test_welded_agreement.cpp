@@ -51,7 +51,8 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
   LoadOptions o;
   o.backend = backend;
   o.set = {"environment.contact=welded", std::string("robot=../robots/") + robot + ".json",
-           "environment.slope_rad=" + std::to_string(slope), "run.duration_s=7.6", "run.log_every=10"};
+           "environment.slope_rad=" + std::to_string(slope), "run.duration_s=7.6", "run.log_every=10",
+           "success=[]"};  // 7.6 s: the CoP is still on its way to 50 mm; the file's checks judge the 20 s run
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/weight_shift.json").string(), o);
   Runner runner(sc, test::registry());
   const RunResult r = runner.run(test::temp_dir("welded-agreement-" + backend));
