@@ -117,6 +117,13 @@ int cmd_analyze(const AnalyzeCliOptions& o) {
   std::cout << "zmpctl analyze: " << o.config << " (control period " << scenario.run.control_period_s << " s)\n";
   for (const auto& p : result.json["phases"]) {
     std::cout << "phase " << p["phase"].get<std::string>() << ": ";
+    // Numbers at 5 significant digits; null (e.g. a response that never leaves the 2 % band) as such.
+    auto num = [](const nlohmann::json& v) {
+      if (!v.is_number() || !std::isfinite(v.get<double>())) return std::string("n/a");
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%.5g", v.get<double>());
+      return std::string(buf);
+    };
     if (!p["linearised"].get<bool>()) {
       std::cout << "not linearised: " << p.value("reason", std::string()) << '\n';
       continue;
@@ -134,15 +141,19 @@ int cmd_analyze(const AnalyzeCliOptions& o) {
       }
       std::cout << " 1/s; " << (op["stable_continuous"].get<bool>() ? "stable" : "UNSTABLE") << ", discrete "
                 << (op["stable_discrete"].get<bool>() ? "stable" : "UNSTABLE") << ", settle (2 %) ~"
-                << op["settle_time_2pct_estimate_s"] << " s";
+                << num(op["settle_time_2pct_estimate_s"]) << " s";
       if (op.contains("conditions")) std::cout << ", paper conditions " << (op["conditions"]["hold"].get<bool>() ? "hold" : "VIOLATED");
       std::cout << '\n';
     }
     if (p.contains("response")) {
       const auto& r = p["response"];
-      std::cout << "  response: " << r.value("signal", std::string()) << " settles (2 %) at " << r["settle_time_2pct_s"] << " s";
-      if (r.contains("overshoot")) std::cout << ", overshoot " << r["overshoot"].get<double>() * 1e3 << " mm";
-      std::cout << ", peak torque " << r["peak_torque_nm"] << " N m\n";
+      std::cout << "  response: " << r.value("signal", std::string());
+      if (r["settle_time_2pct_s"].is_number() && std::isfinite(r["settle_time_2pct_s"].get<double>()))
+        std::cout << " settles (2 %) at " << num(r["settle_time_2pct_s"]) << " s";
+      else
+        std::cout << " has nothing to settle (the reference does not move it out of the 2 % band)";
+      if (r.contains("overshoot")) std::cout << ", overshoot " << num(r["overshoot"].get<double>() * 1e3) << " mm";
+      std::cout << ", peak torque " << num(r["peak_torque_nm"]) << " N m\n";
     }
     if (p.contains("design")) {
       const auto& d = p["design"];
