@@ -11,6 +11,7 @@
 
 #include "ode_runtime.hpp"
 #include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/lockstep.hpp"
 #include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 #include "zmpctl/error.hpp"
@@ -22,11 +23,6 @@
 namespace zmpctl::ode {
 
 namespace {
-
-// Plausibility bounds of a body state; beyond them the simulation has blown up.
-constexpr double kMaxSpeed_mps = 1e3;
-constexpr double kMaxAngularSpeed_radps = 1e5;
-constexpr double kMaxDistance_m = 1e4;
 
 bool finite3(const dReal* v) noexcept {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
@@ -358,29 +354,25 @@ Pose2 OdeBackend::body_pose(std::size_t link) const {
 }
 
 Status OdeBackend::advance(double dt_s) noexcept {
-  if (!ready_) return Status::not_configured;
-  if (fault_ != Status::ok) return fault_;
-  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) return Status::not_configured;
+  if (const Status pre = lockstep_precheck(ready_, fault_, dt_s); pre != Status::ok) return pre;
   if (dt_s == 0.0) return Status::ok;
-  const double h = params_.physics_step_s;
-  // Normally dt == h (the runner calls once per physics step); a longer dt is split into
-  // equal steps no longer than h.
-  const double ratio = dt_s / h;
-  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(ratio - 1e-9)));
-  const double sub = n == 1 ? dt_s : dt_s / static_cast<double>(n);
+  const LockstepSplit split = lockstep_split(dt_s, params_.physics_step_s);
   try {
     ensure_ode_thread_data();  // a no-op unless this thread has never used ODE
-    for (std::uint64_t i = 0; i < n; ++i) {
-      step_once(sub);
-      t_s_ += sub;
+    for (std::uint64_t i = 0; i < split.n; ++i) {
+      step_once(split.step_s);
+      t_s_ += split.step_s;
       const Status s = check_state();
       if (s != Status::ok) {
+        set_fault_message(fault_message_, s == Status::not_finite
+                                              ? "ode: the state is not finite"
+                                              : "ode: " ZMPCTL_RUNAWAY_MESSAGE);
         fault_ = s;
         return s;
       }
     }
   } catch (const std::exception& e) {
-    std::strncpy(fault_message_.data(), e.what(), fault_message_.size() - 1);
+    set_fault_message(fault_message_, e.what());
     fault_ = Status::engine_error;
     return fault_;
   } catch (...) {

@@ -11,6 +11,7 @@
 
 #include "simbody_engine.hpp"
 #include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/lockstep.hpp"
 #include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/error.hpp"
 
@@ -81,32 +82,24 @@ void SimbodyBackend::reset(const InitialState& initial) {
 
 void SimbodyBackend::latch(Status s, const char* message) noexcept {
   fault_ = s;
-  std::strncpy(fault_message_.data(), message, fault_message_.size() - 1);
-  fault_message_[fault_message_.size() - 1] = '\0';
+  set_fault_message(fault_message_, message);
 }
 
 Status SimbodyBackend::advance(double dt_s) noexcept {
-  if (!ready_) return Status::not_configured;
-  if (fault_ != Status::ok) return fault_;
-  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) return Status::not_configured;
+  if (const Status pre = lockstep_precheck(ready_, fault_, dt_s); pre != Status::ok) return pre;
   if (dt_s == 0.0) return Status::ok;
-  const double h = params_.physics_step_s;
-  // Normally dt == h (the runner calls once per physics step); a longer dt is split into
-  // equal lockstep intervals no longer than h.
-  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(dt_s / h - 1e-9)));
-  const double sub = n == 1 ? dt_s : dt_s / static_cast<double>(n);
+  const LockstepSplit split = lockstep_split(dt_s, params_.physics_step_s);
   try {
-    for (std::uint64_t i = 0; i < n; ++i) {
-      engine_->advance(sub);
-      t_s_ += sub;
+    for (std::uint64_t i = 0; i < split.n; ++i) {
+      engine_->advance(split.step_s);
+      t_s_ += split.step_s;
       switch (engine_->check()) {
         case Health::ok: break;
         case Health::not_finite:
           latch(Status::not_finite, "simbody: the state is not finite");
           return fault_;
         case Health::runaway:
-          latch(Status::runaway,
-                "simbody: the state left its plausible range (|v| > 1e3 m/s, |w| > 1e5 rad/s or |x| > 1e4 m)");
+          latch(Status::runaway, "simbody: " ZMPCTL_RUNAWAY_MESSAGE);
           return fault_;
       }
     }

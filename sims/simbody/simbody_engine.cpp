@@ -9,16 +9,13 @@
 
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
+#include "zmpctl/sim/lockstep.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
 namespace zmpctl::simbody {
 
 namespace {
 
-// Plausibility bounds of a body state (as the ODE backend); beyond them the run has blown up.
-constexpr double kMaxSpeed_mps = 1e3;
-constexpr double kMaxAngularSpeed_radps = 1e5;
-constexpr double kMaxDistance_m = 1e4;
 // One lockstep interval may take at most this many internal steps (error control shrinking
 // the step without end means the state is blowing up or absurdly stiff).
 constexpr int kMaxInternalSteps = 20000;

@@ -17,7 +17,8 @@
 
 namespace zmpctl::test {
 
-inline nlohmann::json read_json(const std::string& relative) {
+/// A JSON file of the source tree, by its path relative to the root.
+inline nlohmann::json read_source_json(const std::string& relative) {
   std::ifstream in(source_path(relative));
   return nlohmann::json::parse(in);
 }
@@ -26,9 +27,9 @@ inline nlohmann::json read_json(const std::string& relative) {
 inline Scenario scenario(const std::string& name, std::vector<std::string> set = {},
                          const std::function<void(nlohmann::json& robot)>& edit_robot = {}) {
   const std::string file = source_path("configs/scenarios/" + name).string();
-  nlohmann::json doc = read_json("configs/scenarios/" + name);
+  nlohmann::json doc = read_source_json("configs/scenarios/" + name);
   if (edit_robot) {
-    nlohmann::json robot = read_json("configs/scenarios/" + doc.at("robot").get<std::string>());
+    nlohmann::json robot = read_source_json("configs/scenarios/" + doc.at("robot").get<std::string>());
     edit_robot(robot);
     doc["robot"] = robot;
   }

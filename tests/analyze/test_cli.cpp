@@ -17,7 +17,7 @@ TEST_CASE("zmpctl analyze runs on every shipped scenario and reports every phase
     REQUIRE(rc == 0);
     std::ifstream in(dir / "analysis.json");
     const nlohmann::json a = nlohmann::json::parse(in);
-    const nlohmann::json doc = read_json("configs/scenarios/" + entry.path().filename().string());
+    const nlohmann::json doc = read_source_json("configs/scenarios/" + entry.path().filename().string());
     CHECK(a.at("phases").size() == doc.at("phases").size());
     for (const auto& p : a.at("phases")) {
       INFO(p.at("phase").get<std::string>());

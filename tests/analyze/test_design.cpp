@@ -24,7 +24,7 @@ TEST_CASE("design poles=-2,-20,-150 on balance.json: gains of the closed form, p
 }
 
 TEST_CASE("design lqr on balance.json: K = R^-1 B^T X with X from scipy (inverted_pendulum_with_integrator)") {
-  const nlohmann::json data = read_json("tests/data/analyze/riccati_scipy.json");
+  const nlohmann::json data = read_source_json("tests/data/analyze/riccati_scipy.json");
   const auto& c = data.at("cases").at(0);
   REQUIRE(c.at("name") == "inverted_pendulum_with_integrator");
   // K = R^-1 B^T X; the law is tau = -K [theta, theta', tau_f]: kp = K0, kd = K1, kf = -K2.

@@ -62,7 +62,7 @@ Series run(const std::string& scenario_file, const std::vector<std::string>& set
 }  // namespace
 
 TEST_CASE("balance.json: predicted settle time vs ODE (paper gains, and gains designed 5x faster)") {
-  const nlohmann::json measured = read_json("tests/data/analyze/model_reference.json").at("measured");
+  const nlohmann::json measured = read_source_json("tests/data/analyze/model_reference.json").at("measured");
   const Scenario s = scenario("balance.json");
   // Poles -1, -15, -60: ten times faster. (-2, -20, -150 tips the 0.05 kg foot on its real contacts: docs/analyze.md.)
   const auto a = analyse(s, "", analyze::parse_design("poles=-1,-15,-60", "", ""));
@@ -94,7 +94,7 @@ TEST_CASE("balance.json: predicted settle time vs ODE (paper gains, and gains de
 }
 
 TEST_CASE("weight_shift.json: predicted CoP overshoot vs ODE") {
-  const nlohmann::json measured = read_json("tests/data/analyze/model_reference.json").at("measured");
+  const nlohmann::json measured = read_source_json("tests/data/analyze/model_reference.json").at("measured");
   const Scenario s = scenario("weight_shift.json");
   const nlohmann::json ph = phase_of(analyse(s), "shift");
   // The linear model about the equilibrium at the reference's end (where the overshoot happens).

@@ -8,7 +8,7 @@ using namespace zmpctl::test;
 
 namespace {
 const nlohmann::json& ref() {
-  static const nlohmann::json j = read_json("tests/data/analyze/model_reference.json");
+  static const nlohmann::json j = read_source_json("tests/data/analyze/model_reference.json");
   return j;
 }
 std::vector<std::complex<double>> ref_poles(const nlohmann::json& list) {
@@ -24,7 +24,7 @@ TEST_CASE("single link: poles of docs/model.md 1.3 for l = 0.02 and 0.10, rod an
     const bool point = c.at("inertia") == "point";
     INFO(robot << (point ? " point mass" : " rod"));
     const Scenario s = scenario("balance.json", {}, [&](nlohmann::json& r) {
-      r = read_json("configs/robots/" + robot + ".json");
+      r = read_source_json("configs/robots/" + robot + ".json");
       if (point)
         for (auto& l : r.at("links"))
           if (l.at("name") == "body") l["inertia_kgm2"] = 1e-12;  // the schema wants > 0

@@ -6,7 +6,7 @@
 #include "zmpctl/analyze/riccati.hpp"
 
 using namespace zmpctl::analyze;
-using zmpctl::test::read_json;
+using zmpctl::test::read_source_json;
 
 namespace {
 Eigen::MatrixXd mat(const nlohmann::json& j) {
@@ -40,7 +40,7 @@ TEST_CASE("Riccati: scalar, x = r (a + sqrt(a^2 + b^2 q / r)) / b^2") {
 }
 
 TEST_CASE("Riccati: cases solved by scipy.linalg.solve_continuous_are") {
-  const nlohmann::json data = read_json("tests/data/analyze/riccati_scipy.json");
+  const nlohmann::json data = read_source_json("tests/data/analyze/riccati_scipy.json");
   for (const auto& c : data.at("cases")) {
     INFO(c.at("name").get<std::string>());
     const CareResult r = solve_care(mat(c.at("A")), mat(c.at("B")), mat(c.at("Q")), mat(c.at("R")));

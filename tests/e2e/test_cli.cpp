@@ -11,19 +11,10 @@
 
 namespace {
 
-std::string zmpctl_bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : (zmpctl::test::binary_path("bin/zmpctl").string());
-}
-std::string scenario(const std::string& name) {
-  return zmpctl::test::source_path("configs/scenarios/" + name).string();
-}
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::scenario_path;
+using zmpctl::test::read_text;
+
 std::vector<std::string> csv_header(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::string line;
@@ -47,7 +38,7 @@ std::size_t csv_rows(const std::filesystem::path& p) {
 TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and exits 0") {
   const auto out = zmpctl::test::temp_dir("cli-run");
   std::string output;
-  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario_path("balance.json") +
                                                " --set run.duration_s=2 --set environment.slope_rad=0.1 --out " +
                                                out.string(),
                                            &output);
@@ -58,7 +49,7 @@ TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and 
                         "tau.ankle", "f.toe", "f.heel"})
     CHECK_MESSAGE(std::find(cols.begin(), cols.end(), c) != cols.end(), c);
   CHECK(csv_rows(out / "log.csv") == 200);  // 2 s at 1 ms, every 10th tick
-  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
   CHECK(summary["fell"] == false);
   CHECK(summary["exit_code"] == 0);
   CHECK(summary["backend"]["name"] == "ode");
@@ -75,33 +66,33 @@ TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and 
   CHECK(loop["compute_us"]["p50"].get<double>() <= loop["compute_us"]["max"].get<double>());
   CHECK(loop["wake_latency_us"].is_null());
   CHECK(csv_rows(out / "loop.csv") == 200);
-  const auto resolved = nlohmann::json::parse(read_file(out / "config.resolved.json"));
+  const auto resolved = nlohmann::json::parse(read_text(out / "config.resolved.json"));
   CHECK(resolved["environment"]["slope_rad"] == 0.1);
   CHECK(resolved["robot"]["name"] == "single_link_l010");  // inlined: the run can be repeated exactly
   // The resolved config runs again, unchanged, to the same result.
   const auto out2 = zmpctl::test::temp_dir("cli-rerun");
   REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + (out / "config.resolved.json").string() + " --out " +
                                     out2.string()) == 0);
-  CHECK(read_file(out / "log.csv") == read_file(out2 / "log.csv"));
+  CHECK(read_text(out / "log.csv") == read_text(out2 / "log.csv"));
 }
 
 TEST_CASE("bad input exits 2 with the file, pointer and hint; validate lists every error") {
   std::string output;
-  int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+  int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario_path("balance.json") +
                                          " --set environment.slope_radd=0.1 --set run.duration_s=-1",
                                      &output);
   CHECK(rc == 2);
   CHECK(output.find("balance.json: /environment/slope_radd: unknown key") != std::string::npos);
   CHECK(output.find("did you mean \"slope_rad\"?") != std::string::npos);
   CHECK(output.find("/run/duration_s: out of range") != std::string::npos);
-  rc = zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario("balance.json") +
+  rc = zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario_path("balance.json") +
                                      " --set phases.balance.laws.ankle.params.kpp=3 --set environment.friction=-1",
                                  &output);
   CHECK(rc == 2);
   CHECK(output.find("/phases/balance/laws/ankle/params/kpp") != std::string::npos);
   CHECK(output.find("/environment/friction") != std::string::npos);
   CHECK(output.find("2 errors") != std::string::npos);
-  CHECK(zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario("balance.json")) == 0);
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario_path("balance.json")) == 0);
   CHECK(zmpctl::test::run_command(zmpctl_bin() + " run /nonexistent.json", &output) == 2);
   CHECK(output.find("cannot open file") != std::string::npos);
   CHECK(zmpctl::test::run_command(zmpctl_bin() + " run", &output) == 2);  // missing argument
@@ -113,14 +104,14 @@ TEST_CASE("a fall exits 1 and the log is complete up to that moment") {
   std::string output;
   // Gains far below the stability condition (5), explicitly allowed: the robot falls.
   const int rc = zmpctl::test::run_command(
-      zmpctl_bin() + " run " + scenario("balance.json") +
+      zmpctl_bin() + " run " + scenario_path("balance.json") +
           " --set phases.balance.laws.ankle.params.kp=1 --set phases.balance.laws.ankle.params.kd=0.1"
           " --set phases.balance.laws.ankle.params.allow_unstable=true --set run.log_every=1 --out " + out.string(),
       &output);
   INFO(output);
   CHECK(rc == 1);
   CHECK(output.find("the robot fell at t = ") != std::string::npos);
-  const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
   CHECK(summary["fell"] == true);
   const double t_end = summary["t_end_s"].get<double>();
   CHECK(t_end > 0.1);
@@ -132,7 +123,7 @@ TEST_CASE("a fall exits 1 and the log is complete up to that moment") {
 TEST_CASE("a simulation that blows up stops with exit 1 naming the time and the signal") {
   const auto out = zmpctl::test::temp_dir("cli-blowup");
   std::string output;
-  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance_welded.json") +
+  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario_path("balance_welded.json") +
                                                " --set environment.external_force_n=[100000,0]"
                                                " --set phases.balance.laws.ankle.params.allow_unstable=true --out " + out.string(),
                                            &output);
@@ -156,9 +147,9 @@ TEST_CASE("zmpctl plugins lists the installed plugins with kind, version and par
 TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory without a log is bad input") {
   const auto a = zmpctl::test::temp_dir("cli-plot-a"), b = zmpctl::test::temp_dir("cli-plot-b"),
              figs = zmpctl::test::temp_dir("cli-plot-figs");
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") + " --set run.duration_s=1 --out " +
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario_path("balance.json") + " --set run.duration_s=1 --out " +
                                     a.string()) == 0);
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario_path("balance.json") +
                                     " --set run.duration_s=1 --set environment.slope_rad=0.2 --out " + b.string()) == 0);
   std::string output;
   const int rc = zmpctl::test::run_command(
@@ -171,7 +162,7 @@ TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory
   }
   // Runs are labelled by slope. User text reaches gnuplot only as character codes
   // (sprintf("%c%c", 115, 108)): decode every such call and look for the label in the text.
-  const std::string script = read_file(figs / "figures.gp");
+  const std::string script = read_text(figs / "figures.gp");
   std::string decoded;
   for (auto p = script.find("sprintf(\""); p != std::string::npos; p = script.find("sprintf(\"", p + 1)) {
     auto q = script.find('"', p + 9);

@@ -15,28 +15,19 @@
 
 namespace {
 
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::scenario_path;
+using zmpctl::test::read_text;
+using zmpctl::test::read_json;
+
 namespace fs = std::filesystem;
 
-std::string zmpctl_bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
-}
 /// The command line with the fake backend's directory first on the plugin path.
 std::string with_fake() {
   const char* f = std::getenv("ZMPCTL_FAKE_PLUGIN_DIR");
   const std::string fake = f ? f : zmpctl::test::binary_path("tests/fake_plugins").string();
   return "ZMPCTL_PLUGIN_PATH='" + fake + ":" + zmpctl::test::binary_path("lib/zmpctl").string() + "' " + zmpctl_bin();
 }
-std::string scenario(const std::string& name) {
-  return zmpctl::test::source_path("configs/scenarios/" + name).string();
-}
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_file(p)); }
 
 const nlohmann::json* find(const nlohmann::json& list, const std::string& key1, const std::string& v1,
                            const std::string& key2, const std::string& v2) {
@@ -52,7 +43,7 @@ const char* kShort = " --set run.duration_s=2 --set 'backends.fake={\"physics_st
 
 TEST_CASE("run: an environment setting the backend does not honour is refused, exit 2, naming /environment/slope_rad") {
   std::string output;
-  const std::string base = with_fake() + " run " + scenario("balance.json") +
+  const std::string base = with_fake() + " run " + scenario_path("balance.json") +
                            " --backend fake --set 'backends.fake={}' --set run.duration_s=0.1 --out " +
                            zmpctl::test::temp_dir("fake-run").string();
   REQUIRE(zmpctl::test::run_command(base, &output) == 0);  // flat ground: the fake runs
@@ -63,7 +54,7 @@ TEST_CASE("run: an environment setting the backend does not honour is refused, e
 
 TEST_CASE("describe prints the backend and its model as built, without running") {
   std::string output;
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario("balance.json") + " 2>/dev/null", &output) == 0);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario_path("balance.json") + " 2>/dev/null", &output) == 0);
   const auto j = nlohmann::json::parse(output);
   CHECK(j["backend"]["name"] == "ode");
   CHECK(j["backend"]["realtime"] == false);
@@ -75,7 +66,7 @@ TEST_CASE("describe prints the backend and its model as built, without running")
 
 TEST_CASE("compare: bad input exits 2 before anything runs, naming what to fix") {
   const auto out = zmpctl::test::temp_dir("cmp-bad");
-  const std::string base = zmpctl_bin() + " compare " + scenario("balance.json") + " --out " + out.string();
+  const std::string base = zmpctl_bin() + " compare " + scenario_path("balance.json") + " --out " + out.string();
   std::string output;
   CHECK(zmpctl::test::run_command(base + " --backends ode,odee", &output) == 2);
   CHECK(output.find("/backends/odee: no parameter block for --backend odee") != std::string::npos);
@@ -103,7 +94,7 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   const auto out = zmpctl::test::temp_dir("cmp-model");
   std::string output;
   // The fake built 1 % heavier.
-  int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
+  int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                          " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
                                          "\"mass_scale\":1.01}' --out " + out.string(),
                                      &output);
@@ -116,7 +107,7 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   CHECK_FALSE(fs::exists(out / "ode" / "log.csv"));  // refused before running
   CHECK(fs::exists(out / "model_check.md"));
   // The fake moved the toe contact point by 2 mm.
-  rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
+  rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                      " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
                                      "\"contact_offset_m\":0.002}' --out " + out.string(),
                                  &output);
@@ -128,7 +119,7 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
 TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming the run and its run.log") {
   const auto out = zmpctl::test::temp_dir("cmp-crash");
   std::string output;
-  const int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
+  const int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                                " --backends fake --set run.duration_s=1 --set "
                                                "'backends.fake={\"abort_after_s\":0.05}' --out " + out.string(),
                                            &output);
@@ -139,7 +130,7 @@ TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming th
   CHECK(fs::exists(out / "report.md"));
   // The run streamed its log and summary.json ("complete": false) before it was killed: the
   // report names it as interrupted, not compared.
-  CHECK(read_file(out / "report.md").find("interrupted run: summary.json says it did not finish (killed by signal 6") !=
+  CHECK(read_text(out / "report.md").find("interrupted run: summary.json says it did not finish (killed by signal 6") !=
         std::string::npos);
 }
 
@@ -147,7 +138,7 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   const auto out = zmpctl::test::temp_dir("cmp-balance");
   std::string output;
   const int rc = zmpctl::test::run_command(
-      with_fake() + " compare " + scenario("balance.json") + " --backends ode,fake" + kShort + " --out " + out.string(),
+      with_fake() + " compare " + scenario_path("balance.json") + " --backends ode,fake" + kShort + " --out " + out.string(),
       &output);
   INFO(output);
   REQUIRE(rc == 0);
@@ -198,7 +189,7 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   CHECK(backends[0]["ticks"].get<double>() == doctest::Approx(2000));
   CHECK(backends[0]["physics_steps"].get<double>() == doctest::Approx(20000));
   CHECK(backends[0]["physics_steps_per_wall_s"].get<double>() > 0.0);
-  const std::string report = read_file(out / "report.md");
+  const std::string report = read_text(out / "report.md");
   CHECK(report.find("| phi | **disagree** @ ") != std::string::npos);
   CHECK(report.find("## Each engine's own step-size error") != std::string::npos);
   if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
@@ -210,13 +201,13 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   }
 
   // --fail-above: the same comparison exits 1 once a normalised RMS exceeds X, and says which.
-  const int rc2 = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
+  const int rc2 = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                                 " --backends ode,fake --no-self-check --fail-above 0.01" + kShort +
                                                 " --out " + out.string(),
                                             &output);
   CHECK(rc2 == 1);
   CHECK(output.find("--fail-above 0.01 exceeded: ode vs fake: phi") != std::string::npos);
-  CHECK(read_file(out / "report.md").find("**exceeded** (exit 1)") != std::string::npos);
+  CHECK(read_text(out / "report.md").find("**exceeded** (exit 1)") != std::string::npos);
   CHECK_FALSE(fs::exists(out / "ode@half" / "log.csv"));  // --no-self-check: the earlier self-check is removed
 }
 
@@ -228,7 +219,7 @@ TEST_CASE("compare: an external reference (docs/model.md test D1) is one more co
   std::ofstream(ref) << "t,phi,P,thRA\n0,0,0,0\n1,0.0254,0.00355,0.0254\n2.5,0.1722,0.02587,0.1722\n"
                         "4,0.2496,0.03697,0.2496\n5,0.3159,0.04655,0.3159\n";
   std::string output;
-  const int rc = zmpctl::test::run_command(zmpctl_bin() + " compare " + scenario("weight_shift.json") +
+  const int rc = zmpctl::test::run_command(zmpctl_bin() + " compare " + scenario_path("weight_shift.json") +
                                                " --backends ode --no-self-check --set run.duration_s=5.1 --reference " +
                                                ref.string() + " --out " + out.string(),
                                            &output);
@@ -254,5 +245,5 @@ TEST_CASE("compare: an external reference (docs/model.md test D1) is one more co
   REQUIRE(q);
   CHECK((*q)["max_abs"].get<double>() == doctest::Approx((*phi)["max_abs"].get<double>()).epsilon(0.05));
   CHECK_FALSE(find(c["pairs"], "a", "ode", "signal", "f.left_outer"));  // not in this reference
-  CHECK(read_file(out / "report.md").find("| signal | ode vs reference |") != std::string::npos);
+  CHECK(read_text(out / "report.md").find("| signal | ode vs reference |") != std::string::npos);
 }

@@ -13,23 +13,21 @@
 
 namespace {
 
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::scenario_path;
+using zmpctl::test::read_text;
+using zmpctl::test::write_text;
+
 namespace fs = std::filesystem;
 
-std::string bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
-}
 std::string hostile(const std::string& name) { return zmpctl::test::source_path("tests/data/hostile/" + name).string(); }
-std::string scenario(const std::string& name) {
-  return zmpctl::test::source_path("configs/scenarios/" + name).string();
-}
 
 struct Outcome {
   int code = -1;
   std::string text;
 };
 Outcome cli(std::vector<std::string> args) {
-  args.insert(args.begin(), bin());
+  args.insert(args.begin(), zmpctl_bin());
   Outcome o;
   o.code = zmpctl::test::run_argv(args, &o.text);
   return o;
@@ -48,23 +46,16 @@ void check_no_raw_message(const Outcome& o) {
   CHECK_FALSE(has(o, "bad_alloc"));
   CHECK_FALSE(has(o, "internal error"));
 }
-void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
 TEST_CASE("hostile: 100000 nested arrays under an unknown key are refused, not a stack overflow") {
   const auto dir = zmpctl::test::temp_dir("hostile-deep");
-  std::string text = read(hostile("overflow_number.json"));
+  std::string text = read_text(hostile("overflow_number.json"));
   text.replace(text.find("1e400"), 5, "0.0");
   const std::string deep = std::string(100000, '[') + std::string(100000, ']');
   text.insert(text.find('{') + 1, "\n  \"zzz\": " + deep + ",");
-  write(dir / "deep.json", text);
+  write_text(dir / "deep.json", text);
   fs::copy_file(hostile("robot_ok.json"), dir / "robot_ok.json");
   for (const std::string cmd : {"validate", "run"}) {
     std::vector<std::string> args{cmd, (dir / "deep.json").string()};
@@ -79,7 +70,7 @@ TEST_CASE("hostile: 100000 nested arrays under an unknown key are refused, not a
   }
   // The same through --set.
   const std::string deep_arg = std::string(30000, '[') + std::string(30000, ']');  // one argv string < 128 kB
-  const Outcome o = cli({"validate", scenario("balance.json"), "--set", "environment.x=" + deep_arg});
+  const Outcome o = cli({"validate", scenario_path("balance.json"), "--set", "environment.x=" + deep_arg});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "nesting too deep"));
@@ -94,13 +85,13 @@ TEST_CASE("hostile: a number beyond a double, in a file and through --set, names
   CHECK(has(o, "1e400 at line 5"));
   check_no_raw_message(o);
   for (const std::string cmd : {"validate", "run"}) {
-    o = cli({cmd, scenario("balance.json"), "--set", "environment.slope_rad=1e400", "--set", "run.duration_s=0.1"});
+    o = cli({cmd, scenario_path("balance.json"), "--set", "environment.slope_rad=1e400", "--set", "run.duration_s=0.1"});
     INFO(o.text);
     CHECK(o.code == 2);
     CHECK(has(o, "--set environment.slope_rad=1e400: /environment/slope_rad: number out of range"));
     check_no_raw_message(o);
   }
-  o = cli({"validate", scenario("balance.json"), "--set", "run.duration_s=-1e999"});
+  o = cli({"validate", scenario_path("balance.json"), "--set", "run.duration_s=-1e999"});
   CHECK(o.code == 2);
   CHECK(has(o, "/run/duration_s: number out of range"));
 }
@@ -120,7 +111,7 @@ TEST_CASE("hostile: a folder where a file is expected") {
   CHECK(has(o, "is a directory"));
   check_no_raw_message(o);
   // A file given as a run directory to plot, and a run directory without log.csv.
-  write(dir / "file.txt", "x");
+  write_text(dir / "file.txt", "x");
   o = cli({"plot", (dir / "file.txt").string()});
   CHECK(o.code == 2);
   CHECK(has(o, (dir / "file.txt").string() + ": not a directory"));
@@ -131,29 +122,29 @@ TEST_CASE("hostile: a folder where a file is expected") {
 
 TEST_CASE("hostile: run --out and plot --out onto a regular file exit 2 with the path") {
   const auto dir = zmpctl::test::temp_dir("hostile-out");
-  write(dir / "taken", "a file");
-  Outcome o = cli({"run", scenario("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken").string()});
+  write_text(dir / "taken", "a file");
+  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken").string()});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory"));
-  o = cli({"run", scenario("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken" / "sub").string()});
+  o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken" / "sub").string()});
   CHECK(o.code == 2);
   CHECK(has(o, "--out " + (dir / "taken" / "sub").string() + ": cannot create the directory"));
   // A real run for plot to read, then plot onto the file.
-  o = cli({"run", scenario("balance.json"), "--set", "run.duration_s=0.2", "--out", (dir / "run").string()});
+  o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", (dir / "run").string()});
   REQUIRE(o.code == 0);
   o = cli({"plot", (dir / "run").string(), "--out", (dir / "taken").string()});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK((has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
   check_no_raw_message(o);
-  o = cli({"compare", scenario("balance.json"), "--backends", "ode", "--out", (dir / "taken").string()});
+  o = cli({"compare", scenario_path("balance.json"), "--backends", "ode", "--out", (dir / "taken").string()});
   CHECK(o.code == 2);
   CHECK(has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory"));
 }
 
 TEST_CASE("hostile: an unknown subcommand is named") {
-  const Outcome o = cli({"valdiate", scenario("balance.json")});
+  const Outcome o = cli({"valdiate", scenario_path("balance.json")});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "unknown command \"valdiate\""));
@@ -171,45 +162,45 @@ TEST_CASE("hostile: a key given twice is refused, naming both places, in scenari
   CHECK(o.code == 2);
   CHECK(has(o, hostile("robot_duplicate_key.json") + ": /name: duplicate key \"name\""));
   CHECK(has(o, "line 2, column 3 and again at line 3, column 3"));
-  o = cli({"validate", scenario("balance.json"), "--set", "fall={\"max_abs_phi_rad\": 1, \"max_abs_phi_rad\": 2}"});
+  o = cli({"validate", scenario_path("balance.json"), "--set", "fall={\"max_abs_phi_rad\": 1, \"max_abs_phi_rad\": 2}"});
   CHECK(o.code == 2);
   CHECK(has(o, "/fall/max_abs_phi_rad: duplicate key"));
 }
 
 TEST_CASE("hostile: validate refuses a huge run.duration_s as run does, at once and without allocating for it") {
   for (const std::string cmd : {"validate", "run"}) {
-    const Outcome o = cli({cmd, scenario("balance.json"), "--set", "run.duration_s=1e300"});
+    const Outcome o = cli({cmd, scenario_path("balance.json"), "--set", "run.duration_s=1e300"});
     INFO(cmd << ": " << o.text);
     CHECK(o.code == 2);
-    CHECK(has(o, scenario("balance.json") + ": /run/duration_s: too many ticks"));
+    CHECK(has(o, scenario_path("balance.json") + ": /run/duration_s: too many ticks"));
     check_no_raw_message(o);
   }
 }
 
 TEST_CASE("hostile: physics step and total work have bounds from physics and cost") {
   // Below 1 us (the stiffest contact, 1e6 N/m on a foot, has a period of milliseconds).
-  Outcome o = cli({"validate", scenario("balance.json"), "--set", "backends.ode.physics_step_s=1e-9"});
+  Outcome o = cli({"validate", scenario_path("balance.json"), "--set", "backends.ode.physics_step_s=1e-9"});
   INFO(o.text);
   CHECK(o.code == 2);
   // The pointer is where the key is in the file: /backends/ode/physics_step_s (no /params level).
-  CHECK(has(o, scenario("balance.json") + ": /backends/ode/physics_step_s"));
+  CHECK(has(o, scenario_path("balance.json") + ": /backends/ode/physics_step_s"));
   CHECK_FALSE(has(o, "/backends/ode/params"));
   // 2e7 ticks x 100 physics steps = 2e9 > 1e9.
   for (const std::string cmd : {"validate", "run"}) {
-    o = cli({cmd, scenario("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
+    o = cli({cmd, scenario_path("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
     INFO(cmd << ": " << o.text);
     CHECK(o.code == 2);
-    CHECK(has(o, scenario("balance.json") + ": /run/duration_s: run too long for its physics step"));
+    CHECK(has(o, scenario_path("balance.json") + ": /run/duration_s: run too long for its physics step"));
     CHECK(has(o, "2e+09 physics steps"));
   }
 }
 
 TEST_CASE("hostile: initial joint angles beyond the robot's joint limits are refused by validate") {
   // single_link_l010.json: ankle angle_limits_rad [-1.2, 1.2].
-  const Outcome o = cli({"validate", scenario("balance.json"), "--set", "initial.joint_angles_rad.ankle=2.0"});
+  const Outcome o = cli({"validate", scenario_path("balance.json"), "--set", "initial.joint_angles_rad.ankle=2.0"});
   INFO(o.text);
   CHECK(o.code == 2);
-  CHECK(has(o, scenario("balance.json") + ": /initial/joint_angles_rad/ankle: out of range"));
+  CHECK(has(o, scenario_path("balance.json") + ": /initial/joint_angles_rad/ankle: out of range"));
   CHECK(has(o, "(value from --set initial.joint_angles_rad.ankle=2.0)"));
   CHECK(has(o, "expected a number in [-1.2, 1.2], found number 2.0"));
 }
@@ -233,7 +224,7 @@ TEST_CASE("hostile: robot names that would break the log's CSV header are refuse
 
 TEST_CASE("hostile: compare refuses a backend name that is a path") {
   const auto dir = zmpctl::test::temp_dir("hostile-compare");
-  const Outcome o = cli({"compare", scenario("balance.json"), "--backends", "../../escape", "--out", dir.string()});
+  const Outcome o = cli({"compare", scenario_path("balance.json"), "--backends", "../../escape", "--out", dir.string()});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "--backends: /: invalid backend name"));
@@ -244,7 +235,7 @@ TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or 
   const auto dir = zmpctl::test::temp_dir("hostile-plot");
   // A run folder whose name is itself an injection attempt.
   const fs::path run = dir / "it's a \"run\" `touch BACKQUOTE` $(touch DOLLAR)";
-  Outcome o = cli({"run", scenario("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
+  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
   INFO(o.text);
   REQUIRE(o.code == 0);
   const std::string marker = (dir / "PWNED").string();
@@ -266,7 +257,7 @@ TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or 
     CHECK(o.code == 0);
     CHECK(fs::exists(dir / "figs" / "cop.png"));
     CHECK(fs::file_size(dir / "figs" / "cop.png") > 1000);
-    const std::string script = read(dir / "figs" / "figures.gp");
+    const std::string script = read_text(dir / "figs" / "figures.gp");
     // No byte of the title or the folder name is in the script as text.
     CHECK(script.find("touch") == std::string::npos);
     CHECK(script.find("apostrophe") == std::string::npos);

@@ -25,15 +25,15 @@ extern char** environ;
 
 namespace {
 
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::read_text;
+using zmpctl::test::read_json;
+
 namespace fs = std::filesystem;
 
-std::string bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
-}
 
 pid_t spawn(std::vector<std::string> args, const fs::path& output) {
-  args.insert(args.begin(), bin());
+  args.insert(args.begin(), zmpctl_bin());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -65,17 +65,7 @@ bool wait_for(F done) {
   return false;
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 }  // namespace
 
@@ -91,7 +81,7 @@ TEST_CASE("a run killed by SIGKILL keeps its log up to the kill, in whole lines,
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  INFO(read(dir / "run.txt"));
+  INFO(read_text(dir / "run.txt"));
   REQUIRE(streaming);
   REQUIRE(WIFSIGNALED(status));
   CHECK(WTERMSIG(status) == SIGKILL);
@@ -102,7 +92,7 @@ TEST_CASE("a run killed by SIGKILL keeps its log up to the kill, in whole lines,
   CHECK_FALSE(fs::exists(out / "summary.json.tmp"));
 
   // Whole lines only: the file ends with a newline and every row has the header's columns.
-  const std::string text = read(out / "log.csv");
+  const std::string text = read_text(out / "log.csv");
   REQUIRE_FALSE(text.empty());
   CHECK(text.back() == '\n');
   const zmpctl::LogTable log = zmpctl::LogTable::read_csv(out / "log.csv");  // throws on a ragged row
@@ -120,7 +110,7 @@ TEST_CASE("a run killed by SIGKILL keeps its log up to the kill, in whole lines,
 
   // plot says that the run was interrupted, and still draws it.
   std::string plot;
-  const int rc = zmpctl::test::run_argv({bin(), "plot", out.string(), "--out", (dir / "figs").string()}, &plot);
+  const int rc = zmpctl::test::run_argv({zmpctl_bin(), "plot", out.string(), "--out", (dir / "figs").string()}, &plot);
   INFO(plot);
   CHECK(plot.find("interrupted run") != std::string::npos);
   CHECK((rc == 0 || plot.find("gnuplot not found") != std::string::npos));
@@ -140,7 +130,7 @@ TEST_CASE("SIGTERM inside one long tick stops the run there, reported as a stop 
   ::kill(pid, SIGTERM);
   int status = 0;
   ::waitpid(pid, &status, 0);
-  const std::string output = read(dir / "run.txt");
+  const std::string output = read_text(dir / "run.txt");
   INFO(output);
   REQUIRE(started);
   REQUIRE(WIFEXITED(status));

@@ -22,16 +22,11 @@ using namespace zmpctl;
 
 namespace {
 
-std::string bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : test::binary_path("bin/zmpctl").string();
-}
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::read_json;
+
 std::string balance() { return test::source_path("configs/scenarios/balance.json").string(); }
 
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 struct Log {
   std::vector<std::string> header;
@@ -92,7 +87,7 @@ RobotRun run_robot(const std::string& name, std::vector<std::string> set, Emulat
   emulator.start();
   const auto out = test::temp_dir(name);
   RobotRun r;
-  r.rc = test::run_command(bin() + " run " + balance() + " --backend robot" + set_args(set) +
+  r.rc = test::run_command(zmpctl_bin() + " run " + balance() + " --backend robot" + set_args(set) +
                                " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) +
                                " --out " + out.string(),
                            &r.output);
@@ -126,7 +121,7 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   // The independent reference: the same scenario on ODE directly (lockstep).
   const auto ref_dir = test::temp_dir("robot-settle-ode");
   std::string ref_out;
-  REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
+  REQUIRE(test::run_command(zmpctl_bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
   const Log ref = read_log(ref_dir / "log.csv");
   // Means over the last second: encoder quantisation (2 pi / 2^16 = 9.6e-5 rad) times Kp = 500
   // steps the torque by 0.05 N m, i.e. the CoP by 0.05 / (2.5 kg g) = 2 mm, per encoder count;
@@ -289,7 +284,7 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
   const auto out = test::temp_dir("robot-sigint");
   std::string output;
   const int rc = test::run_command(
-      "sh -c '" + bin() + " run " + balance() + " --backend robot --set backends.robot.watchdog_s=0.1"
+      "sh -c '" + zmpctl_bin() + " run " + balance() + " --backend robot --set backends.robot.watchdog_s=0.1"
           " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) + " --out " + out.string() +
           " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
       &output);
@@ -316,9 +311,9 @@ TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the 
   REQUIRE(free_port > 0);
   const std::string port = std::to_string(free_port);
   const int rc = test::run_command(
-      "sh -c '" + bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
+      "sh -c '" + zmpctl_bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
           " --die-after-s 2 --drop 0.01 --seed 3 > " + (out / "emulate.txt").string() + " 2>&1 & e=$!; sleep 0.5; " +
-          bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" + port + " --out " +
+          zmpctl_bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" + port + " --out " +
           out.string() + "; r=$?; wait $e; exit $r'",
       &output);
   INFO(output);
@@ -336,21 +331,21 @@ TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the 
 
 TEST_CASE("zmpctl emulate and the robot backend: bad input exits 2 naming the option or field") {
   std::string output;
-  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --drop 1.5", &output) == 2);
+  CHECK(test::run_command(zmpctl_bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --drop 1.5", &output) == 2);
   CHECK(output.find("--drop: not a probability") != std::string::npos);
-  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen nonsense", &output) == 2);
+  CHECK(test::run_command(zmpctl_bin() + " emulate " + balance() + " --listen nonsense", &output) == 2);
   CHECK(output.find("--listen: bad address") != std::string::npos);
-  CHECK(test::run_command(bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --dead-cell hel", &output) == 2);
+  CHECK(test::run_command(zmpctl_bin() + " emulate " + balance() + " --listen 127.0.0.1:0 --dead-cell hel", &output) == 2);
   CHECK(output.find("did you mean \"heel\"?") != std::string::npos);
-  CHECK(test::run_command(bin() + " emulate " + balance() + " --backend robot --listen 127.0.0.1:0", &output) == 2);
+  CHECK(test::run_command(zmpctl_bin() + " emulate " + balance() + " --backend robot --listen 127.0.0.1:0", &output) == 2);
   CHECK(output.find("the emulator needs a simulator backend") != std::string::npos);
-  CHECK(test::run_command(bin() + " run " + balance() + " --backend robot --set backends.robot.address=nonsense", &output) == 2);
+  CHECK(test::run_command(zmpctl_bin() + " run " + balance() + " --backend robot --set backends.robot.address=nonsense", &output) == 2);
   CHECK(output.find("/backends/robot/address: bad address; expected HOST:PORT") != std::string::npos);
-  CHECK(test::run_command(bin() + " run " + test::source_path("configs/scenarios/balance_welded.json").string() +
+  CHECK(test::run_command(zmpctl_bin() + " run " + test::source_path("configs/scenarios/balance_welded.json").string() +
                               " --backend robot", &output) == 2);
   CHECK(output.find("does not support this contact mode") != std::string::npos);
   // Nobody listening: a run-time refusal (exit 1), not bad input.
-  CHECK(test::run_command(bin() + " run " + balance() +
+  CHECK(test::run_command(zmpctl_bin() + " run " + balance() +
                               " --backend robot --set backends.robot.address=127.0.0.1:9 --set backends.robot.dry_read_timeout_s=0.3",
                           &output) == 1);
   CHECK(output.find("only 0 of 50 sensor frames within 0.3 s") != std::string::npos);

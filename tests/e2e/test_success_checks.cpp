@@ -15,13 +15,12 @@
 
 namespace {
 
+using zmpctl::test::zmpctl_bin;
+using zmpctl::test::scenario_path;
+using zmpctl::test::read_json;
+
 namespace fs = std::filesystem;
 
-std::string bin() {
-  const char* b = std::getenv("ZMPCTL_BIN");
-  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
-}
-std::string scenario(const std::string& name) { return zmpctl::test::source_path("configs/scenarios/" + name).string(); }
 
 struct Outcome {
   int code = -1;
@@ -29,7 +28,7 @@ struct Outcome {
   nlohmann::json summary;
 };
 Outcome run(const std::vector<std::string>& args, const fs::path& out) {
-  std::vector<std::string> argv{bin()};
+  std::vector<std::string> argv{zmpctl_bin()};
   argv.insert(argv.end(), args.begin(), args.end());
   if (argv[1] == "run") argv.insert(argv.end(), {"--out", out.string()});
   Outcome o;
@@ -39,13 +38,12 @@ Outcome run(const std::vector<std::string>& args, const fs::path& out) {
 }
 bool has(const Outcome& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
 
-nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(std::ifstream(p)); }
 
 // A copy of a shipped scenario in @p dir with its robot path made absolute and "success"
 // replaced by @p success (given as JSON text, so that a bad block is written as it is).
 fs::path scenario_copy(const fs::path& dir, const std::string& name, const std::string& success) {
-  nlohmann::json doc = read_json(scenario(name));
-  doc["robot"] = fs::absolute(fs::path(scenario(name)).parent_path() / doc["robot"].get<std::string>()).string();
+  nlohmann::json doc = read_json(scenario_path(name));
+  doc["robot"] = fs::absolute(fs::path(scenario_path(name)).parent_path() / doc["robot"].get<std::string>()).string();
   doc.erase("success");
   std::string text = doc.dump(2);
   text.insert(text.rfind('}'), ",\n  \"success\": " + success + "\n");
@@ -100,7 +98,7 @@ TEST_CASE("success: stepping.json with the feet too far apart for a step runs to
     c["position_m"] = {side * (xf + off), 0.0};
   }
   std::ofstream(dir / "wide.json") << robot.dump(2);
-  const Outcome o = run({"run", scenario("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(), "--set",
+  const Outcome o = run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(), "--set",
                          "run.duration_s=30"},
                         dir / "out");
   INFO(o.text);
@@ -132,7 +130,7 @@ TEST_CASE("success: checks that hold exit 0 with passed: true and the measured v
   const fs::path dir = zmpctl::test::temp_dir("success-balance");
   // balance.json as shipped (flat): its checks hold; the weight on the cells is M g of the robot file.
   {
-    const Outcome o = run({"run", scenario("balance.json")}, dir / "flat");
+    const Outcome o = run({"run", scenario_path("balance.json")}, dir / "flat");
     INFO(o.text);
     CHECK(o.code == 0);
     REQUIRE(o.summary.is_object());
@@ -152,7 +150,7 @@ TEST_CASE("success: checks that hold exit 0 with passed: true and the measured v
   {
     const std::string success =
         R"([{"signal": "phi", "above": 0.195}, {"signal": "phi", "below": 0.205}, {"signal": "phi", "abs_below": 0.1}])";
-    const Outcome o = run({"run", scenario("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
+    const Outcome o = run({"run", scenario_path("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
                           dir / "slope");
     INFO(o.text);
     CHECK(o.code == 4);
@@ -204,7 +202,7 @@ TEST_CASE("success: bad success blocks are refused with exit 2, naming the file 
     }
   }
   // The signal hint is a did-you-mean; through --set the pointer is the same and the value is named.
-  const Outcome o = run({"validate", scenario("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
+  const Outcome o = run({"validate", scenario_path("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "balance.json: /success/0/signal: unknown signal"));
@@ -215,7 +213,7 @@ TEST_CASE("success: bad success blocks are refused with exit 2, naming the file 
 TEST_CASE("success: a run that falls exits 1, not 4, and its checks are not evaluated") {
   const fs::path dir = zmpctl::test::temp_dir("success-fall");
   // θ0 = 0.05 rad beyond a fall criterion of 0.01 rad: a fall on the first tick.
-  const Outcome o = run({"run", scenario("balance.json"), "--set", "fall.max_abs_phi_rad=0.01"}, dir / "out");
+  const Outcome o = run({"run", scenario_path("balance.json"), "--set", "fall.max_abs_phi_rad=0.01"}, dir / "out");
   INFO(o.text);
   CHECK(o.code == 1);
   REQUIRE(o.summary.is_object());

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -139,6 +140,30 @@ int run_argv(const std::vector<std::string>& argv, std::string* output) {
   ::waitpid(pid, &status, 0);
   if (output) *output = out;
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string scenario_path(const std::string& name) { return source_path("configs/scenarios/" + name).string(); }
+
+std::string zmpctl_bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : binary_path("bin/zmpctl").string();
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void write_text(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  if (!in) throw std::runtime_error("cannot open " + p.string());
+  return nlohmann::json::parse(in);
 }
 
 }  // namespace zmpctl::test

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::test {
@@ -50,5 +52,16 @@ int free_udp_port();
 /// Run @p argv (argv[0] a path) without a shell, so that hostile strings reach the program as
 /// they are; exit code (-1 if killed by a signal), stdout+stderr into @p output.
 int run_argv(const std::vector<std::string>& argv, std::string* output = nullptr);
+
+/// A shipped scenario: configs/scenarios/<name> in the source tree, as a string for a command line.
+std::string scenario_path(const std::string& name);
+/// The zmpctl executable under test: $ZMPCTL_BIN, else build/bin/zmpctl.
+std::string zmpctl_bin();
+/// The whole content of a file ("" if it cannot be opened: the caller's CHECK then fails on it).
+std::string read_text(const std::filesystem::path& p);
+/// Write @p text to @p p (replaced if present).
+void write_text(const std::filesystem::path& p, const std::string& text);
+/// A JSON file, parsed; throws (failing the test) if missing or malformed.
+nlohmann::json read_json(const std::filesystem::path& p);
 
 }  // namespace zmpctl::test

@@ -187,25 +187,18 @@ LinearBlocks ClosedLoop::linearize() const {
   b.B.resize(2 * d, n);
   b.D.resize(ny, n);
   const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(2 * d);
-  for (Eigen::Index k = 0; k < 2 * d; ++k) {
-    const double h = k < d ? kStepZ : kStepV;
-    Eigen::VectorXd xp = x0, xm = x0, fp, fm, yp, ym;
-    xp[k] += h;
-    xm[k] -= h;
-    plant(xp, u0, fp, yp);
-    plant(xm, u0, fm, ym);
-    b.A.col(k) = (fp - fm) / (2.0 * h);
-    b.C.col(k) = (yp - ym) / (2.0 * h);
-  }
-  for (Eigen::Index k = 0; k < n; ++k) {
-    Eigen::VectorXd up = u0, um = u0, fp, fm, yp, ym;
-    up[k] += kStepU;
-    um[k] -= kStepU;
-    plant(x0, up, fp, yp);
-    plant(x0, um, fm, ym);
-    b.B.col(k) = (fp - fm) / (2.0 * kStepU);
-    b.D.col(k) = (yp - ym) / (2.0 * kStepU);
-  }
+  // Column k of (d xdot, d y) by a central difference of step h in x_k (of_state) or in u_k.
+  auto differentiate = [&](bool of_state, Eigen::Index k, double h, Eigen::MatrixXd& dxdot, Eigen::MatrixXd& dy) {
+    Eigen::VectorXd xp = x0, xm = x0, up = u0, um = u0, fp, fm, yp, ym;
+    (of_state ? xp : up)[k] += h;
+    (of_state ? xm : um)[k] -= h;
+    plant(xp, up, fp, yp);
+    plant(xm, um, fm, ym);
+    dxdot.col(k) = (fp - fm) / (2.0 * h);
+    dy.col(k) = (yp - ym) / (2.0 * h);
+  };
+  for (Eigen::Index k = 0; k < 2 * d; ++k) differentiate(true, k, k < d ? kStepZ : kStepV, b.A, b.C);
+  for (Eigen::Index k = 0; k < n; ++k) differentiate(false, k, kStepU, b.B, b.D);
 
   // Controller: (w, r, y) -> (w', u), y unpacked into a Measurement.
   Eigen::VectorXd y0(ny);
@@ -228,29 +221,23 @@ LinearBlocks ClosedLoop::linearize() const {
   b.Br.resize(nw, nr);
   b.Dr.resize(n, nr);
   const Measurement m0 = unpack(y0);
-  for (Eigen::Index k = 0; k < nw; ++k) {
-    const double h = kStepW * std::max(1.0, std::abs(w0_[k]));
-    Eigen::VectorXd wp = w0_, wm = w0_;
-    wp[k] += h;
-    wm[k] -= h;
-    b.Aw.col(k) = (law_rate(wp, r0_, m0) - law_rate(wm, r0_, m0)) / (2.0 * h);
-    b.Cw.col(k) = (law_output(wp, r0_, m0) - law_output(wm, r0_, m0)) / (2.0 * h);
-  }
-  for (Eigen::Index k = 0; k < ny; ++k) {
-    Eigen::VectorXd yp = y0, ym = y0;
-    yp[k] += kStepY;
-    ym[k] -= kStepY;
-    const Measurement mp = unpack(yp), mm = unpack(ym);
-    b.Bw.col(k) = (law_rate(w0_, r0_, mp) - law_rate(w0_, r0_, mm)) / (2.0 * kStepY);
-    b.Dw.col(k) = (law_output(w0_, r0_, mp) - law_output(w0_, r0_, mm)) / (2.0 * kStepY);
-  }
-  for (Eigen::Index k = 0; k < nr; ++k) {
-    Eigen::VectorXd rp = r0_, rm = r0_;
-    rp[k] += kStepR;
-    rm[k] -= kStepR;
-    b.Br.col(k) = (law_rate(w0_, rp, m0) - law_rate(w0_, rm, m0)) / (2.0 * kStepR);
-    b.Dr.col(k) = (law_output(w0_, rp, m0) - law_output(w0_, rm, m0)) / (2.0 * kStepR);
-  }
+  // Column k of (d w', d u) by a central difference of step h in one of the law's arguments:
+  // its state w, the measurement y or the reference r (the other two held at the operating point).
+  enum class LawArg { w, y, r };
+  auto differentiate_law = [&](LawArg arg, Eigen::Index k, double h, Eigen::MatrixXd& drate, Eigen::MatrixXd& dout) {
+    Eigen::VectorXd wp = w0_, wm = w0_, yp = y0, ym = y0, rp = r0_, rm = r0_;
+    Eigen::VectorXd& plus = arg == LawArg::w ? wp : arg == LawArg::y ? yp : rp;
+    Eigen::VectorXd& minus = arg == LawArg::w ? wm : arg == LawArg::y ? ym : rm;
+    plus[k] += h;
+    minus[k] -= h;
+    const Measurement mp = arg == LawArg::y ? unpack(yp) : m0, mm = arg == LawArg::y ? unpack(ym) : m0;
+    drate.col(k) = (law_rate(wp, rp, mp) - law_rate(wm, rm, mm)) / (2.0 * h);
+    dout.col(k) = (law_output(wp, rp, mp) - law_output(wm, rm, mm)) / (2.0 * h);
+  };
+  for (Eigen::Index k = 0; k < nw; ++k)
+    differentiate_law(LawArg::w, k, kStepW * std::max(1.0, std::abs(w0_[k])), b.Aw, b.Cw);
+  for (Eigen::Index k = 0; k < ny; ++k) differentiate_law(LawArg::y, k, kStepY, b.Bw, b.Dw);
+  for (Eigen::Index k = 0; k < nr; ++k) differentiate_law(LawArg::r, k, kStepR, b.Br, b.Dr);
   return b;
 }
 
