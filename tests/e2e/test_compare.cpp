@@ -15,10 +15,10 @@
 
 namespace {
 
-using zmpctl::test::zmpctl_bin;
-using zmpctl::test::scenario_path;
-using zmpctl::test::read_text;
 using zmpctl::test::read_json;
+using zmpctl::test::read_text;
+using zmpctl::test::scenario_path;
+using zmpctl::test::zmpctl_bin;
 
 namespace fs = std::filesystem;
 
@@ -54,7 +54,8 @@ TEST_CASE("run: an environment setting the backend does not honour is refused, e
 
 TEST_CASE("describe prints the backend and its model as built, without running") {
   std::string output;
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario_path("balance.json") + " 2>/dev/null", &output) == 0);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario_path("balance.json") + " 2>/dev/null",
+                                    &output) == 0);
   const auto j = nlohmann::json::parse(output);
   CHECK(j["backend"]["name"] == "ode");
   CHECK(j["backend"]["realtime"] == false);
@@ -96,7 +97,8 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   // The fake built 1 % heavier.
   int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                          " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
-                                         "\"mass_scale\":1.01}' --out " + out.string(),
+                                         "\"mass_scale\":1.01}' --out " +
+                                         out.string(),
                                      &output);
   INFO(output);
   CHECK(rc == 2);
@@ -109,7 +111,8 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   // The fake moved the toe contact point by 2 mm.
   rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                      " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
-                                     "\"contact_offset_m\":0.002}' --out " + out.string(),
+                                     "\"contact_offset_m\":0.002}' --out " +
+                                     out.string(),
                                  &output);
   CHECK(rc == 2);
   CHECK(output.find("| contact_points[toe].position_m.x | 0.1 | 0.102 | 0.002 |") != std::string::npos);
@@ -121,7 +124,8 @@ TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming th
   std::string output;
   const int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
                                                " --backends fake --set run.duration_s=1 --set "
-                                               "'backends.fake={\"abort_after_s\":0.05}' --out " + out.string(),
+                                               "'backends.fake={\"abort_after_s\":0.05}' --out " +
+                                               out.string(),
                                            &output);
   INFO(output);
   CHECK(rc == 1);
@@ -137,9 +141,9 @@ TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming th
 TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and each engine's own step-size error") {
   const auto out = zmpctl::test::temp_dir("cmp-balance");
   std::string output;
-  const int rc = zmpctl::test::run_command(
-      with_fake() + " compare " + scenario_path("balance.json") + " --backends ode,fake" + kShort + " --out " + out.string(),
-      &output);
+  const int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario_path("balance.json") +
+                                               " --backends ode,fake" + kShort + " --out " + out.string(),
+                                           &output);
   INFO(output);
   REQUIRE(rc == 0);
   for (const char* d : {"ode", "ode@half", "fake", "fake@half"})
@@ -211,7 +215,8 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   CHECK_FALSE(fs::exists(out / "ode@half" / "log.csv"));  // --no-self-check: the earlier self-check is removed
 }
 
-TEST_CASE("compare: an external reference (docs/model.md test D1) is one more column, mapped from docs/model.md's names") {
+TEST_CASE(
+    "compare: an external reference (docs/model.md test D1) is one more column, mapped from docs/model.md's names") {
   const auto out = zmpctl::test::temp_dir("cmp-reference");
   // docs/model.md §3.3 test D1 (x_f = 0.07, α = 0): its samples (φ [rad], P) at t = 1, 2.5, 4, 5 s, in
   // the layout of ds_timeseries_*.csv (SI units); for the parallelogram θ_RA = φ.
@@ -240,7 +245,7 @@ TEST_CASE("compare: an external reference (docs/model.md test D1) is one more co
   const auto* phi = find(c["pairs"], "a", "ode", "signal", "phi");
   REQUIRE(phi);
   CHECK((*phi)["max_abs"].get<double>() < 4e-3);
-  CHECK((*phi)["max_abs"].get<double>() > 1e-4);  // but not equal: the foot mass shows
+  CHECK((*phi)["max_abs"].get<double>() > 1e-4);                            // but not equal: the foot mass shows
   const auto* q = find(c["pairs"], "a", "ode", "signal", "q.right_ankle");  // thRA
   REQUIRE(q);
   CHECK((*q)["max_abs"].get<double>() == doctest::Approx((*phi)["max_abs"].get<double>()).epsilon(0.05));

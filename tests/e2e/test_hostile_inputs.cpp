@@ -13,14 +13,16 @@
 
 namespace {
 
-using zmpctl::test::zmpctl_bin;
-using zmpctl::test::scenario_path;
 using zmpctl::test::read_text;
+using zmpctl::test::scenario_path;
 using zmpctl::test::write_text;
+using zmpctl::test::zmpctl_bin;
 
 namespace fs = std::filesystem;
 
-std::string hostile(const std::string& name) { return zmpctl::test::source_path("tests/data/hostile/" + name).string(); }
+std::string hostile(const std::string& name) {
+  return zmpctl::test::source_path("tests/data/hostile/" + name).string();
+}
 
 struct Outcome {
   int code = -1;
@@ -85,7 +87,8 @@ TEST_CASE("hostile: a number beyond a double, in a file and through --set, names
   CHECK(has(o, "1e400 at line 5"));
   check_no_raw_message(o);
   for (const std::string cmd : {"validate", "run"}) {
-    o = cli({cmd, scenario_path("balance.json"), "--set", "environment.slope_rad=1e400", "--set", "run.duration_s=0.1"});
+    o = cli(
+        {cmd, scenario_path("balance.json"), "--set", "environment.slope_rad=1e400", "--set", "run.duration_s=0.1"});
     INFO(o.text);
     CHECK(o.code == 2);
     CHECK(has(o, "--set environment.slope_rad=1e400: /environment/slope_rad: number out of range"));
@@ -123,11 +126,13 @@ TEST_CASE("hostile: a folder where a file is expected") {
 TEST_CASE("hostile: run --out and plot --out onto a regular file exit 2 with the path") {
   const auto dir = zmpctl::test::temp_dir("hostile-out");
   write_text(dir / "taken", "a file");
-  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken").string()});
+  Outcome o =
+      cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken").string()});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory"));
-  o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken" / "sub").string()});
+  o = cli(
+      {"run", scenario_path("balance.json"), "--set", "run.duration_s=0.1", "--out", (dir / "taken" / "sub").string()});
   CHECK(o.code == 2);
   CHECK(has(o, "--out " + (dir / "taken" / "sub").string() + ": cannot create the directory"));
   // A real run for plot to read, then plot onto the file.
@@ -136,7 +141,8 @@ TEST_CASE("hostile: run --out and plot --out onto a regular file exit 2 with the
   o = cli({"plot", (dir / "run").string(), "--out", (dir / "taken").string()});
   INFO(o.text);
   CHECK(o.code == 2);
-  CHECK((has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
+  CHECK(
+      (has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
   check_no_raw_message(o);
   o = cli({"compare", scenario_path("balance.json"), "--backends", "ode", "--out", (dir / "taken").string()});
   CHECK(o.code == 2);
@@ -162,7 +168,8 @@ TEST_CASE("hostile: a key given twice is refused, naming both places, in scenari
   CHECK(o.code == 2);
   CHECK(has(o, hostile("robot_duplicate_key.json") + ": /name: duplicate key \"name\""));
   CHECK(has(o, "line 2, column 3 and again at line 3, column 3"));
-  o = cli({"validate", scenario_path("balance.json"), "--set", "fall={\"max_abs_phi_rad\": 1, \"max_abs_phi_rad\": 2}"});
+  o = cli(
+      {"validate", scenario_path("balance.json"), "--set", "fall={\"max_abs_phi_rad\": 1, \"max_abs_phi_rad\": 2}"});
   CHECK(o.code == 2);
   CHECK(has(o, "/fall/max_abs_phi_rad: duplicate key"));
 }
@@ -187,7 +194,8 @@ TEST_CASE("hostile: physics step and total work have bounds from physics and cos
   CHECK_FALSE(has(o, "/backends/ode/params"));
   // 2e7 ticks x 100 physics steps = 2e9 > 1e9.
   for (const std::string cmd : {"validate", "run"}) {
-    o = cli({cmd, scenario_path("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
+    o = cli({cmd, scenario_path("balance.json"), "--set", "run.duration_s=20000", "--set",
+             "backends.ode.physics_step_s=1e-5"});
     INFO(cmd << ": " << o.text);
     CHECK(o.code == 2);
     CHECK(has(o, scenario_path("balance.json") + ": /run/duration_s: run too long for its physics step"));
@@ -224,7 +232,8 @@ TEST_CASE("hostile: robot names that would break the log's CSV header are refuse
 
 TEST_CASE("hostile: compare refuses a backend name that is a path") {
   const auto dir = zmpctl::test::temp_dir("hostile-compare");
-  const Outcome o = cli({"compare", scenario_path("balance.json"), "--backends", "../../escape", "--out", dir.string()});
+  const Outcome o =
+      cli({"compare", scenario_path("balance.json"), "--backends", "../../escape", "--out", dir.string()});
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "--backends: /: invalid backend name"));

@@ -15,12 +15,11 @@
 
 namespace {
 
-using zmpctl::test::zmpctl_bin;
-using zmpctl::test::scenario_path;
 using zmpctl::test::read_json;
+using zmpctl::test::scenario_path;
+using zmpctl::test::zmpctl_bin;
 
 namespace fs = std::filesystem;
-
 
 struct Outcome {
   int code = -1;
@@ -37,7 +36,6 @@ Outcome run(const std::vector<std::string>& args, const fs::path& out) {
   return o;
 }
 bool has(const Outcome& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
-
 
 // A copy of a shipped scenario in @p dir with its robot path made absolute and "success"
 // replaced by @p success (given as JSON text, so that a bad block is written as it is).
@@ -56,8 +54,7 @@ fs::path scenario_copy(const fs::path& dir, const std::string& name, const std::
 double robot_mass(const std::string& robot_file) {
   double m = 0.0;
   const nlohmann::json robot = read_json(zmpctl::test::source_path("configs/robots/" + robot_file));
-  for (const auto& l : robot["links"])
-    m += l["mass_kg"].get<double>();
+  for (const auto& l : robot["links"]) m += l["mass_kg"].get<double>();
   return m;
 }
 
@@ -98,8 +95,8 @@ TEST_CASE("success: stepping.json with the feet too far apart for a step runs to
     c["position_m"] = {side * (xf + off), 0.0};
   }
   std::ofstream(dir / "wide.json") << robot.dump(2);
-  const Outcome o = run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(), "--set",
-                         "run.duration_s=30"},
+  const Outcome o = run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(),
+                         "--set", "run.duration_s=30"},
                         dir / "out");
   INFO(o.text);
   CHECK(o.code == 4);
@@ -150,8 +147,9 @@ TEST_CASE("success: checks that hold exit 0 with passed: true and the measured v
   {
     const std::string success =
         R"([{"signal": "phi", "above": 0.195}, {"signal": "phi", "below": 0.205}, {"signal": "phi", "abs_below": 0.1}])";
-    const Outcome o = run({"run", scenario_path("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
-                          dir / "slope");
+    const Outcome o =
+        run({"run", scenario_path("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
+            dir / "slope");
     INFO(o.text);
     CHECK(o.code == 4);
     REQUIRE(o.summary.is_object());
@@ -202,7 +200,8 @@ TEST_CASE("success: bad success blocks are refused with exit 2, naming the file 
     }
   }
   // The signal hint is a did-you-mean; through --set the pointer is the same and the value is named.
-  const Outcome o = run({"validate", scenario_path("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
+  const Outcome o = run(
+      {"validate", scenario_path("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "balance.json: /success/0/signal: unknown signal"));

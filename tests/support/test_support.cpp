@@ -156,9 +156,7 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-}
+void write_text(const std::filesystem::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; }
 
 nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
