@@ -87,7 +87,8 @@ std::vector<double> reference_theta(double half_length_m, double slope, const st
 }  // namespace
 
 // ℓ = 0.10 rows of docs/model.md §1.5, real (unilateral) contact: the contacts stay loaded.
-TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the reference (l = 0.10, real contact)") {
+TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the reference (l = 0.10, real contact)" *
+          doctest::test_suite("slow")) {
   const std::vector<Row> rows = reference_rows(0.10);
   for (const Row& r : rows) {
     CAPTURE(r.slope);

@@ -152,7 +152,8 @@ TEST_CASE("stepping.json on a 0.2 rad slope, same file: four steps, no fall, doc
   CHECK(entry(r, "hold_left") == doctest::Approx(16.372).epsilon(0.02));
 }
 
-TEST_CASE("the paper's claim: the CoP profile is invariant to the slope while phi shifts by about the slope") {
+TEST_CASE("the paper's claim: the CoP profile is invariant to the slope while phi shifts by about the slope" *
+          doctest::test_suite("slow")) {
   const Run& a = flat();
   const Run& b = slope();
   REQUIRE(a.t.size() > 1000);

@@ -38,7 +38,8 @@ double entry(const Events& e, const std::string& phase, int nth = 1) {
 
 }  // namespace
 
-TEST_CASE("stepping_paper.json (50 mm, 38 mm, 0.9 rad, welded): four steps on flat ground and a 0.2 rad slope") {
+TEST_CASE("stepping_paper.json (50 mm, 38 mm, 0.9 rad, welded): four steps on flat ground and a 0.2 rad slope" *
+          doctest::test_suite("slow")) {
   for (double slope : {0.0, 0.2}) {
     CAPTURE(slope);
     const Events e = run("stepping_paper.json", slope);
@@ -54,7 +55,8 @@ TEST_CASE("stepping_paper.json (50 mm, 38 mm, 0.9 rad, welded): four steps on fl
 }
 
 TEST_CASE(
-    "stepping_experiment.json (Sec. V-B, position-controlled stance ankle, welded): four steps, docs/model.md events") {
+    "stepping_experiment.json (Sec. V-B, position-controlled stance ankle, welded): four steps, docs/model.md events" *
+    doctest::test_suite("slow")) {
   for (double slope : {0.0, 0.2}) {
     CAPTURE(slope);
     const Events e = run("stepping_experiment.json", slope);

@@ -90,14 +90,16 @@ const std::vector<const char*>& engines() {
 
 }  // namespace
 
-TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): every engine follows the reference") {
+TEST_CASE("welded weight shift D1 (x_f = 0.07, flat): every engine follows the reference" *
+          doctest::test_suite("slow")) {
   for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.0, samples("D1"));
   }
 }
 
-TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows the reference") {
+TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows the reference" *
+          doctest::test_suite("slow")) {
   for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, samples("D2"));
@@ -110,7 +112,8 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows 
 // joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
 // measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
 TEST_CASE(
-    "welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows the reference from tau_f0 = -Q_phi/K_f") {
+    "welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows the reference from tau_f0 = -Q_phi/K_f" *
+    doctest::test_suite("slow")) {
   for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, samples("D4"), "biped5_xf10_light_feet");
