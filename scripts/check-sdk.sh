@@ -17,6 +17,14 @@ test -x "$prefix/bin/zmpctl"
 test -f "$prefix/lib/cmake/zmpctl/zmpctlConfig.cmake"
 test -f "$prefix/share/zmpctl/configs/scenarios/stepping.json"
 if [ -d "$prefix/include/zmpctl/host" ]; then echo "check-sdk: host headers were installed" >&2; exit 1; fi
+# The installed zmpctl carries the viewer (uPlot embedded; its licence installed beside the docs).
+test -f "$prefix/share/doc/zmpctl/uPlot.LICENSE"
+"$prefix/bin/zmpctl" run "$prefix/share/zmpctl/configs/scenarios/balance.json" --set run.duration_s=0.2 \
+  --out "$work/view-run" > "$work/view-run.log"
+"$prefix/bin/zmpctl" view "$work/view-run" >> "$work/view-run.log"
+grep -q "uPlot" "$work/view-run/view.html" \
+  || { echo "check-sdk: the installed zmpctl view wrote a page without uPlot" >&2; exit 1; }
+echo "check-sdk: the installed zmpctl view writes a self-contained page"
 for example in examples/*/; do
   name=$(basename "$example")
   cp -r "$example" "$work/$name"

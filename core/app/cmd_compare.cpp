@@ -17,6 +17,7 @@
 #include "compare_plots.hpp"
 #include "zmpctl/compare/compare.hpp"
 #include "zmpctl/host/runner.hpp"
+#include "zmpctl/view/view.hpp"
 
 namespace zmpctl::app {
 
@@ -293,10 +294,23 @@ int cmd_compare(const CompareOptions& o) {
     std::cerr << "error: " << e.what() << '\n';
     return kExitFell;
   }
+  // report.html: the same page as `zmpctl view OUT` (core/view); a comparison without it still stands.
+  std::string html_note;
+  if (!view::have_charting()) {
+    html_note = "no report.html: this zmpctl was built without uPlot (run scripts/install-deps.sh, re-run cmake)";
+  } else {
+    try {
+      view::write_page(out / "report.html", view::render_html(view::page_data({out}, view::Limits{})), "report.html");
+    } catch (const std::exception& e) {
+      html_note = std::string("no report.html: ") + e.what();
+    }
+  }
   std::size_t disagree = 0;
   for (const auto& p : c.pairs) disagree += p.band.agree() ? 0 : 1;
   std::cout << "  " << c.pairs.size() << " signal comparisons, " << disagree << " disagree beyond the band\n"
-            << "  report: " << (out / "report.md").string() << ", " << (out / "comparison.json").string() << '\n';
+            << "  report: " << (out / "report.md").string() << ", "
+            << (html_note.empty() ? (out / "report.html").string() + ", " : std::string()) << (out / "comparison.json").string() << '\n';
+  if (!html_note.empty()) std::cout << "  " << html_note << '\n';
   if (!ctx.figures_note.empty()) std::cout << "  " << ctx.figures_note << '\n';
   for (const auto& a : c.above) std::cerr << "zmpctl compare: --fail-above " << o.fail_above << " exceeded: " << a << '\n';
   if (bad_input) return kExitBadInput;

@@ -78,6 +78,14 @@ int cmd_analyze(const AnalyzeCliOptions& options);
 int cmd_plugins(bool json, const std::string& schemas_dir);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
 
+struct ViewOptions {
+  std::vector<std::string> dirs;  ///< run directories (overlaid) or one compare directory
+  std::string out;                ///< "" = DIR/view.html for one directory
+  bool open = false;              ///< start a browser on the page (xdg-open)
+};
+/// `zmpctl view DIR... [--out FILE.html] [--open]`: the self-contained HTML viewer (core/view).
+int cmd_view(const ViewOptions& options);
+
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.
 int report_setup_error(const std::exception& e);
 

@@ -77,6 +77,12 @@ int main(int argc, char** argv) {
   analyze->add_option("--q", an.q, "LQR state weights on [theta or phi, its rate, tau_f], e.g. 100,1,1");
   analyze->add_option("--r", an.r, "LQR input weight, e.g. 1");
 
+  zmpctl::app::ViewOptions view_opts;
+  auto* view = app.add_subcommand("view", "write one self-contained HTML page (no network needed) to see runs (overlaid) or a comparison: the robot animated, synchronised plots");
+  view->add_option("dirs", view_opts.dirs, "output directories of `zmpctl run` (overlaid), or one of `zmpctl compare`")->required();
+  view->add_option("--out", view_opts.out, "the page to write (default DIR/view.html for one directory)");
+  view->add_flag("--open", view_opts.open, "open the page in a browser (xdg-open)");
+
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
 
@@ -109,6 +115,7 @@ int main(int argc, char** argv) {
     if (*compare) return zmpctl::app::cmd_compare(cmp);
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
+    if (*view) return zmpctl::app::cmd_view(view_opts);
     if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
     return zmpctl::kExitBadInput;
   };

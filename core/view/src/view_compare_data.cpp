@@ -1,0 +1,130 @@
+// A comparison directory for the page (view.hpp): the backends' runs, the verdict table of
+// comparison.json, and per pair and signal A − B against time with the tolerance band, computed
+// again by the compare library from the logs and the <backend>@half self-checks with the band
+// factor comparison.json records (the very numbers compare judged by).
+#include <cmath>
+#include <cstdio>
+
+#include "view_io.hpp"
+#include "zmpctl/compare/compare.hpp"
+#include "zmpctl/error.hpp"
+#include "zmpctl/view/view.hpp"
+
+namespace zmpctl::view {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return std::strtod(buf, nullptr);
+}
+
+std::optional<LogTable> try_log(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    return LogTable::read_csv(file);
+  } catch (const std::exception& e) {
+    throw ConfigError(ConfigIssue{file.string(), "", std::string("cannot read the log: ") + e.what(), "a log.csv of zmpctl run", "",
+                                  "run zmpctl compare again"});
+  }
+}
+
+json optional_json(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return nullptr;
+  try {
+    return read_json_file(file, "summary.json");
+  } catch (const ConfigError&) {
+    return nullptr;
+  }
+}
+
+/// A − B and its band, at most @p max points: per stride the sample farthest outside (or closest
+/// to) its band, so that no exit is lost to the decimation.
+json difference_curve(const compare::PairResult& p, std::size_t max_points) {
+  const std::size_t n = p.t_s.size();
+  const std::size_t stride = n > max_points ? (n + max_points - 1) / max_points : 1;
+  json t = json::array(), d = json::array(), b = json::array();
+  for (std::size_t i = 0; i < n; i += stride) {
+    std::size_t best = i;
+    double worst = -INFINITY;
+    for (std::size_t k = i; k < std::min(n, i + stride); ++k) {
+      const double excess = std::abs(p.diff[k]) - p.band_value[k];
+      if (std::isfinite(excess) && excess > worst) {
+        worst = excess;
+        best = k;
+      }
+    }
+    t.push_back(num(p.t_s[best]));
+    d.push_back(num(p.diff[best]));
+    b.push_back(num(p.band_value[best]));
+  }
+  return {{"a", p.a}, {"b", p.b}, {"signal", p.signal}, {"unit", compare::signal_unit(p.signal)},
+          {"first_exit_t_s", num(p.band.first_exit_t_s)}, {"t", t}, {"diff", d}, {"band", b}, {"stride", stride}};
+}
+
+}  // namespace
+
+json compare_page_data(const fs::path& dir, const Limits& limits) {
+  const fs::path cj = dir / "comparison.json";
+  const json c = read_json_file(cj, "the comparison.json that `zmpctl compare` writes");
+  if (!c.is_object() || !c.contains("backends") || !c["backends"].is_array() || !c.contains("pairs") || !c["pairs"].is_array())
+    throw ConfigError(ConfigIssue{cj.string(), "/backends", "not a comparison of zmpctl compare", "backends and pairs arrays", "",
+                                  "run zmpctl compare again"});
+  compare::Options opt;
+  if (const json::json_pointer p("/rules/band_factor"); c.contains(p) && c[p].is_number()) opt.band_factor = c[p].get<double>();
+
+  json out;
+  out["scenario"] = c.value("scenario", "");
+  out["overrides"] = c.value("overrides", json::array());
+  out["dir"] = dir.string();
+  out["band_factor"] = opt.band_factor;
+  out["runs"] = json::array();
+  std::vector<compare::RunData> runs;
+  for (std::size_t i = 0; i < c["backends"].size(); ++i) {
+    const json& b = c["backends"][i];
+    const std::string name = b.value("name", "");
+    compare::RunData r;
+    r.backend = name;
+    r.dir = dir / name;
+    r.realtime = b.value("realtime", false);
+    r.log = try_log(r.dir / "log.csv");
+    if (!r.log) continue;  // a backend that produced no log: only in the verdict table's notes
+    r.summary = optional_json(r.dir / "summary.json");
+    if (!r.realtime) {
+      r.half_dir = dir / (name + "@half");
+      r.half_log = try_log(r.half_dir / "log.csv");
+      r.half_summary = optional_json(r.half_dir / "summary.json");
+    }
+    out["runs"].push_back(run_data(r.dir, name, limits));
+    runs.push_back(std::move(r));
+  }
+  if (runs.empty())
+    throw ConfigError(ConfigIssue{dir.string(), "", "no backend of this comparison produced a log", "<backend>/log.csv for a backend of comparison.json",
+                                  "", "see the backends' run.log, fix the cause and run zmpctl compare again"});
+  const compare::Comparison cmp = compare::analyse(runs, nullptr, opt);
+  json diffs = json::array();
+  for (const auto& p : cmp.pairs) diffs.push_back(difference_curve(p, limits.max_diff_points));
+  out["differences"] = diffs;
+  // The verdict table as compare wrote it (reference pairs included; their curves are not redrawn).
+  json verdicts = json::array();
+  for (const auto& p : c["pairs"])
+    verdicts.push_back({{"a", p.value("a", "")}, {"b", p.value("b", "")}, {"signal", p.value("signal", "")},
+                        {"unit", p.value("unit", "")}, {"verdict", p.value("verdict", "")},
+                        {"nrms", p.contains("nrms") ? p["nrms"] : json(nullptr)},
+                        {"max_abs", p.contains("max_abs") ? p["max_abs"] : json(nullptr)},
+                        {"first_exit_t_s", p.contains("first_exit_t_s") ? p["first_exit_t_s"] : json(nullptr)},
+                        {"samples_outside_band", p.value("samples_outside_band", 0)}});
+  out["verdicts"] = verdicts;
+  out["notes"] = c.value("notes", json::array());
+  out["triangulation"] = c.value("triangulation", json::array());
+  return out;
+}
+
+}  // namespace zmpctl::view
