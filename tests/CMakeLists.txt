@@ -83,3 +83,16 @@ if(TARGET zmpctl_mujoco)
   endforeach()
 endif()
 zmpctl_discover_tests(zmpctl-analyze-tests LABEL analyze ENVIRONMENT ${ZMPCTL_TEST_ENV})
+
+# The viewer's pages in headless Debian chromium (label browser): zmpctl view on real runs and a
+# comparison, the DOM read back and checked against the C++ kinematics; screenshots into
+# tests/browser/screenshots/ of the build tree.
+find_program(ZMPCTL_CHROMIUM chromium)
+if(ZMPCTL_CHROMIUM)
+  zmpctl_test_suite(zmpctl-browser-tests browser)
+  zmpctl_discover_tests(zmpctl-browser-tests LABEL browser ENVIRONMENT ${ZMPCTL_TEST_ENV} "ZMPCTL_CHROMIUM=${ZMPCTL_CHROMIUM}")
+else()
+  set(reason "browser: skipped: chromium not found (scripts/install-deps.sh installs it)")
+  add_test(NAME "browser" COMMAND ${CMAKE_COMMAND} -E echo "${reason}")
+  set_tests_properties("browser" PROPERTIES LABELS "browser" SKIP_REGULAR_EXPRESSION "skipped:")
+endif()

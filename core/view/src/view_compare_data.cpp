@@ -30,7 +30,7 @@ std::optional<LogTable> try_log(const fs::path& file) {
   try {
     return LogTable::read_csv(file);
   } catch (const std::exception& e) {
-    throw ConfigError(ConfigIssue{file.string(), "", std::string("cannot read the log: ") + e.what(), "a log.csv of zmpctl run", "",
+    throw ConfigError(ConfigIssue{file.string(), "", "cannot read the log", "a log.csv of zmpctl run", e.what(),
                                   "run zmpctl compare again"});
   }
 }
@@ -75,7 +75,7 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
   const fs::path cj = dir / "comparison.json";
   const json c = read_json_file(cj, "the comparison.json that `zmpctl compare` writes");
   if (!c.is_object() || !c.contains("backends") || !c["backends"].is_array() || !c.contains("pairs") || !c["pairs"].is_array())
-    throw ConfigError(ConfigIssue{cj.string(), "/backends", "not a comparison of zmpctl compare", "backends and pairs arrays", "",
+    throw ConfigError(ConfigIssue{cj.string(), "/backends", "not a comparison of zmpctl compare", "backends and pairs arrays", "neither",
                                   "run zmpctl compare again"});
   compare::Options opt;
   if (const json::json_pointer p("/rules/band_factor"); c.contains(p) && c[p].is_number()) opt.band_factor = c[p].get<double>();
@@ -107,7 +107,7 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
   }
   if (runs.empty())
     throw ConfigError(ConfigIssue{dir.string(), "", "no backend of this comparison produced a log", "<backend>/log.csv for a backend of comparison.json",
-                                  "", "see the backends' run.log, fix the cause and run zmpctl compare again"});
+                                  "none", "see the backends' run.log, fix the cause and run zmpctl compare again"});
   const compare::Comparison cmp = compare::analyse(runs, nullptr, opt);
   json diffs = json::array();
   for (const auto& p : cmp.pairs) diffs.push_back(difference_curve(p, limits.max_diff_points));

@@ -14,7 +14,7 @@ DirKind classify(const fs::path& dir) {
   std::error_code ec;
   const auto st = fs::status(dir, ec);
   if (!fs::exists(st))
-    throw ConfigError(ConfigIssue{dir.string(), "", "no such directory", kWhat, "", "check the path"});
+    throw ConfigError(ConfigIssue{dir.string(), "", "no such directory", kWhat, "nothing at this path", "check the path"});
   if (!fs::is_directory(st))
     throw ConfigError(ConfigIssue{dir.string(), "", "not a directory", kWhat, "a file", "give the directory that holds it"});
   if (fs::is_regular_file(dir / "comparison.json", ec)) return DirKind::compare;
@@ -26,7 +26,7 @@ DirKind classify(const fs::path& dir) {
 
 nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits) {
   if (dirs.empty())
-    throw ConfigError(ConfigIssue{"<command line>", "", "no directory given", kWhat, "", "e.g. zmpctl view out/stepping_flat"});
+    throw ConfigError(ConfigIssue{"<command line>", "", "no directory given", kWhat, "none", "e.g. zmpctl view out/stepping_flat"});
   std::vector<DirKind> kinds;
   for (const auto& d : dirs) kinds.push_back(classify(d));
   nlohmann::json page;

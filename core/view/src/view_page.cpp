@@ -108,13 +108,12 @@ std::string render_html(const nlohmann::json& data) {
 void write_page(const std::filesystem::path& file, const std::string& html, const std::string& option) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
-    throw ConfigError(ConfigIssue{file.string(), "", option + " names a directory", "a file name, e.g. view.html", "", "add a file name"});
+    throw ConfigError(ConfigIssue{file.string(), "", option + " names a directory", "a file name, e.g. view.html", "a directory", "add a file name"});
   std::ofstream out(file, std::ios::binary);
   if (out) out << html;
   if (out) out.close();
   if (!out)
-    throw ConfigError(ConfigIssue{file.string(), "", "cannot write the page (" + std::string(std::strerror(errno)) + ")",
-                                  "a writable file", "", "check that its directory exists and is writable, or give another " + option});
+    throw ConfigError(ConfigIssue{file.string(), "", "cannot write the page", "a writable file", std::strerror(errno), "check that its directory exists and is writable, or give another " + option});
 }
 
 }  // namespace zmpctl::view

@@ -92,7 +92,7 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
   const json resolved = read_json_file(config, "the config.resolved.json that `zmpctl run` writes beside log.csv");
   if (!resolved.is_object() || !resolved.contains("robot") || !resolved["robot"].is_object())
     throw ConfigError(ConfigIssue{config.string(), "/robot", "no robot in the resolved configuration", "an object (the robot, inlined by zmpctl run)",
-                                  "", "give the output directory of a `zmpctl run` of this version"});
+                                  "none", "give the output directory of a `zmpctl run` of this version"});
   const RobotModel robot = RobotModel::from_json(resolved["robot"], config.string(), "/robot");
   double slope = 0.0;
   if (const json::json_pointer p("/environment/slope_rad"); resolved.contains(p) && resolved[p].is_number())
@@ -102,7 +102,7 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
   try {
     log = LogTable::read_csv(log_file);
   } catch (const std::exception& e) {
-    throw ConfigError(ConfigIssue{log_file.string(), "", std::string("cannot read the log: ") + e.what(), "a log.csv of `zmpctl run`", "",
+    throw ConfigError(ConfigIssue{log_file.string(), "", "cannot read the log", "a log.csv of `zmpctl run`", e.what(),
                                   "run the scenario again (zmpctl run ... --out " + dir.string() + ")"});
   }
   std::vector<std::string> need = required_columns();
@@ -112,7 +112,7 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
     if (!log.has(c)) missing += (missing.empty() ? "" : ", ") + c;
   if (!missing.empty())
     throw ConfigError(ConfigIssue{log_file.string(), "", "missing log column(s) " + missing, "the columns of a zmpctl log: t, phase, support, cop, cop_ref, phi, com_x and q.<joint> for every joint of " + robot.name(),
-                                  "", "give the output directory of `zmpctl run` whose config.resolved.json matches this log"});
+                                  std::to_string(log.names().size()) + " columns without them", "give the output directory of `zmpctl run` whose config.resolved.json matches this log"});
   if (log.rows() == 0)
     throw ConfigError(ConfigIssue{log_file.string(), "", "the log has no rows", "at least one logged sample", "a header only",
                                   "run the scenario for longer than one log period"});

@@ -141,7 +141,7 @@
 
   // ---------------------------------------------------------------- scene
   var main = el('div', { 'class': 'main' });
-  var left = el('div', { 'class': 'left' });
+  var left = el('div', { 'class': data.kind === 'compare' ? 'left' : 'left sticky' });
   var W = 560, H = 420;
   var scene = svg('svg', { 'class': 'scene', width: W, height: H, viewBox: '0 0 ' + W + ' ' + H });
   left.appendChild(scene);
@@ -335,7 +335,7 @@
     var r0 = runs[0], ctx = u.ctx, top = u.bbox.top, h = u.bbox.height;
     ctx.save();
     r0.supports.forEach(function (s) {
-      if (s.name !== 'left' && s.name !== 'right' && s.name !== 'single') return;
+      if (s.name !== 'left' && s.name !== 'right') return;  // single support of a biped (a one-foot robot is always on its foot)
       var x0 = u.valToPos(s.t0_s, 'x', true), x1 = u.valToPos(s.t1_s, 'x', true);
       ctx.fillStyle = s.name === 'right' ? 'rgba(214,39,40,0.09)' : 'rgba(31,119,180,0.10)';
       ctx.fillRect(x0, top, x1 - x0, h);
@@ -418,7 +418,7 @@
     if (!tables.length) return null;
     var holder = el('div', { 'class': 'chart', 'data-chart': title });
     parent.appendChild(holder);
-    var u = new uPlot(chartOpts(title, unit, series, width || 620, 170), uPlot.join(tables), holder);
+    var u = new uPlot(chartOpts(title, unit, series, width || 620, 150), uPlot.join(tables), holder);
     charts.push(u);
     return u;
   }
@@ -480,7 +480,7 @@
           { label: 'A − B', stroke: '#222', width: 1.5, value: function (u, v) { return fmt(v, 4); } },
           { label: '+band', stroke: 'rgba(44,160,44,0.7)', width: 1, value: function (u, v) { return fmt(v, 3); } },
           { label: '−band', stroke: 'rgba(44,160,44,0.7)', width: 1, value: function (u, v) { return fmt(v, 3); } }
-        ], 620, 160, { bands: [{ series: [2, 3], fill: 'rgba(44,160,44,0.15)' }] }), [d.t, d.diff, d.band, lo], holder);
+        ], 540, 150, { bands: [{ series: [2, 3], fill: 'rgba(44,160,44,0.15)' }] }), [d.t, d.diff, d.band, lo], holder);
         charts.push(u);
         diffCharts.push(u);
         u.setScale('x', { min: charts[0].scales.x.min, max: charts[0].scales.x.max });
@@ -514,7 +514,7 @@
       c.notes.forEach(function (n) { ul.appendChild(el('li', null, n)); });
       sec.appendChild(ul);
     }
-    app.appendChild(sec);
+    left.appendChild(sec);  // under the scene, beside the plots
   }
   (pages[data.kind] || function () { throw new Error('unknown page kind ' + data.kind); })();
 

@@ -1,0 +1,298 @@
+// The viewer's pages in a real browser (headless Debian chromium): `zmpctl view` on the outputs
+// of real `zmpctl run` and `zmpctl compare` runs (short scenarios), the page loaded at #t=T, and
+// the DOM it built read back. The drawn robot is checked against the project's C++ kinematics
+// (zmpctl::forward_kinematics) applied to the log's q.* at the shown sample and the robot of
+// config.resolved.json — not against the page's own JavaScript. Screenshots of a run page and a
+// compare page are written to the build tree (tests/browser/screenshots/).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "browser.hpp"
+#include "test_support.hpp"
+#include "zmpctl/host/log_table.hpp"
+#include "zmpctl/kinematics.hpp"
+#include "zmpctl/model.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using zmpctl::test::browser::Element;
+using zmpctl::test::browser::elements;
+
+std::string zmpctl_bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
+}
+std::string scenario(const std::string& name) { return zmpctl::test::source_path("configs/scenarios/" + name).string(); }
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `zmpctl ARGS...` without a shell; fails the test unless it exits 0 (or 4 for a run: a short
+/// run reaches its end without meeting the scenario's success checks, which need the whole run).
+void run_zmpctl(std::vector<std::string> args) {
+  const bool run = args.front() == "run";
+  args.insert(args.begin(), zmpctl_bin());
+  std::string output;
+  const int rc = zmpctl::test::run_argv(args, &output);
+  INFO(output);
+  REQUIRE((rc == 0 || (run && rc == 4)));
+}
+
+fs::path screenshot_dir() {
+  const fs::path d = zmpctl::test::binary_path("tests/browser/screenshots");
+  fs::create_directories(d);
+  return d;
+}
+
+/// The page finished (data-ready="1") and reported no error (no window.onerror, no console.error).
+void check_ready_without_errors(const std::string& dom) {
+  const auto html = elements(dom, "html");
+  REQUIRE(html.size() == 1);
+  CHECK(html[0].at("data-ready") == "1");
+  INFO("errors reported by the page: " << zmpctl::test::browser::element_text(dom, "pre", "zmpctl-errors"));
+  CHECK(html[0].at("data-errors") == "0");
+}
+
+struct RobotGroup {
+  Element g;
+  std::vector<Element> joints, cells, cops, coms;
+};
+
+/// The document without the text of its scripts (the page's own code, uPlot, the data), so that
+/// only elements are searched.
+std::string without_scripts(const std::string& dom) {
+  std::string out;
+  std::size_t p = 0;
+  for (std::size_t s = dom.find("<script", p); s != std::string::npos; s = dom.find("<script", p)) {
+    out += dom.substr(p, s - p);
+    const std::size_t e = dom.find("</script>", s);
+    if (e == std::string::npos) return out;
+    p = e + 9;
+  }
+  return out + dom.substr(p);
+}
+
+/// The <g class="robot"> groups of the scene, each with the joint and cell circles inside it.
+std::vector<RobotGroup> robot_groups(const std::string& dom_with_scripts) {
+  const std::string dom = without_scripts(dom_with_scripts);
+  std::vector<RobotGroup> out;
+  for (const auto& g : elements(dom, "g"))
+    if (g.has("class") && g.at("class") == "robot") out.push_back({g, {}, {}, {}, {}});
+  auto owner = [&](std::size_t offset) -> RobotGroup* {
+    RobotGroup* o = nullptr;
+    for (auto& r : out)
+      if (r.g.offset < offset) o = &r;
+    return o;
+  };
+  for (const auto& c : elements(dom, "circle")) {
+    RobotGroup* r = owner(c.offset);
+    if (!r || !c.has("class")) continue;
+    if (c.at("class") == "joint") r->joints.push_back(c);
+    if (c.at("class") == "cell") r->cells.push_back(c);
+    if (c.at("class") == "com") r->coms.push_back(c);
+  }
+  for (const auto& p : elements(dom, "polygon")) {
+    RobotGroup* r = owner(p.offset);
+    if (r && p.has("class") && p.at("class") == "cop") r->cops.push_back(p);
+  }
+  return out;
+}
+
+/// Where the page must have drawn run @p dir at the shown sample, computed here from log.csv and
+/// config.resolved.json with the C++ kinematics, and compared with the DOM: the shown sample is
+/// the last one at or before @p t_requested (at most one embedded stride before it); every joint
+/// and load cell within 1e-6 m in the ground frame and within one pixel on the screen, by the
+/// transform the group states (scale, origin, rotation by the slope); the CoP marker's tip at the
+/// log's cop on the ground.
+void check_robot(const RobotGroup& rg, const fs::path& dir, double t_requested) {
+  const nlohmann::json resolved = nlohmann::json::parse(read_file(dir / "config.resolved.json"));
+  const zmpctl::RobotModel robot = zmpctl::RobotModel::from_json(resolved["robot"], (dir / "config.resolved.json").string(), "/robot");
+  const zmpctl::LogTable log = zmpctl::LogTable::read_csv(dir / "log.csv");
+  const auto& t = log.values("t");
+  const double shown = rg.g.num("data-t");
+  std::size_t row = log.rows();
+  for (std::size_t i = 0; i < log.rows(); ++i)
+    if (std::abs(t[i] - shown) < 1e-9) row = i;
+  INFO("run " << dir.string() << ", shown t = " << shown << ", requested " << t_requested);
+  REQUIRE(row < log.rows());
+  const double log_dt = t[1] - t[0];
+  CHECK(shown <= t_requested + 1e-9);
+  CHECK(t_requested - shown < 2.0 * log_dt + 1e-9);  // not decimated here: the page shows the log's own row
+
+  // The link at its reference pose: the stance foot in single support, else the initial base link.
+  const std::string support = log.text("support")[row];
+  std::size_t base = robot.root_link();
+  if (resolved.contains("initial") && resolved["initial"].contains("base_link"))
+    base = robot.link_index(resolved["initial"]["base_link"].get<std::string>());
+  for (const auto& f : robot.feet())
+    if ((f.side == zmpctl::Side::left && support == "left") || (f.side == zmpctl::Side::right && support == "right")) base = f.link;
+  CHECK(rg.g.at("data-base") == robot.links()[base].name);
+  std::vector<double> theta;
+  for (const auto& j : robot.joints()) theta.push_back(log.values("q." + j.name)[row]);
+  zmpctl::LinkPoses poses{};
+  zmpctl::forward_kinematics(robot, base, zmpctl::Pose2{}, theta, poses);
+
+  const double s = rg.g.num("data-scale"), ox = rg.g.num("data-ox"), oy = rg.g.num("data-oy"), rot = rg.g.num("data-rot");
+  double slope = 0.0;
+  if (resolved.contains("environment") && resolved["environment"].contains("slope_rad"))
+    slope = resolved["environment"]["slope_rad"].get<double>();
+  CHECK(rot == doctest::Approx(slope).epsilon(1e-12));
+  CHECK(s > 100.0);  // a robot of some 0.3 m is drawn at least 30 px tall
+  auto check_point = [&](const Element& e, zmpctl::Vec2 w) {
+    INFO(e.tag << " " << (e.has("data-joint") ? e.at("data-joint") : e.at("data-cell")));
+    CHECK(std::abs(e.num("data-wx") - w.x) < 1e-6);
+    CHECK(std::abs(e.num("data-wy") - w.y) < 1e-6);
+    const double px = ox + s * (std::cos(rot) * w.x - std::sin(rot) * w.y);
+    const double py = oy - s * (std::sin(rot) * w.x + std::cos(rot) * w.y);
+    CHECK(std::abs(e.num("cx") - px) < 1.0);
+    CHECK(std::abs(e.num("cy") - py) < 1.0);
+  };
+  REQUIRE(rg.joints.size() == robot.joints().size());
+  for (std::size_t j = 0; j < robot.joints().size(); ++j) {
+    CHECK(rg.joints[j].at("data-joint") == robot.joints()[j].name);
+    const auto& jt = robot.joints()[j];
+    check_point(rg.joints[j], poses[jt.child].apply(jt.anchor_m));
+  }
+  REQUIRE(rg.cells.size() == robot.load_cells().size());
+  for (std::size_t c = 0; c < robot.load_cells().size(); ++c) {
+    const auto& cell = robot.load_cells()[c];
+    check_point(rg.cells[c], poses[cell.link].apply(cell.position_m));
+  }
+  // The centre of mass (the single-link robot's rod ends there): zmpctl::center_of_mass.
+  const zmpctl::Vec2 com = zmpctl::center_of_mass(robot, poses);
+  REQUIRE(rg.coms.size() == 1);
+  CHECK(std::abs(rg.coms[0].num("data-wx") - com.x) < 1e-6);
+  CHECK(std::abs(rg.coms[0].num("data-wy") - com.y) < 1e-6);
+  CHECK(std::abs(rg.coms[0].num("cx") - (ox + s * (std::cos(rot) * com.x - std::sin(rot) * com.y))) < 1.0);
+  CHECK(std::abs(rg.coms[0].num("cy") - (oy - s * (std::sin(rot) * com.x + std::cos(rot) * com.y))) < 1.0);
+  // The CoP marker's tip: x = (midpoint of the ankles) + cop on the ground line (docs/conventions.md).
+  const double cop = log.values("cop")[row];
+  if (std::isfinite(cop)) {
+    REQUIRE(rg.cops.size() == 1);
+    double mid = 0.0;
+    for (const auto& f : robot.feet()) mid += robot.joints()[f.ankle_joint].anchor_m.x / static_cast<double>(robot.feet().size());
+    const std::string pts = rg.cops[0].at("points");
+    const double tip_x = std::strtod(pts.c_str(), nullptr);
+    const double tip_y = std::strtod(pts.substr(pts.find(',') + 1).c_str(), nullptr);
+    CHECK(std::abs(tip_x - (ox + s * std::cos(rot) * (mid + cop))) < 1.0);
+    CHECK(std::abs(tip_y - (oy - s * std::sin(rot) * (mid + cop))) < 1.0);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("view: stepping flat and on 0.2 rad overlaid; at #t=T both robots drawn where the C++ kinematics puts them") {
+  const fs::path dir = zmpctl::test::temp_dir("view-stepping");
+  // 7.5 s: the weight shift to the left and the start of single support on the left foot.
+  run_zmpctl({"run", scenario("stepping.json"), "--set", "run.duration_s=7.5", "--out", (dir / "flat").string()});
+  run_zmpctl({"run", scenario("stepping.json"), "--set", "run.duration_s=7.5", "--set", "environment.slope_rad=0.2", "--out",
+          (dir / "slope0.2").string()});
+  const fs::path page = dir / "view.html";
+  run_zmpctl({"view", (dir / "flat").string(), (dir / "slope0.2").string(), "--out", page.string()});
+  const std::string html = read_file(page);
+  CHECK(html.find("uPlot") != std::string::npos);          // the charting library is inlined ...
+  CHECK(html.find("<script src") == std::string::npos);    // ... and nothing is fetched
+  CHECK(html.find("<link ") == std::string::npos);
+
+  for (const double T : {0.0, 3.005, 7.2}) {
+    CAPTURE(T);
+    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(page, "#t=" + std::to_string(T), dir / "chromium.log"));
+    check_ready_without_errors(dom);
+    const auto groups = robot_groups(dom);
+    REQUIRE(groups.size() == 2);
+    check_robot(groups[0], dir / "flat", T);
+    check_robot(groups[1], dir / "slope0.2", T);
+    // Five synchronised plots (CoP, phi, CoM x, torques, forces), each with its time cursor.
+    std::size_t charts = 0;
+    for (const auto& d : elements(dom, "div"))
+      if (d.has("class") && d.at("class") == "chart") ++charts;
+    CHECK(charts == 5);
+  }
+  zmpctl::test::browser::screenshot(page, "#t=7.2", screenshot_dir() / "view-run.png", 1300, 1060);
+  CHECK(fs::file_size(screenshot_dir() / "view-run.png") > 10000);
+}
+
+TEST_CASE("view: the single-link robot on 0.2 rad, one run dir, default --out DIR/view.html") {
+  const fs::path dir = zmpctl::test::temp_dir("view-balance") / "balance";
+  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=1", "--set", "environment.slope_rad=0.2", "--out", dir.string()});
+  run_zmpctl({"view", dir.string()});
+  REQUIRE(fs::exists(dir / "view.html"));
+  const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / "view.html", "#t=0.5", dir.parent_path() / "chromium.log"));
+  check_ready_without_errors(dom);
+  const auto groups = robot_groups(dom);
+  REQUIRE(groups.size() == 1);
+  check_robot(groups[0], dir, 0.5);
+}
+
+TEST_CASE("view: a comparison page: engines ghosted, each drawn by the C++ kinematics; difference plots; verdict links") {
+  const fs::path dir = zmpctl::test::temp_dir("view-compare") / "cmp";
+  run_zmpctl({"compare", scenario("balance.json"), "--backends", "ode,simbody", "--set", "run.duration_s=1", "--out", dir.string()});
+  // compare wrote its report.html through the viewer
+  REQUIRE(fs::exists(dir / "report.html"));
+  run_zmpctl({"view", dir.string(), "--out", (dir / "view.html").string()});
+  const nlohmann::json c = nlohmann::json::parse(read_file(dir / "comparison.json"));
+  for (const char* name : {"report.html", "view.html"}) {
+    CAPTURE(name);
+    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / name, "#t=0.4", dir.parent_path() / "chromium.log"));
+    check_ready_without_errors(dom);
+    const auto groups = robot_groups(dom);
+    REQUIRE(groups.size() == 2);
+    check_robot(groups[0], dir / "ode", 0.4);
+    check_robot(groups[1], dir / "simbody", 0.4);
+    // One verdict row per pair of comparison.json; a link to the first divergence for each pair that left its band.
+    std::size_t rows = 0, links = 0, disagree = 0;
+    for (const auto& tr : elements(dom, "tr"))
+      rows += tr.has("class") && (tr.at("class") == "agree" || tr.at("class") == "disagree") ? 1 : 0;
+    for (const auto& p : c["pairs"]) disagree += p["verdict"] == "disagree" ? 1 : 0;
+    for (const auto& a : elements(dom, "a"))
+      if (a.has("class") && a.at("class") == "jump") {
+        ++links;
+        CHECK(a.at("href").rfind("#t=", 0) == 0);
+      }
+    CHECK(rows == c["pairs"].size());
+    CHECK(links == disagree);
+    // The cop difference of ode vs simbody is drawn (one plot per pair of the chosen signal).
+    std::size_t diff_plots = 0;
+    for (const auto& d : elements(dom, "div"))
+      if (d.has("data-pair") && d.at("data-signal") == "cop") ++diff_plots;
+    CHECK(diff_plots == 1);
+  }
+  zmpctl::test::browser::screenshot(dir / "report.html", "#t=0.4", screenshot_dir() / "view-compare.png", 1300, 1500);
+  CHECK(fs::file_size(screenshot_dir() / "view-compare.png") > 10000);
+}
+
+TEST_CASE("view: hostile text in a run directory's name and the scenario description is shown as text, never run") {
+  // A directory name cannot hold '/', so the full "</script>" goes into the description.
+  const std::string name = "run\"<img src=x onerror=\"document.documentElement.dataset.pwned=1\"><script>alert(1)<\\script>";
+  const std::string description =
+      "</script><script>alert(1);document.documentElement.dataset.pwned=2</script>\" ' & <b>bold</b>";
+  const fs::path base = zmpctl::test::temp_dir("view-hostile");
+  const fs::path dir = base / name;
+  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.3", "--set", "description=" + description, "--out", dir.string()});
+  const fs::path page = base / "hostile.html";
+  run_zmpctl({"view", dir.string(), "--out", page.string()});
+  const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(page, "#t=0.1", base / "chromium.log"));
+  check_ready_without_errors(dom);
+  CHECK(elements(dom, "html")[0].has("data-pwned") == false);  // neither payload ran
+  CHECK(elements(dom, "img").empty());                          // no element was made from the text
+  // The texts are in the document, literally (serialised as text: &lt;script&gt;…).
+  std::string label, desc;
+  for (const auto& e : elements(dom, "b"))
+    if (e.has("class") && e.at("class") == "label") label = dom.substr(dom.find('>', e.offset) + 1, dom.find("</b>", e.offset) - dom.find('>', e.offset) - 1);
+  CHECK(label == "run\"&lt;img src=x onerror=\"document.documentElement.dataset.pwned=1\"&gt;&lt;script&gt;alert(1)&lt;\\script&gt;");
+  CHECK(dom.find("&lt;/script&gt;&lt;script&gt;alert(1);document.documentElement.dataset.pwned=2&lt;/script&gt;\" ' &amp; &lt;b&gt;bold&lt;/b&gt;") !=
+        std::string::npos);
+  const auto groups = robot_groups(dom);
+  REQUIRE(groups.size() == 1);
+  check_robot(groups[0], dir, 0.1);
+}

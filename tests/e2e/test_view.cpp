@@ -1,0 +1,112 @@
+// `zmpctl view` end to end without a browser: what it refuses (exit 2, naming the path and the
+// fix) and what the page it writes holds (self-contained; the log's rows). The pages in a real
+// browser: tests/browser.
+#include <doctest/doctest.h>
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "test_support.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string zmpctl_bin() {
+  const char* b = std::getenv("ZMPCTL_BIN");
+  return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
+}
+int run_zmpctl(std::vector<std::string> args, std::string& output) {
+  args.insert(args.begin(), zmpctl_bin());
+  return zmpctl::test::run_argv(args, &output);
+}
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A short real run, made once for the cases below.
+const fs::path& short_run() {
+  static const fs::path dir = [] {
+    const fs::path d = zmpctl::test::temp_dir("view-e2e-run") / "balance";
+    std::string out;
+    const int rc = run_zmpctl({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set",
+                           "run.duration_s=0.5", "--out", d.string()},
+                          out);
+    if (rc != 0 && rc != 4) throw std::runtime_error("zmpctl run failed: " + out);  // 4: short of its success checks
+    return d;
+  }();
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("view: a path that is no run or compare directory: exit 2, naming it and the fix") {
+  const fs::path base = zmpctl::test::temp_dir("view-bad");
+  std::string out;
+  CHECK(run_zmpctl({"view", (base / "nope").string()}, out) == 2);
+  CHECK(out.find((base / "nope").string() + ": /: no such directory") != std::string::npos);
+  fs::create_directories(base / "empty");
+  CHECK(run_zmpctl({"view", (base / "empty").string()}, out) == 2);
+  CHECK(out.find((base / "empty").string() + ": /: neither a run nor a comparison directory") != std::string::npos);
+  CHECK(out.find("give the --out directory of zmpctl run or zmpctl compare") != std::string::npos);
+  std::ofstream(base / "file.txt") << "x";
+  CHECK(run_zmpctl({"view", (base / "file.txt").string()}, out) == 2);
+  CHECK(out.find("not a directory") != std::string::npos);
+}
+
+TEST_CASE("view: a log without the columns the viewer needs, or without its resolved config: exit 2 naming the file") {
+  const fs::path base = zmpctl::test::temp_dir("view-cols");
+  std::string out;
+  fs::copy(short_run(), base / "run", fs::copy_options::recursive);
+  // drop the cop column
+  std::ifstream in(short_run() / "log.csv");
+  std::ofstream cut(base / "run" / "log.csv");
+  std::string line;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell, row;
+    for (int c = 0; std::getline(ss, cell, ','); ++c)
+      if (c != 3) row += (row.empty() ? "" : ",") + cell;
+    cut << row << '\n';
+  }
+  cut.close();
+  CHECK(run_zmpctl({"view", (base / "run").string()}, out) == 2);
+  CHECK(out.find((base / "run" / "log.csv").string() + ": /: missing log column(s) cop") != std::string::npos);
+  fs::remove(base / "run" / "config.resolved.json");
+  CHECK(run_zmpctl({"view", (base / "run").string()}, out) == 2);
+  CHECK(out.find((base / "run" / "config.resolved.json").string() + ": /: missing file") != std::string::npos);
+}
+
+TEST_CASE("view: an unwritable --out, or several directories without --out: exit 2 with the fix") {
+  std::string out;
+  CHECK(run_zmpctl({"view", short_run().string(), "--out", "/nonexistent-dir/x/view.html"}, out) == 2);
+  CHECK(out.find("/nonexistent-dir/x/view.html: /: cannot write the page; expected a writable file, found No such file or directory") != std::string::npos);
+  CHECK(out.find("check that its directory exists and is writable") != std::string::npos);
+  CHECK(run_zmpctl({"view", short_run().string(), short_run().string()}, out) == 2);
+  CHECK(out.find("--out: needed with more than one directory") != std::string::npos);
+}
+
+TEST_CASE("view: the page is one self-contained file holding every logged row of a short run") {
+  std::string out;
+  const fs::path page = short_run().parent_path() / "page.html";
+  REQUIRE(run_zmpctl({"view", short_run().string(), "--out", page.string()}, out) == 0);
+  const std::string html = read_file(page);
+  CHECK(html.find("<script src") == std::string::npos);
+  CHECK(html.find("<link") == std::string::npos);
+  CHECK(html.find("src=\"http") == std::string::npos);   // no external resource
+  CHECK(html.find("url(http") == std::string::npos);
+  CHECK(html.find("@import") == std::string::npos);
+  CHECK(html.find("uPlot") != std::string::npos);
+  // 0.5 s logged every 10 ms: the rows of the log, undecimated (a stride of 1).
+  std::ifstream in(short_run() / "log.csv");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  CHECK(html.find("\"rows_in_log\":" + std::to_string(rows - 1)) != std::string::npos);
+  CHECK(html.find("\"stride\":1") != std::string::npos);
+}
