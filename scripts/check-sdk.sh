@@ -19,8 +19,11 @@ test -f "$prefix/share/zmpctl/configs/scenarios/stepping.json"
 if [ -d "$prefix/include/zmpctl/host" ]; then echo "check-sdk: host headers were installed" >&2; exit 1; fi
 # The installed zmpctl carries the viewer (uPlot embedded; its licence installed beside the docs).
 test -f "$prefix/share/doc/zmpctl/uPlot.LICENSE"
+rc=0
 "$prefix/bin/zmpctl" run "$prefix/share/zmpctl/configs/scenarios/balance.json" --set run.duration_s=0.2 \
-  --out "$work/view-run" > "$work/view-run.log"
+  --out "$work/view-run" > "$work/view-run.log" 2>&1 || rc=$?
+# 4: ran to its end, short of the scenario's success checks (they need the whole run)
+[ "$rc" -eq 0 ] || [ "$rc" -eq 4 ] || { cat "$work/view-run.log"; exit 1; }
 "$prefix/bin/zmpctl" view "$work/view-run" >> "$work/view-run.log"
 grep -q "uPlot" "$work/view-run/view.html" \
   || { echo "check-sdk: the installed zmpctl view wrote a page without uPlot" >&2; exit 1; }
