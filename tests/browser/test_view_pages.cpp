@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -266,6 +267,26 @@ TEST_CASE("view: a comparison page: engines ghosted, each drawn by the C++ kinem
     for (const auto& d : elements(dom, "div"))
       if (d.has("data-pair") && d.at("data-signal") == "cop") ++diff_plots;
     CHECK(diff_plots == 1);
+  }
+  // A verdict link (#t=<first exit>&signal=<signal>) opens the page at that time with that signal's differences.
+  const nlohmann::json* first_disagree = nullptr;
+  for (const auto& p : c["pairs"])
+    if (p["verdict"] == "disagree" && !first_disagree) first_disagree = &p;
+  if (first_disagree) {
+    const double t_exit = (*first_disagree)["first_exit_t_s"].get<double>();
+    const std::string signal = (*first_disagree)["signal"].get<std::string>();
+    char fragment[128];
+    std::snprintf(fragment, sizeof fragment, "#t=%.17g&signal=%s", t_exit, signal.c_str());
+    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / "report.html", fragment, dir.parent_path() / "chromium.log"));
+    check_ready_without_errors(dom);
+    const auto groups = robot_groups(dom);
+    REQUIRE(groups.size() == 2);
+    check_robot(groups[0], dir / "ode", t_exit);
+    std::size_t shown = 0, other = 0;
+    for (const auto& d : elements(dom, "div"))
+      if (d.has("data-pair")) (d.at("data-signal") == signal ? shown : other) += 1;
+    CHECK(shown == 1);
+    CHECK(other == 0);
   }
   zmpctl::test::browser::screenshot(dir / "report.html", "#t=0.4", screenshot_dir() / "view-compare.png", 1300, 1500);
   CHECK(fs::file_size(screenshot_dir() / "view-compare.png") > 10000);
