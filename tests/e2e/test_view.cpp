@@ -9,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "test_support.hpp"
 
 namespace {
@@ -109,4 +111,29 @@ TEST_CASE("view: the page is one self-contained file holding every logged row of
   for (std::string line; std::getline(in, line);) ++rows;
   CHECK(html.find("\"rows_in_log\":" + std::to_string(rows - 1)) != std::string::npos);
   CHECK(html.find("\"stride\":1") != std::string::npos);
+}
+
+TEST_CASE("view: a log longer than 8000 rows is decimated to every k-th row, k = ceil(rows/8000), the last row kept") {
+  // balance.json logged every 1 ms for 9 s: 9000 rows, k = 2, rows 0, 2, ..., 8998 and 8999.
+  const fs::path dir = zmpctl::test::temp_dir("view-decimate") / "long";
+  std::string out;
+  const int rc = run_zmpctl({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set", "run.duration_s=9",
+                             "--set", "run.log_every=1", "--out", dir.string()},
+                            out);
+  REQUIRE((rc == 0 || rc == 4));
+  REQUIRE(run_zmpctl({"view", dir.string()}, out) == 0);
+  const std::string html = read_file(dir / "view.html");
+  const std::string open = "<script type=\"application/json\" id=\"zmpctl-data\">";
+  const std::size_t a = html.find(open);
+  REQUIRE(a != std::string::npos);
+  const std::size_t b = html.find("</script>", a);
+  const nlohmann::json data = nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+  const auto& run = data["runs"][0];
+  CHECK(run["rows_in_log"] == 9000);
+  CHECK(run["stride"] == 2);
+  const auto& t = run["columns"]["t"];
+  REQUIRE(t.size() == 4501);
+  CHECK(t[1].get<double>() == doctest::Approx(0.002));
+  CHECK(t[4500].get<double>() == doctest::Approx(8.999));  // the last logged row
+  CHECK(run["columns"]["q.ankle"].size() == 4501);
 }
