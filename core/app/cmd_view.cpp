@@ -30,7 +30,7 @@ int cmd_view(const ViewOptions& o) {
                    "e.g. --out out/view.html\n";
       return kExitBadInput;
     }
-    view::write_page(out, view::render_html(data), o.out.empty() ? "--out" : "--out");
+    view::write_page(out, view::render_html(data), "--out");
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }

@@ -23,11 +23,12 @@ std::string quote(const std::string& s) {
 /// services, no GPU.
 std::string command(const std::string& what, const fs::path& page, const std::string& fragment) {
   const fs::path profile = temp_dir("chromium-profile");
-  return chromium() + " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
-                      "--disable-background-networking --disable-component-update --disable-sync "
-                      "--disable-extensions --allow-file-access-from-files --virtual-time-budget=15000 "
-                      "--user-data-dir=" + quote(profile.string()) + " " + what + " " +
-         quote("file://" + fs::absolute(page).string() + fragment);
+  return chromium() +
+         " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+         "--disable-background-networking --disable-component-update --disable-sync "
+         "--disable-extensions --allow-file-access-from-files --virtual-time-budget=15000 "
+         "--user-data-dir=" +
+         quote(profile.string()) + " " + what + " " + quote("file://" + fs::absolute(page).string() + fragment);
 }
 
 std::string read_all(const fs::path& p) {
@@ -70,8 +71,8 @@ std::string chromium() {
 
 std::string dump_dom(const fs::path& page, const std::string& fragment, const fs::path& log) {
   const fs::path out = log.parent_path() / (log.stem().string() + ".dom.html");
-  const std::string cmd = "{ " + command("--dump-dom", page, fragment) + " > " + quote(out.string()) + " 2> " +
-                          quote(log.string()) + "; }";
+  const std::string cmd =
+      "{ " + command("--dump-dom", page, fragment) + " > " + quote(out.string()) + " 2> " + quote(log.string()) + "; }";
   std::string output;
   const int rc = run_command(cmd, &output);
   const std::string dom = read_all(out);
@@ -83,13 +84,14 @@ std::string dump_dom(const fs::path& page, const std::string& fragment, const fs
 void screenshot(const fs::path& page, const std::string& fragment, const fs::path& png, int width, int height) {
   fs::remove(png);
   const std::string cmd = "{ " +
-                          command("--hide-scrollbars --window-size=" + std::to_string(width) + "," + std::to_string(height) +
-                                      " --screenshot=" + quote(png.string()),
+                          command("--hide-scrollbars --window-size=" + std::to_string(width) + "," +
+                                      std::to_string(height) + " --screenshot=" + quote(png.string()),
                                   page, fragment) +
                           " > /dev/null 2>&1; }";
   std::string output;
   const int rc = run_command(cmd, &output);
-  if (rc != 0 || !fs::exists(png)) throw std::runtime_error("chromium --screenshot failed (exit " + std::to_string(rc) + ")");
+  if (rc != 0 || !fs::exists(png))
+    throw std::runtime_error("chromium --screenshot failed (exit " + std::to_string(rc) + ")");
 }
 
 const std::string& Element::at(const std::string& a) const {

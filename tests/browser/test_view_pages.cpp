@@ -30,7 +30,9 @@ std::string zmpctl_bin() {
   const char* b = std::getenv("ZMPCTL_BIN");
   return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
 }
-std::string scenario(const std::string& name) { return zmpctl::test::source_path("configs/scenarios/" + name).string(); }
+std::string scenario(const std::string& name) {
+  return zmpctl::test::source_path("configs/scenarios/" + name).string();
+}
 std::string read_file(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -117,7 +119,8 @@ std::vector<RobotGroup> robot_groups(const std::string& dom_with_scripts) {
 /// log's cop on the ground.
 void check_robot(const RobotGroup& rg, const fs::path& dir, double t_requested) {
   const nlohmann::json resolved = nlohmann::json::parse(read_file(dir / "config.resolved.json"));
-  const zmpctl::RobotModel robot = zmpctl::RobotModel::from_json(resolved["robot"], (dir / "config.resolved.json").string(), "/robot");
+  const zmpctl::RobotModel robot =
+      zmpctl::RobotModel::from_json(resolved["robot"], (dir / "config.resolved.json").string(), "/robot");
   const zmpctl::LogTable log = zmpctl::LogTable::read_csv(dir / "log.csv");
   const auto& t = log.values("t");
   const double shown = rg.g.num("data-t");
@@ -136,14 +139,16 @@ void check_robot(const RobotGroup& rg, const fs::path& dir, double t_requested) 
   if (resolved.contains("initial") && resolved["initial"].contains("base_link"))
     base = robot.link_index(resolved["initial"]["base_link"].get<std::string>());
   for (const auto& f : robot.feet())
-    if ((f.side == zmpctl::Side::left && support == "left") || (f.side == zmpctl::Side::right && support == "right")) base = f.link;
+    if ((f.side == zmpctl::Side::left && support == "left") || (f.side == zmpctl::Side::right && support == "right"))
+      base = f.link;
   CHECK(rg.g.at("data-base") == robot.links()[base].name);
   std::vector<double> theta;
   for (const auto& j : robot.joints()) theta.push_back(log.values("q." + j.name)[row]);
   zmpctl::LinkPoses poses{};
   zmpctl::forward_kinematics(robot, base, zmpctl::Pose2{}, theta, poses);
 
-  const double s = rg.g.num("data-scale"), ox = rg.g.num("data-ox"), oy = rg.g.num("data-oy"), rot = rg.g.num("data-rot");
+  const double s = rg.g.num("data-scale"), ox = rg.g.num("data-ox"), oy = rg.g.num("data-oy"),
+               rot = rg.g.num("data-rot");
   double slope = 0.0;
   if (resolved.contains("environment") && resolved["environment"].contains("slope_rad"))
     slope = resolved["environment"]["slope_rad"].get<double>();
@@ -181,7 +186,8 @@ void check_robot(const RobotGroup& rg, const fs::path& dir, double t_requested) 
   if (std::isfinite(cop)) {
     REQUIRE(rg.cops.size() == 1);
     double mid = 0.0;
-    for (const auto& f : robot.feet()) mid += robot.joints()[f.ankle_joint].anchor_m.x / static_cast<double>(robot.feet().size());
+    for (const auto& f : robot.feet())
+      mid += robot.joints()[f.ankle_joint].anchor_m.x / static_cast<double>(robot.feet().size());
     const std::string pts = rg.cops[0].at("points");
     const double tip_x = std::strtod(pts.c_str(), nullptr);
     const double tip_y = std::strtod(pts.substr(pts.find(',') + 1).c_str(), nullptr);
@@ -196,18 +202,19 @@ TEST_CASE("view: stepping flat and on 0.2 rad overlaid; at #t=T both robots draw
   const fs::path dir = zmpctl::test::temp_dir("view-stepping");
   // 7.5 s: the weight shift to the left and the start of single support on the left foot.
   run_zmpctl({"run", scenario("stepping.json"), "--set", "run.duration_s=7.5", "--out", (dir / "flat").string()});
-  run_zmpctl({"run", scenario("stepping.json"), "--set", "run.duration_s=7.5", "--set", "environment.slope_rad=0.2", "--out",
-          (dir / "slope0.2").string()});
+  run_zmpctl({"run", scenario("stepping.json"), "--set", "run.duration_s=7.5", "--set", "environment.slope_rad=0.2",
+              "--out", (dir / "slope0.2").string()});
   const fs::path page = dir / "view.html";
   run_zmpctl({"view", (dir / "flat").string(), (dir / "slope0.2").string(), "--out", page.string()});
   const std::string html = read_file(page);
-  CHECK(html.find("uPlot") != std::string::npos);          // the charting library is inlined ...
-  CHECK(html.find("<script src") == std::string::npos);    // ... and nothing is fetched
+  CHECK(html.find("uPlot") != std::string::npos);        // the charting library is inlined ...
+  CHECK(html.find("<script src") == std::string::npos);  // ... and nothing is fetched
   CHECK(html.find("<link ") == std::string::npos);
 
   for (const double T : {0.0, 3.005, 7.2}) {
     CAPTURE(T);
-    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(page, "#t=" + std::to_string(T), dir / "chromium.log"));
+    const std::string dom =
+        without_scripts(zmpctl::test::browser::dump_dom(page, "#t=" + std::to_string(T), dir / "chromium.log"));
     check_ready_without_errors(dom);
     const auto groups = robot_groups(dom);
     REQUIRE(groups.size() == 2);
@@ -225,26 +232,31 @@ TEST_CASE("view: stepping flat and on 0.2 rad overlaid; at #t=T both robots draw
 
 TEST_CASE("view: the single-link robot on 0.2 rad, one run dir, default --out DIR/view.html") {
   const fs::path dir = zmpctl::test::temp_dir("view-balance") / "balance";
-  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=1", "--set", "environment.slope_rad=0.2", "--out", dir.string()});
+  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=1", "--set", "environment.slope_rad=0.2",
+              "--out", dir.string()});
   run_zmpctl({"view", dir.string()});
   REQUIRE(fs::exists(dir / "view.html"));
-  const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / "view.html", "#t=0.5", dir.parent_path() / "chromium.log"));
+  const std::string dom =
+      without_scripts(zmpctl::test::browser::dump_dom(dir / "view.html", "#t=0.5", dir.parent_path() / "chromium.log"));
   check_ready_without_errors(dom);
   const auto groups = robot_groups(dom);
   REQUIRE(groups.size() == 1);
   check_robot(groups[0], dir, 0.5);
 }
 
-TEST_CASE("view: a comparison page: engines ghosted, each drawn by the C++ kinematics; difference plots; verdict links") {
+TEST_CASE(
+    "view: a comparison page: engines ghosted, each drawn by the C++ kinematics; difference plots; verdict links") {
   const fs::path dir = zmpctl::test::temp_dir("view-compare") / "cmp";
-  run_zmpctl({"compare", scenario("balance.json"), "--backends", "ode,simbody", "--set", "run.duration_s=1", "--out", dir.string()});
+  run_zmpctl({"compare", scenario("balance.json"), "--backends", "ode,simbody", "--set", "run.duration_s=1", "--out",
+              dir.string()});
   // compare wrote its report.html through the viewer
   REQUIRE(fs::exists(dir / "report.html"));
   run_zmpctl({"view", dir.string(), "--out", (dir / "view.html").string()});
   const nlohmann::json c = nlohmann::json::parse(read_file(dir / "comparison.json"));
   for (const char* name : {"report.html", "view.html"}) {
     CAPTURE(name);
-    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / name, "#t=0.4", dir.parent_path() / "chromium.log"));
+    const std::string dom =
+        without_scripts(zmpctl::test::browser::dump_dom(dir / name, "#t=0.4", dir.parent_path() / "chromium.log"));
     check_ready_without_errors(dom);
     const auto groups = robot_groups(dom);
     REQUIRE(groups.size() == 2);
@@ -277,7 +289,8 @@ TEST_CASE("view: a comparison page: engines ghosted, each drawn by the C++ kinem
     const std::string signal = (*first_disagree)["signal"].get<std::string>();
     char fragment[128];
     std::snprintf(fragment, sizeof fragment, "#t=%.17g&signal=%s", t_exit, signal.c_str());
-    const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(dir / "report.html", fragment, dir.parent_path() / "chromium.log"));
+    const std::string dom = without_scripts(
+        zmpctl::test::browser::dump_dom(dir / "report.html", fragment, dir.parent_path() / "chromium.log"));
     check_ready_without_errors(dom);
     const auto groups = robot_groups(dom);
     REQUIRE(groups.size() == 2);
@@ -294,25 +307,30 @@ TEST_CASE("view: a comparison page: engines ghosted, each drawn by the C++ kinem
 
 TEST_CASE("view: hostile text in a run directory's name and the scenario description is shown as text, never run") {
   // A directory name cannot hold '/', so the full "</script>" goes into the description.
-  const std::string name = "run\"<img src=x onerror=\"document.documentElement.dataset.pwned=1\"><script>alert(1)<\\script>";
+  const std::string name =
+      "run\"<img src=x onerror=\"document.documentElement.dataset.pwned=1\"><script>alert(1)<\\script>";
   const std::string description =
       "</script><script>alert(1);document.documentElement.dataset.pwned=2</script>\" ' & <b>bold</b>";
   const fs::path base = zmpctl::test::temp_dir("view-hostile");
   const fs::path dir = base / name;
-  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.3", "--set", "description=" + description, "--out", dir.string()});
+  run_zmpctl({"run", scenario("balance.json"), "--set", "run.duration_s=0.3", "--set", "description=" + description,
+              "--out", dir.string()});
   const fs::path page = base / "hostile.html";
   run_zmpctl({"view", dir.string(), "--out", page.string()});
   const std::string dom = without_scripts(zmpctl::test::browser::dump_dom(page, "#t=0.1", base / "chromium.log"));
   check_ready_without_errors(dom);
   CHECK(elements(dom, "html")[0].has("data-pwned") == false);  // neither payload ran
-  CHECK(elements(dom, "img").empty());                          // no element was made from the text
+  CHECK(elements(dom, "img").empty());                         // no element was made from the text
   // The texts are in the document, literally (serialised as text: &lt;script&gt;…).
   std::string label, desc;
   for (const auto& e : elements(dom, "b"))
-    if (e.has("class") && e.at("class") == "label") label = dom.substr(dom.find('>', e.offset) + 1, dom.find("</b>", e.offset) - dom.find('>', e.offset) - 1);
-  CHECK(label == "run\"&lt;img src=x onerror=\"document.documentElement.dataset.pwned=1\"&gt;&lt;script&gt;alert(1)&lt;\\script&gt;");
-  CHECK(dom.find("&lt;/script&gt;&lt;script&gt;alert(1);document.documentElement.dataset.pwned=2&lt;/script&gt;\" ' &amp; &lt;b&gt;bold&lt;/b&gt;") !=
-        std::string::npos);
+    if (e.has("class") && e.at("class") == "label")
+      label = dom.substr(dom.find('>', e.offset) + 1, dom.find("</b>", e.offset) - dom.find('>', e.offset) - 1);
+  CHECK(label ==
+        "run\"&lt;img src=x "
+        "onerror=\"document.documentElement.dataset.pwned=1\"&gt;&lt;script&gt;alert(1)&lt;\\script&gt;");
+  CHECK(dom.find("&lt;/script&gt;&lt;script&gt;alert(1);document.documentElement.dataset.pwned=2&lt;/script&gt;\" ' "
+                 "&amp; &lt;b&gt;bold&lt;/b&gt;") != std::string::npos);
   const auto groups = robot_groups(dom);
   REQUIRE(groups.size() == 1);
   check_robot(groups[0], dir, 0.1);

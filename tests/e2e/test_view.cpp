@@ -38,8 +38,8 @@ const fs::path& short_run() {
     const fs::path d = zmpctl::test::temp_dir("view-e2e-run") / "balance";
     std::string out;
     const int rc = run_zmpctl({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set",
-                           "run.duration_s=0.5", "--out", d.string()},
-                          out);
+                               "run.duration_s=0.5", "--out", d.string()},
+                              out);
     if (rc != 0 && rc != 4) throw std::runtime_error("zmpctl run failed: " + out);  // 4: short of its success checks
     return d;
   }();
@@ -88,7 +88,8 @@ TEST_CASE("view: a log without the columns the viewer needs, or without its reso
 TEST_CASE("view: an unwritable --out, or several directories without --out: exit 2 with the fix") {
   std::string out;
   CHECK(run_zmpctl({"view", short_run().string(), "--out", "/nonexistent-dir/x/view.html"}, out) == 2);
-  CHECK(out.find("/nonexistent-dir/x/view.html: /: cannot write the page; expected a writable file, found No such file or directory") != std::string::npos);
+  CHECK(out.find("/nonexistent-dir/x/view.html: /: cannot write the page; expected a writable file, found No such file "
+                 "or directory") != std::string::npos);
   CHECK(out.find("check that its directory exists and is writable") != std::string::npos);
   CHECK(run_zmpctl({"view", short_run().string(), short_run().string()}, out) == 2);
   CHECK(out.find("--out: needed with more than one directory") != std::string::npos);
@@ -101,7 +102,7 @@ TEST_CASE("view: the page is one self-contained file holding every logged row of
   const std::string html = read_file(page);
   CHECK(html.find("<script src") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
-  CHECK(html.find("src=\"http") == std::string::npos);   // no external resource
+  CHECK(html.find("src=\"http") == std::string::npos);  // no external resource
   CHECK(html.find("url(http") == std::string::npos);
   CHECK(html.find("@import") == std::string::npos);
   CHECK(html.find("uPlot") != std::string::npos);
@@ -117,8 +118,8 @@ TEST_CASE("view: a log longer than 8000 rows is decimated to every k-th row, k =
   // balance.json logged every 1 ms for 9 s: 9000 rows, k = 2, rows 0, 2, ..., 8998 and 8999.
   const fs::path dir = zmpctl::test::temp_dir("view-decimate") / "long";
   std::string out;
-  const int rc = run_zmpctl({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set", "run.duration_s=9",
-                             "--set", "run.log_every=1", "--out", dir.string()},
+  const int rc = run_zmpctl({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set",
+                             "run.duration_s=9", "--set", "run.log_every=1", "--out", dir.string()},
                             out);
   REQUIRE((rc == 0 || rc == 4));
   REQUIRE(run_zmpctl({"view", dir.string()}, out) == 0);

@@ -65,8 +65,15 @@ json difference_curve(const compare::PairResult& p, std::size_t max_points) {
     d.push_back(num(p.diff[best]));
     b.push_back(num(p.band_value[best]));
   }
-  return {{"a", p.a}, {"b", p.b}, {"signal", p.signal}, {"unit", compare::signal_unit(p.signal)},
-          {"first_exit_t_s", num(p.band.first_exit_t_s)}, {"t", t}, {"diff", d}, {"band", b}, {"stride", stride}};
+  return {{"a", p.a},
+          {"b", p.b},
+          {"signal", p.signal},
+          {"unit", compare::signal_unit(p.signal)},
+          {"first_exit_t_s", num(p.band.first_exit_t_s)},
+          {"t", t},
+          {"diff", d},
+          {"band", b},
+          {"stride", stride}};
 }
 
 }  // namespace
@@ -74,11 +81,13 @@ json difference_curve(const compare::PairResult& p, std::size_t max_points) {
 json compare_page_data(const fs::path& dir, const Limits& limits) {
   const fs::path cj = dir / "comparison.json";
   const json c = read_json_file(cj, "the comparison.json that `zmpctl compare` writes");
-  if (!c.is_object() || !c.contains("backends") || !c["backends"].is_array() || !c.contains("pairs") || !c["pairs"].is_array())
-    throw ConfigError(ConfigIssue{cj.string(), "/backends", "not a comparison of zmpctl compare", "backends and pairs arrays", "neither",
-                                  "run zmpctl compare again"});
+  if (!c.is_object() || !c.contains("backends") || !c["backends"].is_array() || !c.contains("pairs") ||
+      !c["pairs"].is_array())
+    throw ConfigError(ConfigIssue{cj.string(), "/backends", "not a comparison of zmpctl compare",
+                                  "backends and pairs arrays", "neither", "run zmpctl compare again"});
   compare::Options opt;
-  if (const json::json_pointer p("/rules/band_factor"); c.contains(p) && c[p].is_number()) opt.band_factor = c[p].get<double>();
+  if (const json::json_pointer p("/rules/band_factor"); c.contains(p) && c[p].is_number())
+    opt.band_factor = c[p].get<double>();
 
   json out;
   out["scenario"] = c.value("scenario", "");
@@ -106,8 +115,9 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
     runs.push_back(std::move(r));
   }
   if (runs.empty())
-    throw ConfigError(ConfigIssue{dir.string(), "", "no backend of this comparison produced a log", "<backend>/log.csv for a backend of comparison.json",
-                                  "none", "see the backends' run.log, fix the cause and run zmpctl compare again"});
+    throw ConfigError(ConfigIssue{dir.string(), "", "no backend of this comparison produced a log",
+                                  "<backend>/log.csv for a backend of comparison.json", "none",
+                                  "see the backends' run.log, fix the cause and run zmpctl compare again"});
   const compare::Comparison cmp = compare::analyse(runs, nullptr, opt);
   json diffs = json::array();
   for (const auto& p : cmp.pairs) diffs.push_back(difference_curve(p, limits.max_diff_points));
@@ -115,8 +125,11 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
   // The verdict table as compare wrote it (reference pairs included; their curves are not redrawn).
   json verdicts = json::array();
   for (const auto& p : c["pairs"])
-    verdicts.push_back({{"a", p.value("a", "")}, {"b", p.value("b", "")}, {"signal", p.value("signal", "")},
-                        {"unit", p.value("unit", "")}, {"verdict", p.value("verdict", "")},
+    verdicts.push_back({{"a", p.value("a", "")},
+                        {"b", p.value("b", "")},
+                        {"signal", p.value("signal", "")},
+                        {"unit", p.value("unit", "")},
+                        {"verdict", p.value("verdict", "")},
                         {"nrms", p.contains("nrms") ? p["nrms"] : json(nullptr)},
                         {"max_abs", p.contains("max_abs") ? p["max_abs"] : json(nullptr)},
                         {"first_exit_t_s", p.contains("first_exit_t_s") ? p["first_exit_t_s"] : json(nullptr)},

@@ -7,16 +7,19 @@ namespace zmpctl::view {
 
 namespace {
 namespace fs = std::filesystem;
-const char* kWhat = "the output directory of `zmpctl run` (log.csv, config.resolved.json) or of `zmpctl compare` (comparison.json)";
+const char* kWhat =
+    "the output directory of `zmpctl run` (log.csv, config.resolved.json) or of `zmpctl compare` (comparison.json)";
 }  // namespace
 
 DirKind classify(const fs::path& dir) {
   std::error_code ec;
   const auto st = fs::status(dir, ec);
   if (!fs::exists(st))
-    throw ConfigError(ConfigIssue{dir.string(), "", "no such directory", kWhat, "nothing at this path", "check the path"});
+    throw ConfigError(
+        ConfigIssue{dir.string(), "", "no such directory", kWhat, "nothing at this path", "check the path"});
   if (!fs::is_directory(st))
-    throw ConfigError(ConfigIssue{dir.string(), "", "not a directory", kWhat, "a file", "give the directory that holds it"});
+    throw ConfigError(
+        ConfigIssue{dir.string(), "", "not a directory", kWhat, "a file", "give the directory that holds it"});
   if (fs::is_regular_file(dir / "comparison.json", ec)) return DirKind::compare;
   if (fs::is_regular_file(dir / "log.csv", ec)) return DirKind::run;
   throw ConfigError(ConfigIssue{dir.string(), "", "neither a run nor a comparison directory", kWhat,
@@ -26,14 +29,16 @@ DirKind classify(const fs::path& dir) {
 
 nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits) {
   if (dirs.empty())
-    throw ConfigError(ConfigIssue{"<command line>", "", "no directory given", kWhat, "none", "e.g. zmpctl view out/stepping_flat"});
+    throw ConfigError(
+        ConfigIssue{"<command line>", "", "no directory given", kWhat, "none", "e.g. zmpctl view out/stepping_flat"});
   std::vector<DirKind> kinds;
   for (const auto& d : dirs) kinds.push_back(classify(d));
   nlohmann::json page;
   page["generator"] = std::string("zmpctl ") + kSdkVersion;
   if (kinds.front() == DirKind::compare) {
     if (dirs.size() > 1)
-      throw ConfigError(ConfigIssue{dirs[1].string(), "", "a comparison is shown alone", "one comparison directory, or run directories only",
+      throw ConfigError(ConfigIssue{dirs[1].string(), "", "a comparison is shown alone",
+                                    "one comparison directory, or run directories only",
                                     std::to_string(dirs.size()) + " directories", "write one page per comparison"});
     page["kind"] = "compare";
     page["compare"] = compare_page_data(dirs.front(), limits);
@@ -47,8 +52,9 @@ nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits
   std::string title;
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     if (kinds[i] != DirKind::run)
-      throw ConfigError(ConfigIssue{dirs[i].string(), "", "a comparison is shown alone", "run directories only, or one comparison directory",
-                                    "a comparison among runs", "write one page for the comparison and one for the runs"});
+      throw ConfigError(ConfigIssue{dirs[i].string(), "", "a comparison is shown alone",
+                                    "run directories only, or one comparison directory", "a comparison among runs",
+                                    "write one page for the comparison and one for the runs"});
     const fs::path d = dirs[i].filename().empty() ? dirs[i].parent_path() : dirs[i];
     page["runs"].push_back(run_data(dirs[i], d.filename().string(), limits));
     title += (title.empty() ? "" : ", ") + d.filename().string();

@@ -17,7 +17,9 @@ extern const std::size_t uplot_js_size, uplot_css_size, viewer_js_size, viewer_c
 
 namespace {
 
-std::string asset(const unsigned char* data, std::size_t size) { return std::string(reinterpret_cast<const char*>(data), size); }
+std::string asset(const unsigned char* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
 
 /// Text safe inside <script>…</script> and <style>: no "</script" (any case) or "<!--" can end or
 /// change the element ("<\/" and "<\!" mean the same inside a JS string or regular expression).
@@ -56,12 +58,23 @@ std::string html_text(const std::string& s) {
   std::string out;
   for (const char ch : s) {
     switch (ch) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += ch;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += ch;
     }
   }
   return out;
@@ -108,12 +121,14 @@ std::string render_html(const nlohmann::json& data) {
 void write_page(const std::filesystem::path& file, const std::string& html, const std::string& option) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec))
-    throw ConfigError(ConfigIssue{file.string(), "", option + " names a directory", "a file name, e.g. view.html", "a directory", "add a file name"});
+    throw ConfigError(ConfigIssue{file.string(), "", option + " names a directory", "a file name, e.g. view.html",
+                                  "a directory", "add a file name"});
   std::ofstream out(file, std::ios::binary);
   if (out) out << html;
   if (out) out.close();
   if (!out)
-    throw ConfigError(ConfigIssue{file.string(), "", "cannot write the page", "a writable file", std::strerror(errno), "check that its directory exists and is writable, or give another " + option});
+    throw ConfigError(ConfigIssue{file.string(), "", "cannot write the page", "a writable file", std::strerror(errno),
+                                  "check that its directory exists and is writable, or give another " + option});
 }
 
 }  // namespace zmpctl::view

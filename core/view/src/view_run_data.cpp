@@ -43,12 +43,17 @@ json robot_json(const RobotModel& m, const json& resolved) {
                       {"angle_sign", j.angle_sign},
                       {"angle_offset_rad", j.angle_offset_rad}});
   json cells = json::array();
-  for (const auto& c : m.load_cells()) cells.push_back({{"name", c.name}, {"link", c.link}, {"position_m", vec(c.position_m)}});
+  for (const auto& c : m.load_cells())
+    cells.push_back({{"name", c.name}, {"link", c.link}, {"position_m", vec(c.position_m)}});
   json feet = json::array();
   for (const auto& f : m.feet()) {
     const char* side = f.side == Side::left ? "left" : f.side == Side::right ? "right" : "center";
-    feet.push_back({{"name", f.name}, {"link", f.link}, {"inner_cell", f.inner_cell}, {"outer_cell", f.outer_cell},
-                    {"ankle_joint", f.ankle_joint}, {"side", side}});
+    feet.push_back({{"name", f.name},
+                    {"link", f.link},
+                    {"inner_cell", f.inner_cell},
+                    {"outer_cell", f.outer_cell},
+                    {"ankle_joint", f.ankle_joint},
+                    {"side", side}});
   }
   r["links"] = links;
   r["joints"] = joints;
@@ -56,8 +61,8 @@ json robot_json(const RobotModel& m, const json& resolved) {
   r["feet"] = feet;
   // The link drawn at its reference pose in double support (docs: the stance foot in single support).
   std::size_t base = m.root_link();
-  if (const auto* b = resolved.contains("initial") ? &resolved["initial"] : nullptr; b && b->is_object() && b->contains("base_link") &&
-                                                                                   (*b)["base_link"].is_string()) {
+  if (const auto* b = resolved.contains("initial") ? &resolved["initial"] : nullptr;
+      b && b->is_object() && b->contains("base_link") && (*b)["base_link"].is_string()) {
     const std::size_t i = m.link_index((*b)["base_link"].get<std::string>());
     if (i != RobotModel::npos) base = i;
   }
@@ -91,8 +96,9 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
   const fs::path log_file = dir / "log.csv";
   const json resolved = read_json_file(config, "the config.resolved.json that `zmpctl run` writes beside log.csv");
   if (!resolved.is_object() || !resolved.contains("robot") || !resolved["robot"].is_object())
-    throw ConfigError(ConfigIssue{config.string(), "/robot", "no robot in the resolved configuration", "an object (the robot, inlined by zmpctl run)",
-                                  "none", "give the output directory of a `zmpctl run` of this version"});
+    throw ConfigError(ConfigIssue{config.string(), "/robot", "no robot in the resolved configuration",
+                                  "an object (the robot, inlined by zmpctl run)", "none",
+                                  "give the output directory of a `zmpctl run` of this version"});
   const RobotModel robot = RobotModel::from_json(resolved["robot"], config.string(), "/robot");
   double slope = 0.0;
   if (const json::json_pointer p("/environment/slope_rad"); resolved.contains(p) && resolved[p].is_number())
@@ -111,17 +117,22 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
   for (const auto& c : need)
     if (!log.has(c)) missing += (missing.empty() ? "" : ", ") + c;
   if (!missing.empty())
-    throw ConfigError(ConfigIssue{log_file.string(), "", "missing log column(s) " + missing, "the columns of a zmpctl log: t, phase, support, cop, cop_ref, phi, com_x and q.<joint> for every joint of " + robot.name(),
-                                  std::to_string(log.names().size()) + " columns without them", "give the output directory of `zmpctl run` whose config.resolved.json matches this log"});
+    throw ConfigError(ConfigIssue{
+        log_file.string(), "", "missing log column(s) " + missing,
+        "the columns of a zmpctl log: t, phase, support, cop, cop_ref, phi, com_x and q.<joint> for every joint of " +
+            robot.name(),
+        std::to_string(log.names().size()) + " columns without them",
+        "give the output directory of `zmpctl run` whose config.resolved.json matches this log"});
   if (log.rows() == 0)
-    throw ConfigError(ConfigIssue{log_file.string(), "", "the log has no rows", "at least one logged sample", "a header only",
-                                  "run the scenario for longer than one log period"});
+    throw ConfigError(ConfigIssue{log_file.string(), "", "the log has no rows", "at least one logged sample",
+                                  "a header only", "run the scenario for longer than one log period"});
 
   json r;
   r["label"] = label;
   r["dir"] = dir.string();
   r["description"] = resolved.value("description", "");
-  r["backend"] = resolved.contains("backend") && resolved["backend"].is_string() ? resolved["backend"].get<std::string>() : "";
+  r["backend"] =
+      resolved.contains("backend") && resolved["backend"].is_string() ? resolved["backend"].get<std::string>() : "";
   r["slope_rad"] = slope;
   r["robot"] = robot_json(robot, resolved);
   const auto& t = log.values("t");
