@@ -21,9 +21,7 @@ std::string ChildStatus::describe() const {
 
 std::filesystem::path self_executable() { return std::filesystem::read_symlink("/proc/self/exe"); }
 
-namespace {
-
-pid_t spawn(const std::filesystem::path& exe, const ChildCommand& c, std::string& error) {
+pid_t start_child(const std::filesystem::path& exe, const ChildCommand& c, std::string& error) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
@@ -48,8 +46,6 @@ pid_t spawn(const std::filesystem::path& exe, const ChildCommand& c, std::string
   return pid;
 }
 
-}  // namespace
-
 std::vector<ChildStatus> run_children(const std::filesystem::path& exe, const std::vector<ChildCommand>& commands,
                                       std::size_t jobs) {
   std::vector<ChildStatus> status(commands.size());
@@ -59,7 +55,7 @@ std::vector<ChildStatus> run_children(const std::filesystem::path& exe, const st
   while (next < commands.size() || !running.empty()) {
     while (next < commands.size() && running.size() < jobs) {
       std::string error;
-      const pid_t pid = spawn(exe, commands[next], error);
+      const pid_t pid = start_child(exe, commands[next], error);
       if (pid < 0) {
         status[next].error = error;
       } else {

@@ -28,6 +28,10 @@ struct ChildStatus {
 /// The running executable (/proc/self/exe).
 std::filesystem::path self_executable();
 
+/// Start one child, stdin from /dev/null, without waiting for it; its pid, or -1 with @p error
+/// set (the sweep reaps and times out its runs itself).
+pid_t start_child(const std::filesystem::path& exe, const ChildCommand& command, std::string& error);
+
 /// Run @p commands with @p exe, at most @p jobs at a time (≥ 1); statuses in the same order.
 std::vector<ChildStatus> run_children(const std::filesystem::path& exe, const std::vector<ChildCommand>& commands,
                                       std::size_t jobs);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "zmpctl/sweep/sweep.hpp"
 
 namespace zmpctl::app {
 
@@ -77,6 +78,9 @@ struct AnalyzeCliOptions {
 int cmd_analyze(const AnalyzeCliOptions& options);
 int cmd_plugins(bool json, const std::string& schemas_dir);
 int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, const std::string& title);
+
+/// Many runs over a grid and random perturbations, child processes (0 all ran, 1 some failed, 2 bad spec, 130 stopped).
+int cmd_sweep(const sweep::Options& options);
 
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.
 int report_setup_error(const std::exception& e);

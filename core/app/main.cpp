@@ -77,6 +77,15 @@ int main(int argc, char** argv) {
   analyze->add_option("--q", an.q, "LQR state weights on [theta or phi, its rate, tau_f], e.g. 100,1,1");
   analyze->add_option("--r", an.r, "LQR input weight, e.g. 1");
 
+  zmpctl::sweep::Options sw;
+  auto* sweep = app.add_subcommand("sweep", "run a scenario over a grid of --set values and random perturbations, on several backends, N child processes at a time; results.csv, sweep.json, report.md");
+  sweep->add_option("spec", sw.spec, "sweep spec (configs/sweeps/*.json)")->required();
+  sweep->add_option("--jobs", sw.jobs, "runs at a time (default: one per core)")->check(CLI::PositiveNumber);
+  sweep->add_option("--out", sw.out, "output directory (default out/sweep-<spec name>)");
+  sweep->add_flag("--resume", sw.resume, "go on with the sweep in --out: skip the runs already in results.csv");
+  sweep->add_flag("--keep-runs", sw.keep_runs, "keep every run's folder under runs/ (default: only the failed ones)");
+  sweep->add_option("--set", sw.set, "override a value in every run: KEY=VALUE")->take_all();
+
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
 
@@ -107,6 +116,7 @@ int main(int argc, char** argv) {
     if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
     if (*describe) return zmpctl::app::cmd_describe(describe_opts);
     if (*compare) return zmpctl::app::cmd_compare(cmp);
+    if (*sweep) return zmpctl::app::cmd_sweep(sw);
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
     if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);

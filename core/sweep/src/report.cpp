@@ -1,0 +1,259 @@
+// report.md and figures/ of a sweep (sweep/report.hpp). Every string that reaches a gnuplot
+// script (paths, keys, backend names) does so as gnuplot_string() (core/app/gnuplot.hpp).
+#include "zmpctl/sweep/report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "gnuplot.hpp"
+#include "zmpctl/sweep/sweep.hpp"
+
+namespace zmpctl::sweep {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// CSV line → cells (quoted cells with "" for a quote, as csv_cell() writes them).
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  cells.push_back(cur);
+  return cells;
+}
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& n) const {
+    const auto it = std::find(header.begin(), header.end(), n);
+    return it == header.end() ? header.size() : static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+double num(const std::string& s) {
+  try {
+    std::size_t used = 0;
+    const double x = std::stod(s, &used);
+    return used == s.size() ? x : NAN;
+  } catch (...) {
+    return NAN;
+  }
+}
+
+/// stand, fall, or failed (no physical outcome: crash, timeout, bad input).
+std::string outcome(const Table& t, const std::vector<std::string>& row) {
+  const std::string& status = row[t.col("status")];
+  if (status == "fell") return "fall";
+  if (status == "ok" || status == "unmet") return "stand";
+  return "failed";
+}
+
+struct PointOutcome {
+  std::vector<std::string> values;                 ///< the swept values of the point
+  std::map<std::string, std::string> by_backend;   ///< backend → stand / fall / failed
+  std::string agreement() const {
+    std::size_t stand = 0, fall = 0, failed = 0;
+    for (const auto& [b, o] : by_backend) (o == "stand" ? stand : o == "fall" ? fall : failed)++;
+    if (failed) return "failed";
+    if (fall == 0) return "all stand";
+    if (stand == 0) return "all fall";
+    return "disagree";
+  }
+};
+
+const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+
+}  // namespace
+
+std::string write_report(const Sweep& sweep) {
+  const fs::path out = sweep.out();
+  Table t;
+  {
+    std::ifstream in(out / "results.csv");
+    std::string line;
+    if (std::getline(in, line)) t.header = split_csv(line);
+    while (std::getline(in, line))
+      if (!line.empty()) {
+        auto cells = split_csv(line);
+        if (cells.size() == t.header.size()) t.rows.push_back(std::move(cells));
+      }
+  }
+  const Plan& plan = sweep.plan();
+  const Spec& spec = sweep.spec();
+  const std::size_t nb = spec.backends.size();
+  // Outcome of every parameter point on every backend that ran it.
+  std::map<std::size_t, PointOutcome> points;
+  for (const auto& row : t.rows) {
+    const std::size_t index = static_cast<std::size_t>(num(row[t.col("index")]));
+    if (index >= plan.runs.size()) continue;
+    PointOutcome& p = points[plan.runs[index].point];
+    p.values.clear();
+    for (const auto& c : plan.value_columns) p.values.push_back(row[t.col(c)]);
+    p.by_backend[row[t.col("backend")]] = outcome(t, row);
+  }
+  std::map<std::string, std::size_t> counts, statuses;
+  for (const auto& row : t.rows) ++statuses[row[t.col("status")]];
+  for (const auto& [k, p] : points) ++counts[p.agreement()];
+
+  std::ostringstream md;
+  md << "# Sweep " << spec.file << "\n\n";
+  if (!spec.description.empty()) md << spec.description << "\n\n";
+  md << "Scenario `" << spec.scenario << "`, backends";
+  for (const auto& b : spec.backends) md << " `" << b << "`";
+  md << "; " << plan.runs.size() << " runs (" << spec.points() << " parameter points × " << nb << " backends), "
+     << t.rows.size() << " in results.csv.\n\n";
+  md << "| status | runs |\n|---|---|\n";
+  for (const auto& [s, n] : statuses) md << "| " << s << " | " << n << " |\n";
+  if (nb > 1) {
+    md << "\n## Cross-engine agreement\n\nPer parameter point: every backend stands, every backend falls, or they "
+          "disagree (one falls, another stands); \"failed\" when a run gave no physical outcome.\n\n| agreement | points |\n|---|---|\n";
+    for (const auto& [s, n] : counts) md << "| " << s << " | " << n << " |\n";
+    md << "\n### Points where the backends disagree\n\n";
+    std::size_t listed = 0;
+    for (const auto& [k, p] : points) {
+      if (p.agreement() != "disagree") continue;
+      if (listed == 0) {
+        md << "| point |";
+        for (const auto& c : plan.value_columns) md << " " << c << " |";
+        for (const auto& b : spec.backends) md << " " << b << " |";
+        md << "\n|---|";
+        for (std::size_t i = 0; i < plan.value_columns.size() + nb; ++i) md << "---|";
+        md << "\n";
+      }
+      ++listed;
+      md << "| " << k << " |";
+      for (const auto& v : p.values) md << " " << v << " |";
+      for (const auto& b : spec.backends) md << " " << (p.by_backend.count(b) ? p.by_backend.at(b) : "-") << " |";
+      md << "\n";
+    }
+    if (listed == 0) md << "None: the backends agree on the outcome at every point.\n";
+  }
+  // Random samples: the fraction that stands, per backend.
+  if (spec.samples > 0) {
+    md << "\n## Monte Carlo\n\n" << spec.samples << " samples per grid point (seed " << spec.seed << ").\n\n| backend | stand | fall | failed |\n|---|---|---|---|\n";
+    for (const auto& b : spec.backends) {
+      std::size_t n[3] = {0, 0, 0};
+      for (const auto& row : t.rows)
+        if (row[t.col("backend")] == b) {
+          const std::string o = outcome(t, row);
+          ++n[o == "stand" ? 0 : o == "fall" ? 1 : 2];
+        }
+      md << "| " << b << " | " << n[0] << " | " << n[1] << " | " << n[2] << " |\n";
+    }
+  }
+
+  // Figures.
+  std::string note;
+  std::vector<std::string> figures;
+  const fs::path gnuplot = app::find_gnuplot();
+  const std::size_t axes = spec.grid.size();
+  if (axes == 0 || axes > 2 || t.rows.empty()) {
+    // nothing to draw on axes
+  } else if (gnuplot.empty()) {
+    note = "gnuplot not found: no figures (apt-get install gnuplot-nox)";
+  } else {
+    const fs::path dir = fs::absolute(out / "figures");
+    fs::create_directories(dir);
+    const fs::path script = dir / "figures.gp";
+    std::ofstream gp(script);
+    gp << "# generated by zmpctl sweep; strings are written as character codes (core/app/gnuplot.hpp)\n"
+       << "set datafile separator ','\nset datafile missing 'nan'\nset grid\nset key outside right top noenhanced\n"
+       << "set terminal pngcairo size 900,480 font ',10' noenhanced\n";
+    const std::string xkey = spec.grid[0].key;
+    const std::string ykey = axes == 2 ? spec.grid[1].key : "";
+    // Data files: one per backend, the swept values then the metrics, from results.csv.
+    const std::vector<std::string> metrics = {"fell", "settle_time_s", "min_margin_single_m", "final_phi_rad", "final_cop_m", "steps_completed"};
+    for (std::size_t b = 0; b < nb; ++b) {
+      std::ofstream d(dir / ("data_" + std::to_string(b) + ".csv"));
+      for (const auto& row : t.rows) {
+        if (row[t.col("backend")] != spec.backends[b]) continue;
+        d << num(row[t.col(xkey)]) << "," << (axes == 2 ? num(row[t.col(ykey)]) : 0.0);
+        for (const auto& m : metrics) d << "," << (t.col(m) < t.header.size() ? num(row[t.col(m)]) : NAN);
+        d << "\n";
+      }
+      gp << "data" << b << " = " << app::gnuplot_string((dir / ("data_" + std::to_string(b) + ".csv")).string()) << "\n"
+         << "backend" << b << " = " << app::gnuplot_string(spec.backends[b]) << "\n";
+    }
+    gp << "xkey = " << app::gnuplot_string(xkey) << "\nset xlabel xkey\n";
+    if (axes == 2) gp << "ykey = " << app::gnuplot_string(ykey) << "\nset ylabel ykey\n";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const std::size_t col = 3 + m;
+      if (axes == 1) {
+        const std::string png = "sweep_" + metrics[m] + ".png";
+        gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset ylabel " << app::gnuplot_string(metrics[m])
+           << "\nplot ";
+        for (std::size_t b = 0; b < nb; ++b)
+          gp << (b ? ", " : "") << "data" << b << " using 1:" << col << " with linespoints lw 2 pt 7 lc rgb '" << kColors[b % 5]
+             << "' title backend" << b;
+        gp << "\n";
+        figures.push_back(png);
+      } else if (m < 3) {
+        for (std::size_t b = 0; b < nb; ++b) {
+          const std::string png = "heatmap_" + metrics[m] + "_" + spec.backends[b] + ".png";
+          gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title " << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
+             << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\nunset key\n"
+             << "plot data" << b << " using 1:2:" << col << " with points pt 5 ps 4 palette\nset key\nunset title\n";
+          figures.push_back(png);
+        }
+      }
+    }
+    if (nb > 1) {
+      // Agreement map: 0 all stand, 1 all fall, 2 disagree, 3 failed.
+      std::ofstream d(dir / "agreement.csv");
+      for (const auto& [k, p] : points) {
+        if (p.values.empty()) continue;
+        const std::string a = p.agreement();
+        d << num(p.values[0]) << "," << (axes == 2 ? num(p.values[1]) : 0.0) << ","
+          << (a == "all stand" ? 0 : a == "all fall" ? 1 : a == "disagree" ? 2 : 3) << "\n";
+      }
+      d.close();
+      gp << "agreement = " << app::gnuplot_string((dir / "agreement.csv").string()) << "\n"
+         << "set output " << app::gnuplot_string((dir / "agreement.png").string()) << "\n"
+         << "set title 'cross-engine agreement'\n" << (axes == 1 ? "set ytics ('' 0)\nset ylabel ''\n" : "")
+         << "plot agreement using 1:($3==0?$2:1/0) with points pt 5 ps 3 lc rgb '#2ca02c' title 'all stand', \\\n"
+         << "     agreement using 1:($3==1?$2:1/0) with points pt 5 ps 3 lc rgb '#7f7f7f' title 'all fall', \\\n"
+         << "     agreement using 1:($3==2?$2:1/0) with points pt 5 ps 3 lc rgb '#d62728' title 'one falls', \\\n"
+         << "     agreement using 1:($3==3?$2:1/0) with points pt 4 ps 3 lc rgb '#000000' title 'failed run'\n";
+      figures.push_back("agreement.png");
+    }
+    gp.close();
+    const auto st = app::run_gnuplot(gnuplot, script, dir / "gnuplot.log");
+    if (!(st.exited && st.code == 0)) {
+      note = "gnuplot failed (" + st.describe() + "), see " + (dir / "gnuplot.log").string();
+      figures.clear();
+    }
+  }
+  if (!figures.empty()) {
+    md << "\n## Figures\n\n";
+    for (const auto& f : figures) md << "![" << f << "](figures/" << f << ")\n";
+  }
+  std::ofstream(out / "report.md") << md.str();
+  return note;
+}
+
+}  // namespace zmpctl::sweep
