@@ -9,6 +9,7 @@ packages=(
   libcli11-dev libvalijson-dev libbenchmark-dev gnuplot-nox libsimbody-dev
   libmujoco-dev libqhull-dev libgl-dev
   clang libclang-rt-14-dev clang-format
+  libopenmpi-dev openmpi-bin libboost-mpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -147,6 +147,35 @@ TEST_CASE("sweep: a crashing run and a hanging run are recorded with their exit 
   CHECK(sj["failures"][0]["status"] == "timeout");
 }
 
+TEST_CASE("sweep: SIGINT stops the sweep (exit 130) with the finished rows kept; --resume runs only the rest") {
+  const auto dir = temp_dir("sweep-sigint");
+  // Six runs of 30 s simulated (about a second of wall time each): SIGINT once the first row is in.
+  const nlohmann::json s = {{"scenario", scenario("balance.json")},
+                            {"backends", {"ode"}},
+                            {"set", {{"run.duration_s", 30}}},
+                            {"grid", {{"environment.slope_rad", {{"from", -0.1}, {"to", 0.1}, {"n", 6}}}}}};
+  const auto spec = write_spec(dir, s);
+  const auto out = dir / "o";
+  const std::string sweep = zmpctl_bin() + " sweep " + spec.string() + " --jobs 2 --out " + out.string();
+  const std::string csv = (out / "results.csv").string();
+  std::string log;
+  REQUIRE(run_command("sh -c '" + sweep + " > " + (dir / "log").string() + " 2>&1 & p=$!; "
+                      "until [ -f " + csv + " ] && [ $(wc -l < " + csv + ") -ge 2 ]; do sleep 0.05; done; "
+                      "kill -INT $p; wait $p; echo rc=$?'", &log) == 0);
+  CAPTURE(log);
+  CHECK(c_str_contains(log, "rc=130"));
+  const auto sj = nlohmann::json::parse(read_file(out / "sweep.json"));
+  CHECK(sj["interrupted"] == true);
+  const std::size_t done = sj["totals"]["in_results"];
+  CHECK(done >= 1);
+  CHECK(done < 6);
+  CHECK(data_rows(out / "results.csv") == done);
+  std::string out2;
+  REQUIRE(run_command(sweep + " --resume", &out2) == 0);
+  CHECK(c_str_contains(out2, std::to_string(6 - done) + " runs done now (" + std::to_string(done) + " done before)"));
+  CHECK(data_rows(out / "results.csv") == 6);
+}
+
 TEST_CASE("sweep: bad specs exit 2 before any run, naming the file, the pointer and the fix") {
   const auto dir = temp_dir("sweep-bad");
   struct Case {
