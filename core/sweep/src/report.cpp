@@ -17,35 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// CSV line → cells (quoted cells with "" for a quote, as csv_cell() writes them).
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cur;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cur += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cur += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  cells.push_back(cur);
-  return cells;
-}
-
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -152,6 +123,28 @@ std::string write_report(const Sweep& sweep) {
       md << "\n";
     }
     if (listed == 0) md << "None: the backends agree on the outcome at every point.\n";
+  }
+  // 2-D grid: where along the second axis the runs stop falling, per value of the first (the
+  // simulated fall boundary, to hold against an analytic one).
+  if (spec.grid.size() == 2 && spec.samples == 0) {
+    const std::string& xk = spec.grid[0].key;
+    const std::string& yk = spec.grid[1].key;
+    md << "\n## Fall boundary along " << yk << "\n\nFor each " << xk << ": the largest " << yk
+       << " at which the run fell and the smallest at which it stood (\"-\" if none).\n\n| backend | " << xk
+       << " | fell up to | stood from |\n|---|---|---|---|\n";
+    for (const auto& b : spec.backends)
+      for (const auto& xv : spec.grid[0].values) {
+        double fell_max = -INFINITY, stand_min = INFINITY;
+        for (const auto& row : t.rows) {
+          if (row[t.col("backend")] != b || row[t.col(xk)] != format_value(xv)) continue;
+          const double y = num(row[t.col(yk)]);
+          const std::string o = outcome(t, row);
+          if (o == "fall") fell_max = std::max(fell_max, y);
+          if (o == "stand") stand_min = std::min(stand_min, y);
+        }
+        auto cell = [](double v) { return std::isfinite(v) ? format_value(nlohmann::json(v)) : std::string("-"); };
+        md << "| " << b << " | " << format_value(xv) << " | " << cell(fell_max) << " | " << cell(stand_min) << " |\n";
+      }
   }
   // Random samples: the fraction that stands, per backend.
   if (spec.samples > 0) {

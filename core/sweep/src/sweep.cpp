@@ -34,6 +34,34 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  cells.push_back(cur);
+  return cells;
+}
+
 namespace {
 
 /// The first cell of a CSV line (run ids are never quoted) and the second (the run index).
@@ -184,9 +212,14 @@ void Sweep::open_outputs() {
     // A row cut short by a killed master (no line end) is not a result: dropped, rerun.
     std::stringstream ss(all);
     std::string kept;
+    const auto h = header();
+    const std::size_t status_col = static_cast<std::size_t>(std::find(h.begin(), h.end(), "status") - h.begin());
     while (std::getline(ss, line)) {
       if (ss.eof() && !all.empty() && all.back() != '\n') break;
       if (line.empty()) continue;
+      // A run that could not even be started (no executable, no folder) is tried again.
+      const auto cells = split_csv(line);
+      if (status_col < cells.size() && cells[status_col] == "not_started") continue;
       done_ids_.insert(id_and_index(line).first);
       kept += line + "\n";
     }

@@ -1,7 +1,7 @@
 #pragma once
 /// @file One sweep from start to end, whoever executes its runs (`zmpctl sweep --jobs N`, or the
 /// ranks of `zmpctl-sweep-mpi`): load and expand the spec, check every run before any starts,
-/// resume from DIR/results.csv, append each finished run's row at once (one write(2) per row, so
+/// resume from DIR/results.csv (every run id there is done, except runs that could not be started), append each finished run's row at once (one write(2) per row, so
 /// a killed master loses only the runs in flight), and at the end write results.csv sorted by run
 /// index, sweep.json, the figures and report.md.
 #include <chrono>
@@ -30,6 +30,8 @@ struct Options {
 
 /// Quote a CSV cell when it holds a comma, a quote or a line break.
 std::string csv_cell(const std::string& s);
+/// A CSV line → cells (quoted cells as csv_cell() writes them).
+std::vector<std::string> split_csv(const std::string& line);
 
 class Sweep {
  public:
