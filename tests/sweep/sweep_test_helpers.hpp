@@ -66,6 +66,8 @@ inline std::vector<std::string> cells(const std::string& line) {
   return c;
 }
 
-inline bool c_str_contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+inline bool c_str_contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace zmpctl::test::sweep

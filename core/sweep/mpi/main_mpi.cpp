@@ -35,10 +35,9 @@ extern "C" void on_signal(int) { Runner::stop_flag().store(true); }
 
 std::string encode(const RunRecord& r) {
   const RunOutcome& o = r.outcome;
-  return nlohmann::json{{"index", r.index},       {"id", r.id},           {"started", o.started}, {"exited", o.exited},
-                        {"code", o.code},         {"signal", o.signal},   {"timed_out", o.timed_out},
-                        {"wall_s", o.wall_s},     {"error", o.error},     {"metrics", r.metrics},
-                        {"loop_wall_s", r.loop_wall_s}}
+  return nlohmann::json{{"index", r.index}, {"id", r.id},           {"started", o.started},        {"exited", o.exited},
+                        {"code", o.code},   {"signal", o.signal},   {"timed_out", o.timed_out},    {"wall_s", o.wall_s},
+                        {"error", o.error}, {"metrics", r.metrics}, {"loop_wall_s", r.loop_wall_s}}
       .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
@@ -140,7 +139,8 @@ int handout_benchmark(mpi::communicator& world, Sweep& sw, long n) {
   const auto t0 = std::chrono::steady_clock::now();
   long sent = 0, received = 0;
   std::size_t bytes = 0;
-  for (int w = 1; w < world.size() && sent < n; ++w) world.send(w, kWork, static_cast<long>(sent++ % static_cast<long>(sw.plan().runs.size())));
+  for (int w = 1; w < world.size() && sent < n; ++w)
+    world.send(w, kWork, static_cast<long>(sent++ % static_cast<long>(sw.plan().runs.size())));
   while (received < sent) {
     std::string msg;
     const auto st = world.recv(mpi::any_source, kResult, msg);
@@ -150,8 +150,10 @@ int handout_benchmark(mpi::communicator& world, Sweep& sw, long n) {
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (int w = 1; w < world.size(); ++w) world.send(w, kWork, kNoMoreWork);
-  std::printf("master hand-out rate: %ld runs handed out and gathered in %.3f s by rank 0 with %d workers: %.0f runs/s (rows of %zu bytes)\n",
-              n, s, world.size() - 1, static_cast<double>(n) / s, n ? bytes / static_cast<std::size_t>(n) : 0);
+  std::printf(
+      "master hand-out rate: %ld runs handed out and gathered in %.3f s by rank 0 with %d workers: %.0f runs/s (rows "
+      "of %zu bytes)\n",
+      n, s, world.size() - 1, static_cast<double>(n) / s, n ? bytes / static_cast<std::size_t>(n) : 0);
   return 0;
 }
 
@@ -169,7 +171,8 @@ int main(int argc, char** argv) {
   app.add_flag("--keep-runs", o.keep_runs, "keep every run's folder under runs/ (default: only the failed ones)");
   app.add_option("--set", o.set, "override a value in every run: KEY=VALUE")->take_all();
   long handout = 0;
-  app.add_option("--handout-benchmark", handout, "measure rank 0's hand-out rate with N runs that do nothing (bench/sweep_scaling.sh); writes nothing")
+  app.add_option("--handout-benchmark", handout,
+                 "measure rank 0's hand-out rate with N runs that do nothing (bench/sweep_scaling.sh); writes nothing")
       ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
@@ -204,7 +207,8 @@ int main(int argc, char** argv) {
   if (handout > 0) return handout_benchmark(world, *sw, handout);
   if (world.rank() == 0) {
     std::cout << "zmpctl-sweep-mpi: " << sw->plan().runs.size() << " runs of " << sw->spec().scenario << " ("
-              << sw->todo().size() << " to do) on " << world.size() << " ranks, into " << sw->out().string() << std::endl;
+              << sw->todo().size() << " to do) on " << world.size() << " ranks, into " << sw->out().string()
+              << std::endl;
     return master(world, *sw);
   }
   worker(world, *sw);

@@ -44,9 +44,12 @@ Rng point_rng(std::uint64_t seed, std::uint64_t index) {
 
 double draw(const Distribution& d, Rng& rng) {
   switch (d.kind) {
-    case Distribution::Kind::uniform: return d.a + (d.b - d.a) * rng.uniform01();
-    case Distribution::Kind::normal: return d.a + d.b * rng.normal01();
-    case Distribution::Kind::log_uniform: return d.a * std::exp(std::log(d.b / d.a) * rng.uniform01());
+    case Distribution::Kind::uniform:
+      return d.a + (d.b - d.a) * rng.uniform01();
+    case Distribution::Kind::normal:
+      return d.a + d.b * rng.normal01();
+    case Distribution::Kind::log_uniform:
+      return d.a * std::exp(std::log(d.b / d.a) * rng.uniform01());
   }
   return 0.0;
 }
@@ -103,7 +106,8 @@ void match(const nlohmann::json* node, const std::vector<std::string>& parts, st
   if (p == "*") {
     if (!node) return;
     if (node->is_array())
-      for (std::size_t k = 0; k < node->size(); ++k) match(&(*node)[k], parts, i + 1, prefix + sep + std::to_string(k), out);
+      for (std::size_t k = 0; k < node->size(); ++k)
+        match(&(*node)[k], parts, i + 1, prefix + sep + std::to_string(k), out);
     else if (node->is_object())
       for (auto it = node->begin(); it != node->end(); ++it) match(&*it, parts, i + 1, prefix + sep + it.key(), out);
     return;
@@ -157,16 +161,20 @@ Plan expand(const Spec& spec, const nlohmann::json& scenario_doc) {
     std::vector<std::pair<std::string, const nlohmann::json*>> found;
     match(&doc, split(rp.key), 0, "", found);
     if (found.empty()) {
-      issues.add({spec.file, rp.pointer, "\"*\" matches nothing in the scenario", "a key whose \"*\" level is a list or an object",
-                  "\"" + rp.key + "\"", "check the key against the scenario (robot.* keys address the robot file)"});
+      issues.add({spec.file, rp.pointer, "\"*\" matches nothing in the scenario",
+                  "a key whose \"*\" level is a list or an object", "\"" + rp.key + "\"",
+                  "check the key against the scenario (robot.* keys address the robot file)"});
       continue;
     }
     for (const auto& [k, v] : found) {
       Concrete c{k, p, 1.0};
       if (rp.scale || rp.offset) {
         if (!v || !v->is_number()) {
-          issues.add({spec.file, rp.pointer, std::string(rp.scale ? "\"scale\"" : "\"offset\"") + " needs a number in the scenario", "a key holding a number",
-                      "\"" + k + "\" is " + (v ? detail::describe_json(*v) : std::string("absent")), "give the value itself (no \"scale\")"});
+          issues.add({spec.file, rp.pointer,
+                      std::string(rp.scale ? "\"scale\"" : "\"offset\"") + " needs a number in the scenario",
+                      "a key holding a number",
+                      "\"" + k + "\" is " + (v ? detail::describe_json(*v) : std::string("absent")),
+                      "give the value itself (no \"scale\")"});
           continue;
         }
         c.base = v->get<double>();

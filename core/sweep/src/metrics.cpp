@@ -21,13 +21,20 @@ std::string RunOutcome::status() const {
   if (timed_out) return "timeout";
   if (!exited) return "crashed";
   switch (code) {
-    case 0: return "ok";
-    case 1: return "fell";
-    case 2: return "bad_input";
-    case 3: return "internal";
-    case 4: return "unmet";
-    case 130: return "stopped";
-    default: return "exit_" + std::to_string(code);
+    case 0:
+      return "ok";
+    case 1:
+      return "fell";
+    case 2:
+      return "bad_input";
+    case 3:
+      return "internal";
+    case 4:
+      return "unmet";
+    case 130:
+      return "stopped";
+    default:
+      return "exit_" + std::to_string(code);
   }
 }
 
@@ -72,8 +79,8 @@ std::string format_number(double x) {
 }
 
 std::vector<std::string> metric_columns(const std::vector<std::string>& joints, const std::vector<MetricSpec>& extra) {
-  std::vector<std::string> c = {"fell", "fall_time_s", "steps_completed", "settle_time_s", "final_phi_rad", "final_cop_m",
-                                "min_margin_single_m"};
+  std::vector<std::string> c = {"fell",          "fall_time_s", "steps_completed",    "settle_time_s",
+                                "final_phi_rad", "final_cop_m", "min_margin_single_m"};
   for (const auto& j : joints) c.push_back("peak_abs_tau." + j);
   c.push_back("tau2_integral");
   c.push_back("ticks");
@@ -140,7 +147,9 @@ std::vector<std::string> metric_cells(const fs::path& dir, const std::vector<std
   cells[k++] = s.contains("steps_completed") ? s["steps_completed"].dump() : "nan";
   const std::size_t settle_k = k++;
   auto fin = [&](const char* key) {
-    return s.contains("final") && s["final"].contains(key) && s["final"][key].is_number() ? s["final"][key].get<double>() : kNan;
+    return s.contains("final") && s["final"].contains(key) && s["final"][key].is_number()
+               ? s["final"][key].get<double>()
+               : kNan;
   };
   cells[k++] = format_number(fin("phi_rad"));
   cells[k++] = format_number(fin("cop_m"));
@@ -154,7 +163,8 @@ std::vector<std::string> metric_cells(const fs::path& dir, const std::vector<std
     const LogTable log = LogTable::read_csv(dir / "log.csv");
     if (log.rows() == 0 || !log.has("t")) return cells;
     const auto& t = log.values("t");
-    if (!fell && s.value("ran_to_end", false) && log.has("phi")) cells[settle_k] = format_number(settle_time(t, log.values("phi")));
+    if (!fell && s.value("ran_to_end", false) && log.has("phi"))
+      cells[settle_k] = format_number(settle_time(t, log.values("phi")));
     // Peak |τ| per joint and ∫ Σ τ² dt (trapezoid over the logged rows).
     double tau2 = 0.0;
     std::vector<double> prev(joints.size(), 0.0);
@@ -173,27 +183,29 @@ std::vector<std::string> metric_cells(const fs::path& dir, const std::vector<std
     // Stability margin in single support: distance of the CoP to the nearer edge of the stance
     // foot, the edges being its two load cells (the robot as this run built it).
     if (log.has("support") && log.has("cop")) try {
-      std::ifstream rin(dir / "config.resolved.json");
-      const nlohmann::json resolved = nlohmann::json::parse(rin);
-      const RobotModel robot = RobotModel::from_json(resolved.at("robot"), (dir / "config.resolved.json").string(), "/robot");
-      const auto& support = log.text("support");
-      const auto& cop = log.values("cop");
-      double margin = INFINITY;
-      for (std::size_t r = 0; r < log.rows() && r < support.size(); ++r) {
-        const std::string& sup = support[r];
-        const Foot* foot = nullptr;
-        for (const auto& f : robot.feet())
-          if ((sup == "left" && f.side == Side::left) || (sup == "right" && f.side == Side::right) || (sup == "single" && robot.feet().size() == 1))
-            foot = &f;
-        if (!foot || !std::isfinite(cop[r])) continue;
-        const double a = robot.load_cells()[foot->inner_cell].position_m.x;
-        const double b = robot.load_cells()[foot->outer_cell].position_m.x;
-        margin = std::min(margin, std::min(cop[r] - std::min(a, b), std::max(a, b) - cop[r]));
+        std::ifstream rin(dir / "config.resolved.json");
+        const nlohmann::json resolved = nlohmann::json::parse(rin);
+        const RobotModel robot =
+            RobotModel::from_json(resolved.at("robot"), (dir / "config.resolved.json").string(), "/robot");
+        const auto& support = log.text("support");
+        const auto& cop = log.values("cop");
+        double margin = INFINITY;
+        for (std::size_t r = 0; r < log.rows() && r < support.size(); ++r) {
+          const std::string& sup = support[r];
+          const Foot* foot = nullptr;
+          for (const auto& f : robot.feet())
+            if ((sup == "left" && f.side == Side::left) || (sup == "right" && f.side == Side::right) ||
+                (sup == "single" && robot.feet().size() == 1))
+              foot = &f;
+          if (!foot || !std::isfinite(cop[r])) continue;
+          const double a = robot.load_cells()[foot->inner_cell].position_m.x;
+          const double b = robot.load_cells()[foot->outer_cell].position_m.x;
+          margin = std::min(margin, std::min(cop[r] - std::min(a, b), std::max(a, b) - cop[r]));
+        }
+        if (std::isfinite(margin)) cells[margin_k] = format_number(margin);
+      } catch (const std::exception&) {
+        // No robot to measure the feet by: the margin stays nan.
       }
-      if (std::isfinite(margin)) cells[margin_k] = format_number(margin);
-    } catch (const std::exception&) {
-      // No robot to measure the feet by: the margin stays nan.
-    }
     for (std::size_t m = 0; m < extra.size(); ++m) {
       if (!log.has(extra[m].signal)) continue;
       const auto& v = log.values(extra[m].signal);

@@ -59,9 +59,9 @@ RunRecord Pool::finish(const Child& c, RunOutcome o) {
     if (o.timed_out)
       o.error = "killed after the wall-time limit of " + limit_text(ctx_.wall_time_s) + " s (limits.wall_time_s)";
     else if (!o.exited)
-      o.error = "killed by signal " + std::to_string(o.signal) + " (" + strsignal(o.signal) + ")" + (line.empty() ? "" : ": " + line);
-    else if (o.code != 0)
-      o.error = line;
+      o.error = "killed by signal " + std::to_string(o.signal) + " (" + strsignal(o.signal) + ")" +
+                (line.empty() ? "" : ": " + line);
+    else if (o.code != 0) o.error = line;
   }
   r.metrics = metric_cells(dir, ctx_.joints, ctx_.metrics);
   r.loop_wall_s = summary_wall_time(dir);

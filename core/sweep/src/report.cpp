@@ -45,8 +45,8 @@ std::string outcome(const Table& t, const std::vector<std::string>& row) {
 }
 
 struct PointOutcome {
-  std::vector<std::string> values;                 ///< the swept values of the point
-  std::map<std::string, std::string> by_backend;   ///< backend → stand / fall / failed
+  std::vector<std::string> values;                ///< the swept values of the point
+  std::map<std::string, std::string> by_backend;  ///< backend → stand / fall / failed
   std::string agreement() const {
     std::size_t stand = 0, fall = 0, failed = 0;
     for (const auto& [b, o] : by_backend) (o == "stand" ? stand : o == "fall" ? fall : failed)++;
@@ -102,7 +102,8 @@ std::string write_report(const Sweep& sweep) {
   for (const auto& [s, n] : statuses) md << "| " << s << " | " << n << " |\n";
   if (nb > 1) {
     md << "\n## Cross-engine agreement\n\nPer parameter point: every backend stands, every backend falls, or they "
-          "disagree (one falls, another stands); \"failed\" when a run gave no physical outcome.\n\n| agreement | points |\n|---|---|\n";
+          "disagree (one falls, another stands); \"failed\" when a run gave no physical outcome.\n\n| agreement | "
+          "points |\n|---|---|\n";
     for (const auto& [s, n] : counts) md << "| " << s << " | " << n << " |\n";
     md << "\n### Points where the backends disagree\n\n";
     std::size_t listed = 0;
@@ -148,7 +149,9 @@ std::string write_report(const Sweep& sweep) {
   }
   // Random samples: the fraction that stands, per backend.
   if (spec.samples > 0) {
-    md << "\n## Monte Carlo\n\n" << spec.samples << " samples per grid point (seed " << spec.seed << ").\n\n| backend | stand | fall | failed |\n|---|---|---|---|\n";
+    md << "\n## Monte Carlo\n\n"
+       << spec.samples << " samples per grid point (seed " << spec.seed
+       << ").\n\n| backend | stand | fall | failed |\n|---|---|---|---|\n";
     for (const auto& b : spec.backends) {
       std::size_t n[3] = {0, 0, 0};
       for (const auto& row : t.rows)
@@ -180,7 +183,8 @@ std::string write_report(const Sweep& sweep) {
     const std::string xkey = spec.grid[0].key;
     const std::string ykey = axes == 2 ? spec.grid[1].key : "";
     // Data files: one per backend, the swept values then the metrics, from results.csv.
-    const std::vector<std::string> metrics = {"fell", "settle_time_s", "min_margin_single_m", "final_phi_rad", "final_cop_m", "steps_completed"};
+    const std::vector<std::string> metrics = {"fell",          "settle_time_s", "min_margin_single_m",
+                                              "final_phi_rad", "final_cop_m",   "steps_completed"};
     for (std::size_t b = 0; b < nb; ++b) {
       std::ofstream d(dir / ("data_" + std::to_string(b) + ".csv"));
       for (const auto& row : t.rows) {
@@ -198,17 +202,18 @@ std::string write_report(const Sweep& sweep) {
       const std::size_t col = 3 + m;
       if (axes == 1) {
         const std::string png = "sweep_" + metrics[m] + ".png";
-        gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset ylabel " << app::gnuplot_string(metrics[m])
-           << "\nplot ";
+        gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset ylabel "
+           << app::gnuplot_string(metrics[m]) << "\nplot ";
         for (std::size_t b = 0; b < nb; ++b)
-          gp << (b ? ", " : "") << "data" << b << " using 1:" << col << " with linespoints lw 2 pt 7 lc rgb '" << kColors[b % 5]
-             << "' title backend" << b;
+          gp << (b ? ", " : "") << "data" << b << " using 1:" << col << " with linespoints lw 2 pt 7 lc rgb '"
+             << kColors[b % 5] << "' title backend" << b;
         gp << "\n";
         figures.push_back(png);
       } else if (m < 3) {
         for (std::size_t b = 0; b < nb; ++b) {
           const std::string png = "heatmap_" + metrics[m] + "_" + spec.backends[b] + ".png";
-          gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title " << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
+          gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title "
+             << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
              << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\nunset key\n"
              << "plot data" << b << " using 1:2:" << col << " with points pt 5 ps 4 palette\nset key\nunset title\n";
           figures.push_back(png);
@@ -222,12 +227,17 @@ std::string write_report(const Sweep& sweep) {
         if (p.values.empty()) continue;
         const std::string a = p.agreement();
         d << num(p.values[0]) << "," << (axes == 2 ? num(p.values[1]) : 0.0) << ","
-          << (a == "all stand" ? 0 : a == "all fall" ? 1 : a == "disagree" ? 2 : 3) << "\n";
+          << (a == "all stand"  ? 0
+              : a == "all fall" ? 1
+              : a == "disagree" ? 2
+                                : 3)
+          << "\n";
       }
       d.close();
       gp << "agreement = " << app::gnuplot_string((dir / "agreement.csv").string()) << "\n"
          << "set output " << app::gnuplot_string((dir / "agreement.png").string()) << "\n"
-         << "set title 'cross-engine agreement'\n" << (axes == 1 ? "set ytics ('' 0)\nset ylabel ''\n" : "")
+         << "set title 'cross-engine agreement'\n"
+         << (axes == 1 ? "set ytics ('' 0)\nset ylabel ''\n" : "")
          << "plot agreement using 1:($3==0?$2:1/0) with points pt 5 ps 3 lc rgb '#2ca02c' title 'all stand', \\\n"
          << "     agreement using 1:($3==1?$2:1/0) with points pt 5 ps 3 lc rgb '#7f7f7f' title 'all fall', \\\n"
          << "     agreement using 1:($3==2?$2:1/0) with points pt 5 ps 3 lc rgb '#d62728' title 'one falls', \\\n"

@@ -17,17 +17,22 @@ namespace fs = std::filesystem;
 
 double Distribution::mean() const {
   switch (kind) {
-    case Kind::uniform: return 0.5 * (a + b);
-    case Kind::normal: return a;
-    case Kind::log_uniform: return (b - a) / std::log(b / a);
+    case Kind::uniform:
+      return 0.5 * (a + b);
+    case Kind::normal:
+      return a;
+    case Kind::log_uniform:
+      return (b - a) / std::log(b / a);
   }
   return 0.0;
 }
 
 double Distribution::variance() const {
   switch (kind) {
-    case Kind::uniform: return (b - a) * (b - a) / 12.0;
-    case Kind::normal: return b * b;
+    case Kind::uniform:
+      return (b - a) * (b - a) / 12.0;
+    case Kind::normal:
+      return b * b;
     case Kind::log_uniform: {
       const double l = std::log(b / a);
       const double m = (b - a) / l;
@@ -63,12 +68,11 @@ void read_grid(JsonReader& root, Spec& s, IssueList& issues) {
   if (!g) return;
   const std::string gp = root.pointer_of("grid");
   if (!g->is_object()) {
-    issues.add({s.file, gp, "wrong type", "an object of axes: {\"KEY\": [values] or {\"from\": a, \"to\": b, \"n\": k}}",
-                describe_json(*g), ""});
+    issues.add({s.file, gp, "wrong type",
+                "an object of axes: {\"KEY\": [values] or {\"from\": a, \"to\": b, \"n\": k}}", describe_json(*g), ""});
     return;
   }
-  if (g->empty())
-    issues.add({s.file, gp, "empty grid", "at least one axis", "{}", "remove \"grid\" or add an axis"});
+  if (g->empty()) issues.add({s.file, gp, "empty grid", "at least one axis", "{}", "remove \"grid\" or add an axis"});
   for (auto it = g->begin(); it != g->end(); ++it) {
     GridAxis axis;
     axis.key = it.key();
@@ -89,12 +93,16 @@ void read_grid(JsonReader& root, Spec& s, IssueList& issues) {
       const double from = r.number("from", std::nullopt);
       const double to = r.number("to", std::nullopt);
       const double n = r.number("n", std::nullopt, Range::between(1.0, 1e6), "number of values, endpoints included");
-      if (r.has("n") && n != std::floor(n)) r.error("n", "not an integer", "a positive integer", describe_json(it->at("n")));
+      if (r.has("n") && n != std::floor(n))
+        r.error("n", "not an integer", "a positive integer", describe_json(it->at("n")));
       r.finish();
       if (issues.issues().size() != before) continue;
       const auto k = static_cast<std::size_t>(n);
       for (std::size_t i = 0; i < k; ++i)
-        axis.values.emplace_back(k == 1 ? from : i + 1 == k ? to : from + (to - from) * static_cast<double>(i) / static_cast<double>(k - 1));
+        axis.values.emplace_back(k == 1 ? from
+                                 : i + 1 == k
+                                     ? to
+                                     : from + (to - from) * static_cast<double>(i) / static_cast<double>(k - 1));
     } else {
       issues.add({s.file, axis.pointer, "wrong type", "a list of values, or {\"from\": a, \"to\": b, \"n\": k}",
                   describe_json(*it), ""});
@@ -117,12 +125,14 @@ void read_distribution(const nlohmann::json& j, const std::string& pointer, Spec
   p.scale = r.boolean("scale", false);
   p.offset = r.boolean("offset", false);
   if (p.scale && p.offset)
-    r.error("offset", "\"scale\" and \"offset\" together", "one of them: a draw multiplies or is added to the scenario's value", "both true");
+    r.error("offset", "\"scale\" and \"offset\" together",
+            "one of them: a draw multiplies or is added to the scenario's value", "both true");
   if (kinds.size() != 1) {
     for (const char* k : {"uniform", "normal", "log_uniform"}) r.allow(k);
     r.finish();
     if (issues.issues().size() == before)
-      r.error("", kinds.empty() ? "missing the distribution" : "a parameter has one distribution", forms, describe_json(j));
+      r.error("", kinds.empty() ? "missing the distribution" : "a parameter has one distribution", forms,
+              describe_json(j));
     return;
   }
   const std::string& kind = kinds.front();
@@ -140,13 +150,16 @@ void read_distribution(const nlohmann::json& j, const std::string& pointer, Spec
   }
   if (kind == "normal") {
     p.dist.kind = Distribution::Kind::normal;
-    if (p.dist.b < 0.0) issues.add({s.file, r.pointer_of(kind) + "/1", "out of range", "a standard deviation ≥ 0", describe_json((*v)[1]), ""});
+    if (p.dist.b < 0.0)
+      issues.add(
+          {s.file, r.pointer_of(kind) + "/1", "out of range", "a standard deviation ≥ 0", describe_json((*v)[1]), ""});
   } else {
     p.dist.kind = kind == "uniform" ? Distribution::Kind::uniform : Distribution::Kind::log_uniform;
     if (!(p.dist.a <= p.dist.b))
       issues.add({s.file, r.pointer_of(kind), "out of range", "low ≤ high", describe_json(*v), "write [low, high]"});
     else if (kind == "log_uniform" && !(p.dist.a > 0.0))
-      issues.add({s.file, r.pointer_of(kind) + "/0", "out of range", "low > 0 (a log-uniform draw is positive)", describe_json((*v)[0]), ""});
+      issues.add({s.file, r.pointer_of(kind) + "/0", "out of range", "low > 0 (a log-uniform draw is positive)",
+                  describe_json((*v)[0]), ""});
   }
   if (issues.issues().size() == before) s.random.push_back(p);
 }
@@ -155,7 +168,8 @@ void read_random(JsonReader& root, Spec& s, IssueList& issues) {
   auto r = root.object("random", false);
   if (!r) return;
   const double n = r->number("samples", std::nullopt, Range::between(1.0, 1e7), "random samples per grid point");
-  if (r->has("samples") && n != std::floor(n)) r->error("samples", "not an integer", "a positive integer", describe_json(s.given["random"]["samples"]));
+  if (r->has("samples") && n != std::floor(n))
+    r->error("samples", "not an integer", "a positive integer", describe_json(s.given["random"]["samples"]));
   s.samples = static_cast<std::size_t>(n);
   const auto* params = r->raw("params");
   if (!params) {
@@ -182,7 +196,8 @@ void read_metrics(JsonReader& root, Spec& s, IssueList& issues) {
   const auto* m = root.raw("metrics");
   if (!m) return;
   if (!m->is_array()) {
-    issues.add({s.file, "/metrics", "wrong type", "a list of {\"name\", \"signal\", \"stat\", \"phase\"}", describe_json(*m), ""});
+    issues.add({s.file, "/metrics", "wrong type", "a list of {\"name\", \"signal\", \"stat\", \"phase\"}",
+                describe_json(*m), ""});
     return;
   }
   for (std::size_t i = 0; i < m->size(); ++i) {
@@ -197,7 +212,8 @@ void read_metrics(JsonReader& root, Spec& s, IssueList& issues) {
     r.allow("description");
     r.finish();
     for (const auto& other : s.metrics)
-      if (other.name == ms.name) issues.add({s.file, ms.pointer + "/name", "metric named twice", "a unique name", "\"" + ms.name + "\"", ""});
+      if (other.name == ms.name)
+        issues.add({s.file, ms.pointer + "/name", "metric named twice", "a unique name", "\"" + ms.name + "\"", ""});
     s.metrics.push_back(ms);
   }
 }
@@ -227,21 +243,24 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& cli_set)
     root.error("backends", "no backend", "a non-empty list, e.g. [\"ode\", \"simbody\"]", "[]");
   for (std::size_t i = 0; i < s.backends.size(); ++i) {
     if (!valid_backend(s.backends[i]))
-      issues.add({path, "/backends/" + std::to_string(i), "invalid backend name", "letters, digits, '_' or '-' (a plugin name)",
-                  "\"" + s.backends[i] + "\"", "`zmpctl plugins` lists the backends"});
+      issues.add({path, "/backends/" + std::to_string(i), "invalid backend name",
+                  "letters, digits, '_' or '-' (a plugin name)", "\"" + s.backends[i] + "\"",
+                  "`zmpctl plugins` lists the backends"});
     for (std::size_t j = 0; j < i; ++j)
       if (s.backends[j] == s.backends[i])
-        issues.add({path, "/backends/" + std::to_string(i), "backend named twice", "each backend once", "\"" + s.backends[i] + "\"", ""});
+        issues.add({path, "/backends/" + std::to_string(i), "backend named twice", "each backend once",
+                    "\"" + s.backends[i] + "\"", ""});
   }
   if (const auto* set = root.raw("set")) {
     if (!set->is_object()) {
-      issues.add({path, "/set", "wrong type", "an object {\"KEY\": value} of overrides for every run", describe_json(*set), ""});
+      issues.add({path, "/set", "wrong type", "an object {\"KEY\": value} of overrides for every run",
+                  describe_json(*set), ""});
     } else {
       for (auto it = set->begin(); it != set->end(); ++it) {
         if (!valid_key(it.key()))
-          issues.add({path, "/set/" + detail::pointer_token(it.key()), "malformed key", kKeyHint, "\"" + it.key() + "\"", ""});
-        else
-          s.set.push_back(it.key() + "=" + it->dump());
+          issues.add(
+              {path, "/set/" + detail::pointer_token(it.key()), "malformed key", kKeyHint, "\"" + it.key() + "\"", ""});
+        else s.set.push_back(it.key() + "=" + it->dump());
       }
     }
   }
@@ -249,11 +268,13 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& cli_set)
   read_grid(root, s, issues);
   read_random(root, s, issues);
   const double seed = root.number("seed", 1.0, Range::between(0.0, 9007199254740992.0), "a non-negative integer");
-  if (root.has("seed") && seed != std::floor(seed)) root.error("seed", "not an integer", "a non-negative integer", describe_json(s.given["seed"]));
+  if (root.has("seed") && seed != std::floor(seed))
+    root.error("seed", "not an integer", "a non-negative integer", describe_json(s.given["seed"]));
   s.seed = static_cast<std::uint64_t>(seed);
   read_metrics(root, s, issues);
   if (auto lim = root.object("limits", false)) {
-    s.wall_time_s = lim->number("wall_time_s", 600.0, Range::positive(), "seconds of wall time per run before it is killed");
+    s.wall_time_s =
+        lim->number("wall_time_s", 600.0, Range::positive(), "seconds of wall time per run before it is killed");
     lim->finish();
   }
   root.finish();

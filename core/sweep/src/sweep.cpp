@@ -102,7 +102,8 @@ Sweep::Sweep(const Options& options, fs::path zmpctl) : options_(options) {
   plan_ = expand(spec_, doc);
   ctx_.zmpctl = std::move(zmpctl);
   ctx_.scenario = spec_.scenario;
-  ctx_.out = options.out.empty() ? fs::path("out") / ("sweep-" + fs::path(options.spec).stem().string()) : fs::path(options.out);
+  ctx_.out = options.out.empty() ? fs::path("out") / ("sweep-" + fs::path(options.spec).stem().string())
+                                 : fs::path(options.out);
   ctx_.wall_time_s = spec_.wall_time_s;
   ctx_.keep_runs = options.keep_runs;
   ctx_.metrics = spec_.metrics;
@@ -125,8 +126,9 @@ Sweep::Sweep(const Options& options, fs::path zmpctl) : options_(options) {
       for (const auto& m : spec_.metrics) {
         const auto names = LogSchema::names(sc.robot);
         if (std::find(names.begin(), names.end(), m.signal) == names.end() && seen.insert("s" + m.pointer).second)
-          issues.add({spec_.file, m.pointer + "/signal", "not a column of log.csv", "a log.csv column such as cop, phi, tau.<joint>",
-                      "\"" + m.signal + "\"", did_you_mean_hint(m.signal, names)});
+          issues.add({spec_.file, m.pointer + "/signal", "not a column of log.csv",
+                      "a log.csv column such as cop, phi, tau.<joint>", "\"" + m.signal + "\"",
+                      did_you_mean_hint(m.signal, names)});
         bool phase_ok = m.phase.empty();
         std::vector<std::string> phases;
         for (const auto& p : sc.phases) {
@@ -134,8 +136,8 @@ Sweep::Sweep(const Options& options, fs::path zmpctl) : options_(options) {
           phase_ok = phase_ok || p.name == m.phase;
         }
         if (!phase_ok && seen.insert("p" + m.pointer).second)
-          issues.add({spec_.file, m.pointer + "/phase", "unknown phase", "a phase of the scenario", "\"" + m.phase + "\"",
-                      did_you_mean_hint(m.phase, phases)});
+          issues.add({spec_.file, m.pointer + "/phase", "unknown phase", "a phase of the scenario",
+                      "\"" + m.phase + "\"", did_you_mean_hint(m.phase, phases)});
       }
       if (checked_backends.insert(r.backend).second) {
         registry.find("backend", r.backend, sc.file, sc.backend.pointer);
@@ -194,14 +196,16 @@ void Sweep::open_outputs() {
   std::error_code ec;
   fs::create_directories(ctx_.out / "runs", ec);
   if (ec || ::access(ctx_.out.c_str(), W_OK | X_OK) != 0)
-    throw ConfigError(ConfigIssue{ctx_.out.string(), "", "cannot use the output directory" + (ec ? " (" + ec.message() + ")" : std::string()),
+    throw ConfigError(ConfigIssue{ctx_.out.string(), "",
+                                  "cannot use the output directory" + (ec ? " (" + ec.message() + ")" : std::string()),
                                   "a writable directory", "", "give another --out"});
   const fs::path csv = ctx_.out / "results.csv";
   const std::string head = join(header());
   if (fs::exists(csv)) {
     if (!options_.resume)
-      throw ConfigError(ConfigIssue{csv.string(), "", "results of an earlier sweep are here", "a new output directory, or --resume",
-                                    "", "pass --resume to go on with it (runs done are skipped), or give another --out"});
+      throw ConfigError(ConfigIssue{csv.string(), "", "results of an earlier sweep are here",
+                                    "a new output directory, or --resume", "",
+                                    "pass --resume to go on with it (runs done are skipped), or give another --out"});
     std::ifstream in(csv);
     std::string line;
     std::getline(in, line);
@@ -233,13 +237,15 @@ void Sweep::open_outputs() {
     std::ofstream(csv) << head << "\n";
   }
   fd_ = ::open(csv.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
-  if (fd_ < 0) throw ConfigError(ConfigIssue{csv.string(), "", std::string("cannot write: ") + std::strerror(errno), "", "", ""});
+  if (fd_ < 0)
+    throw ConfigError(ConfigIssue{csv.string(), "", std::string("cannot write: ") + std::strerror(errno), "", "", ""});
   tty_ = ::isatty(STDOUT_FILENO) != 0;
   start_ = std::chrono::steady_clock::now();
 }
 
 void Sweep::record(const RunRecord& r) {
-  if (!write_all(fd_, row(r) + "\n")) std::cerr << "error: cannot append to " << (ctx_.out / "results.csv").string() << '\n';
+  if (!write_all(fd_, row(r) + "\n"))
+    std::cerr << "error: cannot append to " << (ctx_.out / "results.csv").string() << '\n';
   ++done_now_;
   if (r.outcome.failed()) ++failed_now_;
   records_.push_back(r);
@@ -253,12 +259,14 @@ void Sweep::progress(bool final) {
   const double rate = el > 0 ? static_cast<double>(done_now_) / el : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total - done_now_) / rate : 0.0;
   char line[200];
-  std::snprintf(line, sizeof line, "%zu/%zu runs, %zu failed, %.2f runs/s, ETA %.0f s", done_now_, total, failed_now_, rate, eta);
+  std::snprintf(line, sizeof line, "%zu/%zu runs, %zu failed, %.2f runs/s, ETA %.0f s", done_now_, total, failed_now_,
+                rate, eta);
   if (tty_) {
     const int width = 30;
     const int fill = total ? static_cast<int>(width * done_now_ / total) : width;
-    std::cout << "\r[" << std::string(static_cast<std::size_t>(fill), '#') << std::string(static_cast<std::size_t>(width - fill), '.')
-              << "] " << line << "   " << (final ? "\n" : "") << std::flush;
+    std::cout << "\r[" << std::string(static_cast<std::size_t>(fill), '#')
+              << std::string(static_cast<std::size_t>(width - fill), '.') << "] " << line << "   "
+              << (final ? "\n" : "") << std::flush;
   } else if (final || done_now_ == total || std::chrono::duration<double>(now - last_progress_).count() >= 10.0) {
     std::cout << "sweep: " << line << '\n' << std::flush;
     last_progress_ = now;
@@ -292,8 +300,12 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
   for (const auto& r : records_) {
     ++by_status[r.outcome.status()];
     if (r.outcome.failed())
-      failures.push_back({{"run_id", r.id}, {"index", r.index}, {"backend", plan_.runs[r.index].backend},
-                          {"status", r.outcome.status()}, {"exit_code", r.outcome.exit_code()}, {"error", r.outcome.error},
+      failures.push_back({{"run_id", r.id},
+                          {"index", r.index},
+                          {"backend", plan_.runs[r.index].backend},
+                          {"status", r.outcome.status()},
+                          {"exit_code", r.outcome.exit_code()},
+                          {"error", r.outcome.error},
                           {"dir", (ctx_.out / "runs" / r.id).string()}});
   }
   nlohmann::json grid = nlohmann::json::object();
@@ -301,20 +313,32 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
   nlohmann::json random = nlohmann::json::array();
   for (const auto& p : spec_.random) {
     const char* kinds[] = {"uniform", "normal", "log_uniform"};
-    random.push_back({{"key", p.key}, {"distribution", kinds[static_cast<int>(p.dist.kind)]}, {"a", p.dist.a}, {"b", p.dist.b},
-                      {"scale", p.scale}, {"offset", p.offset}, {"mean", p.dist.mean()}, {"variance", p.dist.variance()}});
+    random.push_back({{"key", p.key},
+                      {"distribution", kinds[static_cast<int>(p.dist.kind)]},
+                      {"a", p.dist.a},
+                      {"b", p.dist.b},
+                      {"scale", p.scale},
+                      {"offset", p.offset},
+                      {"mean", p.dist.mean()},
+                      {"variance", p.dist.variance()}});
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   nlohmann::json j;
   j["spec_file"] = spec_.file;
   j["spec"] = spec_.given;
-  j["resolved"] = {{"scenario", spec_.scenario}, {"backends", spec_.backends}, {"set", spec_.set}, {"grid", grid},
-                   {"samples", spec_.samples}, {"random", random}, {"seed", spec_.seed},
-                   {"limits", {{"wall_time_s", spec_.wall_time_s}}}, {"value_columns", plan_.value_columns}};
+  j["resolved"] = {{"scenario", spec_.scenario},
+                   {"backends", spec_.backends},
+                   {"set", spec_.set},
+                   {"grid", grid},
+                   {"samples", spec_.samples},
+                   {"random", random},
+                   {"seed", spec_.seed},
+                   {"limits", {{"wall_time_s", spec_.wall_time_s}}},
+                   {"value_columns", plan_.value_columns}};
   j["zmpctl_version"] = kSdkVersion;
   j["executor"] = {{"kind", options_.executor}, {"workers", workers}};
-  j["totals"] = {{"runs", plan_.runs.size()},        {"done_before", skipped_}, {"done_now", done_now_},
-                 {"failed_now", failed_now_},        {"in_results", rows.size()}, {"by_status", by_status},
+  j["totals"] = {{"runs", plan_.runs.size()}, {"done_before", skipped_},   {"done_now", done_now_},
+                 {"failed_now", failed_now_}, {"in_results", rows.size()}, {"by_status", by_status},
                  {"wall_time_s", wall}};
   j["interrupted"] = interrupted;
   j["failures"] = failures;
@@ -328,11 +352,13 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
   } catch (const std::exception& e) {
     note = std::string("no report: ") + e.what();
   }
-  std::cout << "zmpctl sweep: " << done_now_ << " runs done now (" << skipped_ << " done before), " << failed_now_ << " failed, "
-            << rows.size() << " of " << plan_.runs.size() << " in " << csv.string() << (interrupted ? " (interrupted)" : "") << "\n";
+  std::cout << "zmpctl sweep: " << done_now_ << " runs done now (" << skipped_ << " done before), " << failed_now_
+            << " failed, " << rows.size() << " of " << plan_.runs.size() << " in " << csv.string()
+            << (interrupted ? " (interrupted)" : "") << "\n";
   for (const auto& f : failures)
     std::cout << "  failed: run " << f["index"].get<std::size_t>() << " (" << f["run_id"].get<std::string>() << ", "
-              << f["backend"].get<std::string>() << "): " << f["status"].get<std::string>() << ", exit " << f["exit_code"].get<int>()
+              << f["backend"].get<std::string>() << "): " << f["status"].get<std::string>() << ", exit "
+              << f["exit_code"].get<int>()
               << (f["error"].get<std::string>().empty() ? "" : ": " + f["error"].get<std::string>()) << "; see "
               << f["dir"].get<std::string>() << "/run.log\n";
   if (!note.empty()) std::cout << "  " << note << "\n";

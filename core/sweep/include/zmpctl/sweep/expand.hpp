@@ -37,8 +37,8 @@ Rng point_rng(std::uint64_t seed, std::uint64_t index);
 double draw(const Distribution& d, Rng& rng);
 
 struct RunPoint {
-  std::size_t index = 0;        ///< the run's place in the sweep: point × backends + backend
-  std::size_t point = 0;        ///< grid point × samples + sample
+  std::size_t index = 0;  ///< the run's place in the sweep: point × backends + backend
+  std::size_t point = 0;  ///< grid point × samples + sample
   std::size_t grid_point = 0;
   std::size_t sample = 0;
   std::string backend;

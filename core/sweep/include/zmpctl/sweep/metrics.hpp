@@ -13,12 +13,12 @@ namespace zmpctl::sweep {
 /// How the child process of one run ended.
 struct RunOutcome {
   bool started = false;
-  bool exited = false;   ///< exited normally (else killed by a signal)
-  int code = -1;         ///< exit code if exited
-  int signal = 0;        ///< the signal if killed
+  bool exited = false;     ///< exited normally (else killed by a signal)
+  int code = -1;           ///< exit code if exited
+  int signal = 0;          ///< the signal if killed
   bool timed_out = false;  ///< killed by the sweep beyond limits.wall_time_s
-  double wall_s = 0.0;   ///< wall time of the process, as the sweep measured it
-  std::string error;     ///< first error line of the run's output (or why it was not started)
+  double wall_s = 0.0;     ///< wall time of the process, as the sweep measured it
+  std::string error;       ///< first error line of the run's output (or why it was not started)
   /// ok, fell, unmet (ran to its end, failed a success check), bad_input, internal, stopped,
   /// crashed (killed by a signal), timeout, not_started, exit_<n>.
   std::string status() const;

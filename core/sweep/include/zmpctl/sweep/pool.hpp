@@ -17,13 +17,13 @@ namespace zmpctl::sweep {
 
 /// What every run of one sweep shares.
 struct RunContext {
-  std::filesystem::path zmpctl;      ///< the zmpctl executable the runs are started with
-  std::string scenario;              ///< the scenario file
-  std::filesystem::path out;         ///< the sweep's output directory (runs go to out/runs/<id>)
+  std::filesystem::path zmpctl;  ///< the zmpctl executable the runs are started with
+  std::string scenario;          ///< the scenario file
+  std::filesystem::path out;     ///< the sweep's output directory (runs go to out/runs/<id>)
   double wall_time_s = 600.0;
   bool keep_runs = false;
-  std::vector<std::string> joints;   ///< for the metric columns
-  std::vector<MetricSpec> metrics;   ///< the spec's extra metrics
+  std::vector<std::string> joints;  ///< for the metric columns
+  std::vector<MetricSpec> metrics;  ///< the spec's extra metrics
 };
 
 /// One finished run: its row of results.csv (without the wall-time columns) and its outcome.

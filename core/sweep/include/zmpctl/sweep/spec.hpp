@@ -50,17 +50,17 @@ struct MetricSpec {
 };
 
 struct Spec {
-  std::string file;              ///< the spec file
-  nlohmann::json given;          ///< as read
-  std::string scenario;          ///< the scenario path, resolved relative to the spec file
+  std::string file;      ///< the spec file
+  nlohmann::json given;  ///< as read
+  std::string scenario;  ///< the scenario path, resolved relative to the spec file
   std::vector<std::string> backends;
   std::vector<std::string> set;  ///< fixed overrides for every run: the spec's "set", then --set
   std::vector<GridAxis> grid;
-  std::size_t samples = 0;       ///< random samples per grid point (0: no random part)
+  std::size_t samples = 0;  ///< random samples per grid point (0: no random part)
   std::vector<RandomParam> random;
   std::uint64_t seed = 1;
   std::vector<MetricSpec> metrics;
-  double wall_time_s = 600.0;    ///< per run; the run is killed beyond it
+  double wall_time_s = 600.0;  ///< per run; the run is killed beyond it
   std::string description;
   /// Grid points × max(1, samples): the number of parameter points (each runs once per backend).
   std::size_t points() const;

@@ -1,9 +1,9 @@
 #pragma once
 /// @file One sweep from start to end, whoever executes its runs (`zmpctl sweep --jobs N`, or the
 /// ranks of `zmpctl-sweep-mpi`): load and expand the spec, check every run before any starts,
-/// resume from DIR/results.csv (every run id there is done, except runs that could not be started), append each finished run's row at once (one write(2) per row, so
-/// a killed master loses only the runs in flight), and at the end write results.csv sorted by run
-/// index, sweep.json, the figures and report.md.
+/// resume from DIR/results.csv (every run id there is done, except runs that could not be started), append each
+/// finished run's row at once (one write(2) per row, so a killed master loses only the runs in flight), and at the end
+/// write results.csv sorted by run index, sweep.json, the figures and report.md.
 #include <chrono>
 #include <filesystem>
 #include <set>
