@@ -12,6 +12,7 @@ packages=(
   libmujoco-dev libqhull-dev libgl-dev
   clang libclang-rt-14-dev clang-format
   nodejs chromium
+  libopenmpi-dev openmpi-bin libboost-mpi-dev
 )
 missing=()
 for p in "${packages[@]}"; do

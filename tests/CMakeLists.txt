@@ -54,6 +54,7 @@ zmpctl_test_suite(zmpctl-unit-tests unit zmpctl_compare zmpctl_robot_wire zmpctl
 zmpctl_test_suite(zmpctl-conformance-tests conformance)
 zmpctl_test_suite(zmpctl-e2e-tests e2e zmpctl_compare zmpctl_emulator)
 zmpctl_test_suite(zmpctl-analyze-tests analyze zmpctl::analyze)
+zmpctl_test_suite(zmpctl-sweep-tests sweep zmpctl_sweep)
 
 zmpctl_discover_tests(zmpctl-unit-tests LABEL unit ENVIRONMENT ${ZMPCTL_TEST_ENV})
 zmpctl_discover_tests(zmpctl-e2e-tests LABEL e2e ENVIRONMENT ${ZMPCTL_TEST_ENV})
@@ -83,6 +84,19 @@ if(TARGET zmpctl_mujoco)
   endforeach()
 endif()
 zmpctl_discover_tests(zmpctl-analyze-tests LABEL analyze ENVIRONMENT ${ZMPCTL_TEST_ENV})
+# The sweep tests run zmpctl sweep (with the fake backend for a crashing run) and, when it was
+# built, zmpctl-sweep-mpi under mpirun.
+add_dependencies(zmpctl-sweep-tests zmpctl_fake_backend)
+if(TARGET zmpctl-sweep-mpi)
+  add_dependencies(zmpctl-sweep-tests zmpctl-sweep-mpi)
+  target_compile_definitions(zmpctl-sweep-tests PRIVATE ZMPCTL_SWEEP_MPI=1)
+endif()
+zmpctl_discover_tests(zmpctl-sweep-tests LABEL sweep ENVIRONMENT ${ZMPCTL_TEST_ENV})
+if(NOT TARGET zmpctl-sweep-mpi)
+  set(reason "sweep [mpi]: skipped: zmpctl-sweep-mpi was not built (Boost.MPI or MPI not found, or ZMPCTL_WITH_MPI=OFF)")
+  add_test(NAME "sweep [mpi]" COMMAND ${CMAKE_COMMAND} -E echo "${reason}")
+  set_tests_properties("sweep [mpi]" PROPERTIES LABELS "sweep" SKIP_REGULAR_EXPRESSION "skipped:")
+endif()
 
 # The viewer's pages in headless Debian chromium (label browser): zmpctl view on real runs and a
 # comparison, the DOM read back and checked against the C++ kinematics; screenshots into

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "zmpctl/sweep/sweep.hpp"
+
 namespace zmpctl::app {
 
 /// An exception no command expected: a bug, reported as such (main.cpp).
@@ -84,6 +86,8 @@ struct ViewOptions {
 };
 /// `zmpctl view DIR... [--out FILE.html] [--open]`: the self-contained HTML viewer (core/view).
 int cmd_view(const ViewOptions& options);
+/// Many runs over a grid and random perturbations, child processes (0 all ran, 1 some failed, 2 bad spec, 130 stopped).
+int cmd_sweep(const sweep::Options& options);
 
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.
 int report_setup_error(const std::exception& e);

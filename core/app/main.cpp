@@ -95,6 +95,16 @@ int main(int argc, char** argv) {
       ->required();
   view->add_option("--out", view_opts.out, "the page to write (default DIR/view.html for one directory)");
   view->add_flag("--open", view_opts.open, "open the page in a browser (xdg-open)");
+  zmpctl::sweep::Options sw;
+  auto* sweep = app.add_subcommand("sweep",
+                                   "run a scenario over a grid of --set values and random perturbations, on several "
+                                   "backends, N child processes at a time; results.csv, sweep.json, report.md");
+  sweep->add_option("spec", sw.spec, "sweep spec (configs/sweeps/*.json)")->required();
+  sweep->add_option("--jobs", sw.jobs, "runs at a time (default: one per core)")->check(CLI::PositiveNumber);
+  sweep->add_option("--out", sw.out, "output directory (default out/sweep-<spec name>)");
+  sweep->add_flag("--resume", sw.resume, "go on with the sweep in --out: skip the runs already in results.csv");
+  sweep->add_flag("--keep-runs", sw.keep_runs, "keep every run's folder under runs/ (default: only the failed ones)");
+  sweep->add_option("--set", sw.set, "override a value in every run: KEY=VALUE")->take_all();
 
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
@@ -126,6 +136,7 @@ int main(int argc, char** argv) {
     if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
     if (*describe) return zmpctl::app::cmd_describe(describe_opts);
     if (*compare) return zmpctl::app::cmd_compare(cmp);
+    if (*sweep) return zmpctl::app::cmd_sweep(sw);
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
     if (*view) return zmpctl::app::cmd_view(view_opts);
