@@ -3,8 +3,8 @@
 // a = g (sin α − μ cos α) (a rigid body on two sliding contacts, friction μ N opposing the slip).
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "conformance_support.hpp"
 
@@ -16,9 +16,9 @@ namespace {
 /// What the rig saw of the foot while standing, leaning at θ = α (balanced, docs/model.md §1.4)
 /// with the ankle PD.
 struct Slide {
-  std::array<double, 4> x{};   ///< foot x (link 0 frame origin, on the sole) at the times asked for
-  double mean_load_n = 0.0;    ///< total cell force, averaged over the steps from the first to the last time
-  double max_lift_m = -1.0;    ///< highest the foot's origin rose above the ground over those steps
+  std::array<double, 4> x{};  ///< foot x (link 0 frame origin, on the sole) at the times asked for
+  double mean_load_n = 0.0;   ///< total cell force, averaged over the steps from the first to the last time
+  double max_lift_m = -1.0;   ///< highest the foot's origin rose above the ground over those steps
 };
 
 Slide slide(zc::Rig& rig, double alpha, const std::array<double, 4>& at) {
@@ -97,8 +97,8 @@ TEST_CASE("conformance: friction holds a foot on a slope when mu > tan(alpha), s
       for (const auto& l : rig.model.links()) mass += l.mass_kg;
       const double weight_normal = mass * 9.81 * std::cos(alpha);
       MESSAGE(name << ": mu = 0.1 on alpha = 0.2: foot acceleration " << a << " m/s^2, closed form " << expected
-                   << "; mean load " << s.mean_load_n << " N (M g cos alpha " << weight_normal << "), foot rose at most "
-                   << s.max_lift_m << " m");
+                   << "; mean load " << s.mean_load_n << " N (M g cos alpha " << weight_normal
+                   << "), foot rose at most " << s.max_lift_m << " m");
       // 3 %: the closed form is exact for Coulomb sliding; the rest is the ankle PD adjusting the
       // lean in the sliding frame (a body rotation of a few mrad). Sticking (a = 0) or sliding
       // without friction (a = −1.95 m/s²) fail by far.
