@@ -26,8 +26,8 @@ void BM_ControlTick(benchmark::State& st) {
       "cop_estimator", nlohmann::json{{"sway", {{"plus", {"ankle"}}, {"minus", nlohmann::json::array()}}}}, "bench",
       "/estimator");
   estimator->configure(ctx);
-  auto law = registry().create<ControlLaw>(
-      "cop_balance", nlohmann::json{{"toe_cell", "toe"}, {"heel_cell", "heel"}}, "bench", "/law");
+  auto law = registry().create<ControlLaw>("cop_balance", nlohmann::json{{"toe_cell", "toe"}, {"heel_cell", "heel"}},
+                                           "bench", "/law");
   const std::size_t joints[] = {0};
   law->configure(ctx, joints);
   ActuatorLimits limits;

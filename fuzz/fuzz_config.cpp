@@ -38,7 +38,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const zmpctl::Scenario s = zmpctl::load_scenario_json(zmpctl::detail::parse_strict(in, file), file, options);
     for (const auto& issue : collected.issues())
       if (issue.file.empty() || issue.message.empty()) std::abort();  // every issue says where and what
-    if (collected.empty() && !s.robot_loaded) std::abort();  // no error, yet no robot
+    if (collected.empty() && !s.robot_loaded) std::abort();           // no error, yet no robot
     (void)s.resolved.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   } catch (const zmpctl::ConfigError& e) {
     if (e.issues().empty()) std::abort();

@@ -28,10 +28,8 @@ pid_t spawn(const std::filesystem::path& exe, const ChildCommand& c, std::string
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, c.stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (c.stderr_path == c.stdout_path)
-    posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  else
-    posix_spawn_file_actions_addopen(&fa, 2, c.stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (c.stderr_path == c.stdout_path) posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  else posix_spawn_file_actions_addopen(&fa, 2, c.stderr_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<std::string> argv_s;
   argv_s.push_back(exe.string());
   argv_s.insert(argv_s.end(), c.args.begin(), c.args.end());

@@ -10,7 +10,7 @@
 namespace zmpctl::app {
 
 struct ChildCommand {
-  std::vector<std::string> args;   ///< argv[1..]; argv[0] is the executable
+  std::vector<std::string> args;  ///< argv[1..]; argv[0] is the executable
   std::filesystem::path stdout_path;
   std::filesystem::path stderr_path;  ///< may equal stdout_path (both streams into one file)
 };

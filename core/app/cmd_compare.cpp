@@ -60,13 +60,15 @@ std::string format_step(double h) {
 Scenario check_inputs(const CompareOptions& o, std::optional<compare::Reference>& reference) {
   IssueList issues;
   if (o.backends.empty())
-    issues.add({"--backends", "", "no backend given", "a comma-separated list", "nothing", "e.g. --backends ode,simbody"});
+    issues.add(
+        {"--backends", "", "no backend given", "a comma-separated list", "nothing", "e.g. --backends ode,simbody"});
   for (std::size_t i = 0; i < o.backends.size(); ++i) {
     if (o.backends[i].empty())
       issues.add({"--backends", "", "empty backend name", "NAME[,NAME…]", "\"\"", "e.g. --backends ode,simbody"});
     // A backend names a folder under --out and a --set key: a plain name, never a path.
     else if (!std::all_of(o.backends[i].begin(), o.backends[i].end(), [](char c) {
-               return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+               return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                      c == '-';
              }))
       issues.add({"--backends", "", "invalid backend name", "letters, digits, '_' or '-' (a plugin name)",
                   "\"" + o.backends[i] + "\"", "`zmpctl plugins` lists the backends"});
@@ -163,7 +165,8 @@ int cmd_compare(const CompareOptions& o) {
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }
-  const fs::path out = o.out.empty() ? fs::path("out") / ("compare-" + fs::path(o.config).stem().string()) : fs::path(o.out);
+  const fs::path out =
+      o.out.empty() ? fs::path("out") / ("compare-" + fs::path(o.config).stem().string()) : fs::path(o.out);
   fs::path exe;
   if (!prepare_output_dir(out, o.out.empty() ? "output directory" : "--out")) return kExitBadInput;
   for (const auto& b : o.backends)
@@ -188,8 +191,8 @@ int cmd_compare(const CompareOptions& o) {
       built[i] = *j;
       continue;
     }
-    std::cerr << "error: backend \"" << o.backends[i] << "\": `zmpctl describe` failed (" << dst[i].describe()
-              << "); " << (out / o.backends[i] / "describe.log").string() << ":\n"
+    std::cerr << "error: backend \"" << o.backends[i] << "\": `zmpctl describe` failed (" << dst[i].describe() << "); "
+              << (out / o.backends[i] / "describe.log").string() << ":\n"
               << read_text(out / o.backends[i] / "describe.log");
     describe_rc = dst[i].exited && dst[i].code == kExitBadInput && describe_rc != kExitFell ? kExitBadInput : kExitFell;
   }
@@ -197,18 +200,21 @@ int cmd_compare(const CompareOptions& o) {
   bool models_differ = false;
   std::string model_report;
   for (std::size_t i = 1; i < o.backends.size(); ++i) {
-    const auto diffs = compare::compare_models(built[0]["backend"]["model"], built[i]["backend"]["model"], kModelTolerance);
+    const auto diffs =
+        compare::compare_models(built[0]["backend"]["model"], built[i]["backend"]["model"], kModelTolerance);
     if (diffs.empty()) continue;
     models_differ = true;
     model_report += "\n" + o.backends[0] + " vs " + o.backends[i] + ":\n\n" +
                     compare::model_difference_table(o.backends[0], o.backends[i], diffs);
   }
   if (models_differ) {
-    const std::string text = "the backends built different models (beyond 1e-9 in SI units); refusing to compare, "
-                             "because their trajectories would differ for that reason alone\n" + model_report;
+    const std::string text =
+        "the backends built different models (beyond 1e-9 in SI units); refusing to compare, "
+        "because their trajectories would differ for that reason alone\n" +
+        model_report;
     std::cerr << "error: " << text
-              << "fix the backend that does not build the robot file as written (see `zmpctl describe "
-              << o.config << " --backend NAME`)\n";
+              << "fix the backend that does not build the robot file as written (see `zmpctl describe " << o.config
+              << " --backend NAME`)\n";
     try {
       write_text(out / "model_check.md", "# Model check failed\n\n" + text);
     } catch (...) {
@@ -240,15 +246,15 @@ int cmd_compare(const CompareOptions& o) {
     fs::create_directories(r.half_dir);
     remove_outputs(r.half_dir);
     auto half = run_args(o, "run", b);
-    half.insert(half.end(), {"--set", "backends." + b + ".physics_step_s=" + format_step(0.5 * h.get<double>()), "--out",
-                             r.half_dir.string()});
+    half.insert(half.end(), {"--set", "backends." + b + ".physics_step_s=" + format_step(0.5 * h.get<double>()),
+                             "--out", r.half_dir.string()});
     commands.push_back({half, r.half_dir / "run.log", r.half_dir / "run.log"});
     which.emplace_back(i, true);
   }
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   const std::size_t jobs = o.jobs ? o.jobs : std::min(commands.size(), cores);
-  std::cout << "zmpctl compare: " << commands.size() << (commands.size() == 1 ? " run of " : " runs of ") << o.config << ", " << jobs
-            << " at a time, into " << out.string() << '\n';
+  std::cout << "zmpctl compare: " << commands.size() << (commands.size() == 1 ? " run of " : " runs of ") << o.config
+            << ", " << jobs << " at a time, into " << out.string() << '\n';
   const auto st = run_children(exe, commands, jobs);
 
   bool crashed = false, bad_input = false;
@@ -256,19 +262,18 @@ int cmd_compare(const CompareOptions& o) {
     RunData& r = runs[which[k].first];
     const bool half = which[k].second;
     const fs::path dir = half ? r.half_dir : r.dir;
-    if (half)
-      collect(dir, st[k], r.half_log, r.half_summary, r.half_failure);
-    else
-      collect(dir, st[k], r.log, r.summary, r.failure);
+    if (half) collect(dir, st[k], r.half_log, r.half_summary, r.half_failure);
+    else collect(dir, st[k], r.log, r.summary, r.failure);
     const std::string& failure = half ? r.half_failure : r.failure;
     std::cout << "  " << dir.filename().string() << ": " << st[k].describe()
-              << (st[k].exited && st[k].code == kExitUnmet ? " (ran to its end, but did not meet its success checks)" : "")
+              << (st[k].exited && st[k].code == kExitUnmet ? " (ran to its end, but did not meet its success checks)"
+                                                           : "")
               << (failure.empty() ? "" : " — " + failure) << '\n';
     if (!failure.empty()) {
       crashed = true;
       if (st[k].exited && st[k].code == kExitBadInput) bad_input = true;
-      std::cerr << "error: " << dir.filename().string() << " produced no complete log (" << st[k].describe() << "); see "
-                << (dir / "run.log").string() << '\n';
+      std::cerr << "error: " << dir.filename().string() << " produced no complete log (" << st[k].describe()
+                << "); see " << (dir / "run.log").string() << '\n';
     }
   }
 
@@ -287,7 +292,8 @@ int cmd_compare(const CompareOptions& o) {
     if (s == "cop" || s == "phi" || s.rfind("q.", 0) == 0) plotted.push_back(s);
   ctx.figures = draw_compare_figures(out, runs, reference ? &*reference : nullptr, c, plotted, ctx.figures_note);
   try {
-    write_text(out / "comparison.json", compare::to_json(c, runs, ctx).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    write_text(out / "comparison.json",
+               compare::to_json(c, runs, ctx).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     write_text(out / "report.md", compare::report_markdown(c, runs, ctx));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
@@ -298,7 +304,8 @@ int cmd_compare(const CompareOptions& o) {
   std::cout << "  " << c.pairs.size() << " signal comparisons, " << disagree << " disagree beyond the band\n"
             << "  report: " << (out / "report.md").string() << ", " << (out / "comparison.json").string() << '\n';
   if (!ctx.figures_note.empty()) std::cout << "  " << ctx.figures_note << '\n';
-  for (const auto& a : c.above) std::cerr << "zmpctl compare: --fail-above " << o.fail_above << " exceeded: " << a << '\n';
+  for (const auto& a : c.above)
+    std::cerr << "zmpctl compare: --fail-above " << o.fail_above << " exceeded: " << a << '\n';
   if (bad_input) return kExitBadInput;
   if (crashed || !c.above.empty()) return kExitFell;
   return kExitOk;

@@ -39,16 +39,17 @@ int cmd_describe(const RunOptions& options) {
   j["duration_s"] = scenario->run.duration_s;
   j["log_every"] = scenario->run.log_every;
   j["signals"] = runner->recorder().names();
-  j["backend"] = {{"name", info.name},
-                  {"plugin", scenario->backend.plugin},
-                  {"engine", info.engine},
-                  {"engine_version", info.engine_version},
-                  {"capabilities", info.capabilities},
-                  {"honoured", info.honoured},
-                  {"realtime", runner->backend().realtime()},
-                  {"physics_step_s", runner->backend().realtime() ? nlohmann::json(nullptr) : nlohmann::json(info.physics_step_s)},
-                  {"warnings", info.warnings},
-                  {"model", backend_model_json(info)}};
+  j["backend"] = {
+      {"name", info.name},
+      {"plugin", scenario->backend.plugin},
+      {"engine", info.engine},
+      {"engine_version", info.engine_version},
+      {"capabilities", info.capabilities},
+      {"honoured", info.honoured},
+      {"realtime", runner->backend().realtime()},
+      {"physics_step_s", runner->backend().realtime() ? nlohmann::json(nullptr) : nlohmann::json(info.physics_step_s)},
+      {"warnings", info.warnings},
+      {"model", backend_model_json(info)}};
   std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   return kExitOk;
 }

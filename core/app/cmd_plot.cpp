@@ -104,13 +104,16 @@ int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, c
   }
   const std::filesystem::path gnuplot = find_gnuplot();
   if (gnuplot.empty()) {
-    std::cerr << "error: gnuplot not found; install it (apt-get install gnuplot-nox, or bash scripts/install-deps.sh)\n";
+    std::cerr
+        << "error: gnuplot not found; install it (apt-get install gnuplot-nox, or bash scripts/install-deps.sh)\n";
     return kExitBadInput;
   }
   for (const auto& l : logs)
     if (!l.complete)
-      std::cerr << "warning: " << l.dir.string() << ": " << l.interruption << "; plotting the log up to where it ends\n";
-  const std::filesystem::path out = std::filesystem::absolute(out_dir.empty() ? logs.front().dir : std::filesystem::path(out_dir));
+      std::cerr << "warning: " << l.dir.string() << ": " << l.interruption
+                << "; plotting the log up to where it ends\n";
+  const std::filesystem::path out =
+      std::filesystem::absolute(out_dir.empty() ? logs.front().dir : std::filesystem::path(out_dir));
   if (!prepare_output_dir(out, "--out")) return kExitBadInput;
   const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
 
@@ -152,8 +155,8 @@ int cmd_plot(const std::vector<std::string>& runs, const std::string& out_dir, c
       const char* color = colors[i % 5];
       if (!first) gp << ", \\\n     ";
       first = false;
-      gp << "log" << i << " using (column('t')):(column('" << f.column << "')*" << f.scale << ") with lines lw 2 lc rgb '"
-         << color << "' title '" << f.column << " ' . label" << i;
+      gp << "log" << i << " using (column('t')):(column('" << f.column << "')*" << f.scale
+         << ") with lines lw 2 lc rgb '" << color << "' title '" << f.column << " ' . label" << i;
       if (f.reference && has(logs[i], "cop_ref"))
         gp << ", \\\n     log" << i << " using (column('t')):(column('cop_ref')*" << f.scale
            << ") with lines dt 2 lw 1.5 lc rgb '" << color << "' title 'cop_ref ' . label" << i;

@@ -32,8 +32,13 @@ int cmd_plugins(bool json, const std::string& schemas_dir) {
   if (json) {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& p : registry.plugins())
-      out.push_back({{"name", p.name}, {"kind", p.kind}, {"version", p.version}, {"summary", p.summary},
-                     {"path", p.path.string()}, {"capabilities", p.capabilities}, {"params_schema", p.params_schema}});
+      out.push_back({{"name", p.name},
+                     {"kind", p.kind},
+                     {"version", p.version},
+                     {"summary", p.summary},
+                     {"path", p.path.string()},
+                     {"capabilities", p.capabilities},
+                     {"params_schema", p.params_schema}});
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
     std::cout << "search path:";

@@ -38,8 +38,9 @@ int cmd_run(const RunOptions& options) {
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }
-  const std::filesystem::path out =
-      options.out.empty() ? std::filesystem::path("out") / std::filesystem::path(options.config).stem() : std::filesystem::path(options.out);
+  const std::filesystem::path out = options.out.empty()
+                                        ? std::filesystem::path("out") / std::filesystem::path(options.config).stem()
+                                        : std::filesystem::path(options.out);
   if (!prepare_output_dir(out, options.out.empty() ? "output directory" : "--out")) return kExitBadInput;
   try {
     const RunResult r = runner->run(out);

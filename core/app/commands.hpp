@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-
 namespace zmpctl::app {
 
 /// An exception no command expected: a bug, reported as such (main.cpp).
@@ -39,12 +38,12 @@ struct CompareOptions {
   std::vector<std::string> backends;  ///< --backends ode,simbody
   std::vector<std::string> set;
   std::string out;
-  std::string reference;              ///< external reference CSV ("" none)
-  std::string reference_map;          ///< "COL=SIGNAL,COL=-,…"
-  double fail_above = -1.0;           ///< < 0: not given
+  std::string reference;      ///< external reference CSV ("" none)
+  std::string reference_map;  ///< "COL=SIGNAL,COL=-,…"
+  double fail_above = -1.0;   ///< < 0: not given
   bool no_self_check = false;
   double band_factor = 4.0;
-  std::size_t jobs = 0;               ///< 0: min(runs, cores)
+  std::size_t jobs = 0;  ///< 0: min(runs, cores)
 };
 
 int cmd_run(const RunOptions& options);

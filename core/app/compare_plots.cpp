@@ -52,21 +52,23 @@ std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& o
     std::string plot;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       if (!runs[i].log || !runs[i].log->has(s)) continue;
-      plot += std::string(plot.empty() ? "" : ", \\\n     ") + "log" + std::to_string(i) + " using (column('t')):(column(" +
-              signal + ")*" + std::to_string(scale) + ") with lines lw 2 lc rgb '" + colors[i % 5] + "' title backend" +
-              std::to_string(i);
+      plot += std::string(plot.empty() ? "" : ", \\\n     ") + "log" + std::to_string(i) +
+              " using (column('t')):(column(" + signal + ")*" + std::to_string(scale) + ") with lines lw 2 lc rgb '" +
+              colors[i % 5] + "' title backend" + std::to_string(i);
     }
     if (reference)
       for (const auto& c : reference->columns)
         if (c.signal == s)
           plot += std::string(plot.empty() ? "" : ", \\\n     ") + "reference using (column('t')):(column(" +
                   gnuplot_string(c.column) + ")*" + std::to_string(scale) +
-                  ") with lines dt 2 lw 1.5 lc rgb '#000000' title 'reference (' . " + gnuplot_string(c.column) + " . ')'";
+                  ") with lines dt 2 lw 1.5 lc rgb '#000000' title 'reference (' . " + gnuplot_string(c.column) +
+                  " . ')'";
     if (plot.empty()) continue;
     // The signal names the file only when it is a plain name (joint names come from the robot
     // file: "../x" or "a/b" must not pick where a file is written).
     const bool plain = !s.empty() && s[0] != '.' && s.size() <= 100 && std::all_of(s.begin(), s.end(), [](char c) {
-      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '_' ||
+             c == '-';
     });
     const std::string file = (plain ? s : "signal" + std::to_string(k)) + ".png";
     ++k;
@@ -95,8 +97,8 @@ std::vector<compare::Figure> draw_compare_figures(const std::filesystem::path& o
       csv << "\n\n";
       const std::string color = colors[pk % 5];
       const std::string src = src_file + " index " + std::to_string(pk);
-      plot_diff += std::string(plot_diff.empty() ? "" : ", \\\n     ") + src + " using 1:2 with lines lw 1.5 lc rgb '" + color +
-                   "' title " + gnuplot_string(p.a + " - " + p.b) + ", \\\n     " + src +
+      plot_diff += std::string(plot_diff.empty() ? "" : ", \\\n     ") + src + " using 1:2 with lines lw 1.5 lc rgb '" +
+                   color + "' title " + gnuplot_string(p.a + " - " + p.b) + ", \\\n     " + src +
                    " using 1:3 with lines dt 2 lw 1 lc rgb '" + color + "' title '+/- band', \\\n     " + src +
                    " using 1:(-$3) with lines dt 2 lw 1 lc rgb '" + color + "' notitle";
     }

@@ -43,32 +43,42 @@ int main(int argc, char** argv) {
   plot->add_option("--title", plot_title, "figure title prefix");
 
   zmpctl::app::RunOptions describe_opts;
-  auto* describe = app.add_subcommand("describe", "load a scenario on a backend and reset it, without running; print the backend and its model as built (JSON)");
+  auto* describe = app.add_subcommand(
+      "describe",
+      "load a scenario on a backend and reset it, without running; print the backend and its model as built (JSON)");
   describe->add_option("config", describe_opts.config, "scenario file")->required();
   describe->add_option("--backend", describe_opts.backend, "pick another parameter block of backends.<name>");
   describe->add_option("--set", describe_opts.set, "override a value: KEY=VALUE")->take_all();
 
   zmpctl::app::CompareOptions cmp;
-  auto* compare = app.add_subcommand(
-      "compare", "run a scenario on several backends (child processes), each also at half its physics step, and report where and how much they differ");
+  auto* compare = app.add_subcommand("compare",
+                                     "run a scenario on several backends (child processes), each also at half its "
+                                     "physics step, and report where and how much they differ");
   compare->add_option("config", cmp.config, "scenario file")->required();
   compare->add_option("--backends", cmp.backends, "backends to compare, comma-separated, e.g. ode,simbody")
       ->required()
       ->delimiter(',');
   compare->add_option("--set", cmp.set, "override a value on every backend: KEY=VALUE")->take_all();
   compare->add_option("--out", cmp.out, "output directory (default out/compare-<scenario name>)");
-  compare->add_option("--reference", cmp.reference, "external reference time series (CSV with a t column), one more column in every table");
+  compare->add_option("--reference", cmp.reference,
+                      "external reference time series (CSV with a t column), one more column in every table");
   compare->add_option("--reference-map", cmp.reference_map,
-                      "reference columns to signals, COL=SIGNAL,COL=- (ignore); default: log names and docs/model.md §3.3 names (P, phi, thRA, FRO, ...)");
+                      "reference columns to signals, COL=SIGNAL,COL=- (ignore); default: log names and docs/model.md "
+                      "§3.3 names (P, phi, thRA, FRO, ...)");
   compare->add_option("--fail-above", cmp.fail_above, "exit 1 if any normalised RMS difference exceeds X")
       ->check(CLI::NonNegativeNumber);
   compare->add_flag("--no-self-check", cmp.no_self_check, "do not run each simulator again at half its physics step");
-  compare->add_option("--band-factor", cmp.band_factor, "k of the tolerance band max(floor, k*self-error A, k*self-error B) (default 4)")
+  compare
+      ->add_option("--band-factor", cmp.band_factor,
+                   "k of the tolerance band max(floor, k*self-error A, k*self-error B) (default 4)")
       ->check(CLI::PositiveNumber);
-  compare->add_option("--jobs", cmp.jobs, "child processes at a time (default: one per core)")->check(CLI::PositiveNumber);
+  compare->add_option("--jobs", cmp.jobs, "child processes at a time (default: one per core)")
+      ->check(CLI::PositiveNumber);
 
   zmpctl::app::AnalyzeCliOptions an;
-  auto* analyze = app.add_subcommand("analyze", "linearise each phase's closed loop: poles, stability conditions, margins, root locus, step response; optional gain design");
+  auto* analyze = app.add_subcommand("analyze",
+                                     "linearise each phase's closed loop: poles, stability conditions, margins, root "
+                                     "locus, step response; optional gain design");
   analyze->add_option("config", an.config, "scenario file")->required();
   analyze->add_option("--phase", an.phase, "analyse only this phase");
   analyze->add_option("--set", an.set, "override a value: KEY=VALUE")->take_all();

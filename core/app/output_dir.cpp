@@ -47,7 +47,8 @@ RunCompleteness run_completeness(const std::filesystem::path& dir) {
     }
     c.complete = true;
     if (s.contains("stopped") && s["stopped"].is_boolean() && s["stopped"].get<bool>())
-      c.why = "stopped by SIGINT/SIGTERM at t = " + (s.contains("t_end_s") ? s["t_end_s"].dump() : std::string("?")) + " s";
+      c.why =
+          "stopped by SIGINT/SIGTERM at t = " + (s.contains("t_end_s") ? s["t_end_s"].dump() : std::string("?")) + " s";
   } catch (const std::exception&) {
     c.why = "summary.json is not readable JSON: the run was interrupted while writing it";
   }

@@ -8,8 +8,10 @@ namespace zmpctl::detail {
 
 std::string describe_json(const nlohmann::json& v) {
   switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::boolean: return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::boolean:
+      return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
     case nlohmann::json::value_t::string: {
       std::string s = v.get<std::string>();
       if (s.size() > 40) s = s.substr(0, 37) + "...";
@@ -17,10 +19,14 @@ std::string describe_json(const nlohmann::json& v) {
     }
     case nlohmann::json::value_t::number_integer:
     case nlohmann::json::value_t::number_unsigned:
-    case nlohmann::json::value_t::number_float: return "number " + v.dump();
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array of " + std::to_string(v.size());
-    default: return "a value";
+    case nlohmann::json::value_t::number_float:
+      return "number " + v.dump();
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return "an array of " + std::to_string(v.size());
+    default:
+      return "a value";
   }
 }
 
@@ -34,8 +40,8 @@ std::string pointer_token(const std::string& key) {
   return out;
 }
 
-JsonReader::JsonReader(const nlohmann::json& value, std::string file, std::string pointer,
-                       IssueList& issues, bool must_be_object)
+JsonReader::JsonReader(const nlohmann::json& value, std::string file, std::string pointer, IssueList& issues,
+                       bool must_be_object)
     : value_(value), file_(std::move(file)), pointer_(std::move(pointer)), issues_(issues) {
   if (must_be_object && !value_.is_object()) {
     valid_ = false;
@@ -43,9 +49,7 @@ JsonReader::JsonReader(const nlohmann::json& value, std::string file, std::strin
   }
 }
 
-bool JsonReader::has(const std::string& key) const {
-  return valid_ && value_.is_object() && value_.contains(key);
-}
+bool JsonReader::has(const std::string& key) const { return valid_ && value_.is_object() && value_.contains(key); }
 
 const nlohmann::json* JsonReader::find(const std::string& key) {
   known_.push_back(key);
@@ -54,8 +58,8 @@ const nlohmann::json* JsonReader::find(const std::string& key) {
   return it == value_.end() ? nullptr : &*it;
 }
 
-void JsonReader::error(const std::string& key, std::string message, std::string expected,
-                       std::string found, std::string hint) {
+void JsonReader::error(const std::string& key, std::string message, std::string expected, std::string found,
+                       std::string hint) {
   issues_.add({file_, key.empty() ? pointer_ : pointer_of(key), std::move(message), std::move(expected),
                std::move(found), std::move(hint)});
 }
@@ -116,8 +120,7 @@ std::string JsonReader::string(const std::string& key, std::optional<std::string
   std::string s = v->get<std::string>();
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
     const std::string near = did_you_mean_hint(s, allowed);
-    error(key, "invalid value", expected(), describe_json(*v),
-          near);
+    error(key, "invalid value", expected(), describe_json(*v), near);
     return fallback.value_or(allowed.front());
   }
   return s;
@@ -163,8 +166,8 @@ std::vector<std::string> JsonReader::string_list(const std::string& key,
   }
   for (std::size_t i = 0; i < v->size(); ++i) {
     if (!(*v)[i].is_string()) {
-      issues_.add({file_, pointer_of(key) + "/" + std::to_string(i), "wrong type", "a string",
-                   describe_json((*v)[i]), ""});
+      issues_.add(
+          {file_, pointer_of(key) + "/" + std::to_string(i), "wrong type", "a string", describe_json((*v)[i]), ""});
       continue;
     }
     out.push_back((*v)[i].get<std::string>());
@@ -191,7 +194,8 @@ void JsonReader::finish() {
     std::string known;
     for (const auto& k : known_) known += (known.empty() ? "" : ", ") + k;
     issues_.add({file_, pointer_of(it.key()), "unknown key", "", "",
-                 near.empty() ? (known.empty() ? "remove it; no keys are allowed here" : "remove it; keys allowed here: " + known)
+                 near.empty() ? (known.empty() ? "remove it; no keys are allowed here"
+                                               : "remove it; keys allowed here: " + known)
                               : "did you mean \"" + near + "\"?"});
   }
 }

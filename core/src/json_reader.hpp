@@ -48,8 +48,7 @@ class JsonReader {
                      const std::vector<std::string>& allowed = {});
   bool boolean(const std::string& key, std::optional<bool> fallback);
   Vec2 vec2(const std::string& key, std::optional<Vec2> fallback);
-  std::vector<std::string> string_list(const std::string& key,
-                                       std::optional<std::vector<std::string>> fallback);
+  std::vector<std::string> string_list(const std::string& key, std::optional<std::vector<std::string>> fallback);
   /// The raw JSON of a key (marked as known), or nullptr if absent.
   const nlohmann::json* raw(const std::string& key);
   /// A reader for a nested object; if @p required and absent, an issue is recorded.
@@ -60,8 +59,8 @@ class JsonReader {
   /// Report every key that was not read/allowed as "unknown key" with did-you-mean.
   void finish();
 
-  void error(const std::string& key, std::string message, std::string expected = "",
-             std::string found = "", std::string hint = "");
+  void error(const std::string& key, std::string message, std::string expected = "", std::string found = "",
+             std::string hint = "");
 
  private:
   const nlohmann::json* find(const std::string& key);

@@ -43,20 +43,24 @@ std::string read_config_file(const std::string& path, const std::string& hint) {
                                   "give the path of a .json file"});
   const std::uintmax_t size = fs::file_size(path, ec);
   if (!ec && size > kMaxConfigFileBytes)
-    throw ConfigError(ConfigIssue{path, "", "file too large", "at most " + std::to_string(kMaxConfigFileBytes >> 20) + " MiB",
+    throw ConfigError(ConfigIssue{path, "", "file too large",
+                                  "at most " + std::to_string(kMaxConfigFileBytes >> 20) + " MiB",
                                   std::to_string(size) + " bytes", "a scenario or robot file is a few kB"});
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw ConfigError(ConfigIssue{path, "", "cannot open file", "a readable JSON file", "no permission to read it", hint});
+    throw ConfigError(
+        ConfigIssue{path, "", "cannot open file", "a readable JSON file", "no permission to read it", hint});
   std::string text;
   char buf[65536];
   while (in.read(buf, sizeof buf) || in.gcount() > 0) {
     text.append(buf, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxConfigFileBytes)
-      throw ConfigError(ConfigIssue{path, "", "file too large", "at most " + std::to_string(kMaxConfigFileBytes >> 20) + " MiB",
-                                    "more", "a scenario or robot file is a few kB"});
+      throw ConfigError(ConfigIssue{path, "", "file too large",
+                                    "at most " + std::to_string(kMaxConfigFileBytes >> 20) + " MiB", "more",
+                                    "a scenario or robot file is a few kB"});
   }
-  if (in.bad()) throw ConfigError(ConfigIssue{path, "", "cannot read file", "a readable JSON file", "a read error", hint});
+  if (in.bad())
+    throw ConfigError(ConfigIssue{path, "", "cannot read file", "a readable JSON file", "a read error", hint});
   return text;
 }
 
@@ -65,9 +69,9 @@ namespace {
 // One open array or object while scanning.
 struct Frame {
   bool object = false;
-  bool expect_key = false;        // object: the next string is a key
-  std::size_t index = 0;          // array: index of the current element
-  std::string key;                // object: key of the current member
+  bool expect_key = false;                  // object: the next string is a key
+  std::size_t index = 0;                    // array: index of the current element
+  std::string key;                          // object: key of the current member
   std::map<std::string, std::size_t> keys;  // object: key -> byte offset where it was written
 };
 
@@ -103,9 +107,9 @@ void scan(std::string_view text, const std::string& source, const std::string& p
       if (stack.size() >= kMaxJsonDepth) {
         // The pointer of the outer levels is enough to find the place (and stays short).
         constexpr std::size_t kShown = 8;
-        issues.add({source, pointer_of(stack, prefix, std::min(stack.size(), kShown)) + (stack.size() > kShown ? "/..." : ""),
-                    "nesting too deep",
-                    "at most " + std::to_string(kMaxJsonDepth) + " levels of arrays and objects",
+        issues.add({source,
+                    pointer_of(stack, prefix, std::min(stack.size(), kShown)) + (stack.size() > kShown ? "/..." : ""),
+                    "nesting too deep", "at most " + std::to_string(kMaxJsonDepth) + " levels of arrays and objects",
                     "more at " + at(i), "a scenario or robot file needs about 10 levels"});
         throw ConfigError(issues.issues());
       }

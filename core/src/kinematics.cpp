@@ -65,8 +65,8 @@ Vec2 center_of_mass(const RobotModel& model, const LinkPoses& poses) noexcept {
   return m > 0.0 ? (1.0 / m) * sum : Vec2{};
 }
 
-SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool child_side,
-                               const LinkPoses& poses, Vec2 point) noexcept {
+SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool child_side, const LinkPoses& poses,
+                               Vec2 point) noexcept {
   SubtreeInertia s;
   const Joint& jt = model.joints()[joint];
   const auto& links = model.links();

@@ -44,7 +44,8 @@ bool parse_number(const std::string& s, double& v) {
 
 LogTable LogTable::read_csv(const std::filesystem::path& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path.string() + ": is a directory, not a CSV file");
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error(path.string() + ": is a directory, not a CSV file");
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path.string() + ": cannot open file");
   std::stringstream ss;

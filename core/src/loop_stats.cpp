@@ -101,7 +101,8 @@ nlohmann::json LoopStats::to_json(bool paced) const {
   if (slack_.count() == 0) {
     j["slack_us"] = nullptr;
   } else {
-    j["slack_us"] = {{"p50", slack_.quantile(0.50) * 1e6}, {"p1", slack_.quantile(0.01) * 1e6}, {"min", min_slack_ * 1e6}};
+    j["slack_us"] = {
+        {"p50", slack_.quantile(0.50) * 1e6}, {"p1", slack_.quantile(0.01) * 1e6}, {"min", min_slack_ * 1e6}};
   }
   return j;
 }

@@ -31,8 +31,7 @@ std::vector<std::string> names_of(const std::vector<T>& items) {
 
 /// Resolve a name that refers to an item of @p items; records an issue if unknown.
 template <class T>
-std::size_t resolve(JsonReader& r, const std::string& key, const std::vector<T>& items,
-                    const char* what) {
+std::size_t resolve(JsonReader& r, const std::string& key, const std::vector<T>& items, const char* what) {
   const std::string name = r.string(key, std::nullopt);
   if (name.empty()) return 0;
   const std::size_t i = index_by_name(items, name);
@@ -60,8 +59,7 @@ std::string checked_name(JsonReader& r) {
 
 }  // namespace
 
-RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& file,
-                                 const std::string& prefix) {
+RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& file, const std::string& prefix) {
   IssueList issues;
   RobotModel m;
   JsonReader root(doc, file, prefix, issues);
@@ -131,8 +129,9 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
       j.torque_limit_nm = r.number("torque_limit_nm", std::numeric_limits<double>::infinity(), Range::positive());
       if (r.has("angle_limits_rad")) {
         const Vec2 lim = r.vec2("angle_limits_rad", Vec2{});
-        if (!(lim.x < lim.y)) r.error("angle_limits_rad", "invalid limits", "[min, max] with min < max",
-                                      "[" + std::to_string(lim.x) + ", " + std::to_string(lim.y) + "]");
+        if (!(lim.x < lim.y))
+          r.error("angle_limits_rad", "invalid limits", "[min, max] with min < max",
+                  "[" + std::to_string(lim.x) + ", " + std::to_string(lim.y) + "]");
         j.angle_min_rad = lim.x;
         j.angle_max_rad = lim.y;
       }
@@ -176,7 +175,8 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
           r.error("", "the foot's cells must be on the foot's link", "cells on link \"" + m.links_[f.link].name + "\"",
                   "cells on other links");
         if (f.inner_cell == f.outer_cell)
-          r.error("outer_cell", "inner and outer cell are the same", "two different cells", m.cells_[f.outer_cell].name);
+          r.error("outer_cell", "inner and outer cell are the same", "two different cells",
+                  m.cells_[f.outer_cell].name);
       }
       m.feet_.push_back(f);
     }
@@ -202,8 +202,8 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
     if (m.parent_joint_[l] == npos) roots.push_back(l);
   if (roots.size() != 1)
     issues.add({file, prefix + "/joints", "the joints do not form one tree",
-                "exactly one root link (a link that is no joint's child)",
-                std::to_string(roots.size()) + " roots", "connect every link by a joint"});
+                "exactly one root link (a link that is no joint's child)", std::to_string(roots.size()) + " roots",
+                "connect every link by a joint"});
   issues.throw_if_any();
   // Breadth-first order from the root.
   m.order_.push_back(roots.front());
@@ -212,8 +212,7 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
       if (m.joints_[j].parent == m.order_[k]) m.order_.push_back(m.joints_[j].child);
   if (m.order_.size() != n)
     issues.add({file, prefix + "/joints", "the joints contain a cycle or leave links unconnected",
-                "a tree over all " + std::to_string(n) + " links", std::to_string(m.order_.size()) + " reachable",
-                ""});
+                "a tree over all " + std::to_string(n) + " links", std::to_string(m.order_.size()) + " reachable", ""});
   // Each foot's ankle joint: the joint connecting the foot link to the rest.
   for (std::size_t i = 0; i < m.feet_.size(); ++i) {
     Foot& f = m.feet_[i];

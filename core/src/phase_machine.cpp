@@ -14,7 +14,7 @@ struct GuardNode {
   std::uint32_t phase = 0;  // entered
   SignalRef signal;
   std::size_t foot = 0;
-  std::uint32_t law = 0, ref = 0;        // reference_done
+  std::uint32_t law = 0, ref = 0;  // reference_done
   std::uint32_t first_child = 0, n_children = 0;
 };
 
@@ -66,12 +66,12 @@ struct PhaseRuntime {
 struct PhaseMachine::Impl {
   std::vector<PhaseRuntime> phases;
   std::vector<GuardNode> nodes;
-  std::vector<std::uint32_t> children;  // indices into nodes, ranges per node
-  std::vector<std::string> channels;    // global channel names (for reference())
+  std::vector<std::uint32_t> children;        // indices into nodes, ranges per node
+  std::vector<std::string> channels;          // global channel names (for reference())
   std::array<bool, kMaxFeet> was_unloaded{};  // touchdown armed: unloaded (and high enough) since entry
   std::size_t n_feet = 0;
   std::array<double, kMaxFeet> max_height{};  // highest sole height since entry
-  std::vector<std::uint64_t> entries;  // times each phase was entered
+  std::vector<std::uint64_t> entries;         // times each phase was entered
 
   std::uint32_t channel(const std::string& name) {
     for (std::uint32_t i = 0; i < channels.size(); ++i)
@@ -92,8 +92,8 @@ struct PhaseMachine::Impl {
       case GuardSpec::Kind::below:
         if (!SignalRef::resolve(g.signal, model, node.signal)) {
           const std::string near = did_you_mean_hint(g.signal, SignalRef::all_names(model));
-          issues.add({file, g.pointer + "/signal", "unknown signal", "a signal such as cop, phi, theta.<joint>, foot.<foot>.force",
-                      "\"" + g.signal + "\"", near});
+          issues.add({file, g.pointer + "/signal", "unknown signal",
+                      "a signal such as cop, phi, theta.<joint>, foot.<foot>.force", "\"" + g.signal + "\"", near});
         }
         break;
       case GuardSpec::Kind::touchdown:
@@ -101,9 +101,8 @@ struct PhaseMachine::Impl {
         node.foot = model.foot_index(g.signal);
         if (node.foot == RobotModel::npos) {
           const std::string near = did_you_mean_hint(g.signal, model.foot_names());
-          issues.add({file, g.pointer + (g.kind == GuardSpec::Kind::touchdown ? "/touchdown" : "/liftoff"), "unknown foot",
-                      "a foot of robot \"" + model.name() + "\"", "\"" + g.signal + "\"",
-                      near});
+          issues.add({file, g.pointer + (g.kind == GuardSpec::Kind::touchdown ? "/touchdown" : "/liftoff"),
+                      "unknown foot", "a foot of robot \"" + model.name() + "\"", "\"" + g.signal + "\"", near});
           node.foot = 0;
         }
         break;
@@ -119,8 +118,8 @@ struct PhaseMachine::Impl {
           std::vector<std::string> names;
           for (const auto& q : sc.phases) names.push_back(q.name);
           const std::string near = did_you_mean_hint(g.signal, names);
-          issues.add({file, g.pointer + "/entered", "unknown phase", "the name of a phase", "\"" + g.signal + "\"",
-                      near});
+          issues.add(
+              {file, g.pointer + "/entered", "unknown phase", "the name of a phase", "\"" + g.signal + "\"", near});
         }
         break;
       }
@@ -140,10 +139,12 @@ struct PhaseMachine::Impl {
         }
         if (!found)
           issues.add({file, g.pointer + "/reference_done", "unknown reference",
-                      "\"<law>.<channel>\" naming an interpolated reference of this phase", "\"" + g.signal + "\"", ""});
+                      "\"<law>.<channel>\" naming an interpolated reference of this phase", "\"" + g.signal + "\"",
+                      ""});
         break;
       }
-      default: break;
+      default:
+        break;
     }
     const auto index = static_cast<std::uint32_t>(nodes.size());
     nodes.push_back(node);
@@ -160,13 +161,18 @@ struct PhaseMachine::Impl {
   bool eval(std::uint32_t i, const State& s, double elapsed, const PhaseRuntime& phase) const noexcept {
     const GuardNode& n = nodes[i];
     switch (n.kind) {
-      case GuardSpec::Kind::after: return elapsed >= n.value;
-      case GuardSpec::Kind::above: return n.signal.read(s) > n.value;
-      case GuardSpec::Kind::below: return n.signal.read(s) < n.value;
+      case GuardSpec::Kind::after:
+        return elapsed >= n.value;
+      case GuardSpec::Kind::above:
+        return n.signal.read(s) > n.value;
+      case GuardSpec::Kind::below:
+        return n.signal.read(s) < n.value;
       case GuardSpec::Kind::touchdown:
         return was_unloaded[n.foot] && max_height[n.foot] >= n.min_height_m && s.feet[n.foot].loaded;
-      case GuardSpec::Kind::entered: return static_cast<double>(entries[n.phase]) >= n.value;
-      case GuardSpec::Kind::liftoff: return !s.feet[n.foot].loaded;
+      case GuardSpec::Kind::entered:
+        return static_cast<double>(entries[n.phase]) >= n.value;
+      case GuardSpec::Kind::liftoff:
+        return !s.feet[n.foot].loaded;
       case GuardSpec::Kind::reference_done: {
         const auto& ref = phase.laws[n.law].refs[n.ref];
         return ref.interp && ref.interp->finished(s.t_s);
@@ -179,7 +185,8 @@ struct PhaseMachine::Impl {
         for (std::uint32_t k = 0; k < n.n_children; ++k)
           if (eval(children[n.first_child + k], s, elapsed, phase)) return true;
         return false;
-      case GuardSpec::Kind::never: return false;
+      case GuardSpec::Kind::never:
+        return false;
     }
     return false;
   }
@@ -214,9 +221,9 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
           const std::size_t j = model.joint_index(ls.joints[k]);
           if (j == RobotModel::npos) continue;  // reported by the scenario loader
           if (claimed[j])
-            issues.add({file, ls.plugin.pointer + "/joints/" + std::to_string(k), "joint driven by two laws in one phase",
-                        "each joint driven by at most one law per phase", "\"" + ls.joints[k] + "\"",
-                        "remove it from one of the laws"});
+            issues.add({file, ls.plugin.pointer + "/joints/" + std::to_string(k),
+                        "joint driven by two laws in one phase", "each joint driven by at most one law per phase",
+                        "\"" + ls.joints[k] + "\"", "remove it from one of the laws"});
           claimed[j] = true;
           joints.push_back(j);
         }
@@ -225,15 +232,16 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
         // References: every channel the law reads gets a runtime entry.
         const auto names = lr.law->reference_names();
         if (names.size() > kMaxReferences)
-          issues.add({file, ls.plugin.pointer, "law has too many reference channels", "<= " + std::to_string(kMaxReferences),
-                      std::to_string(names.size()), ""});
+          issues.add({file, ls.plugin.pointer, "law has too many reference channels",
+                      "<= " + std::to_string(kMaxReferences), std::to_string(names.size()), ""});
         std::vector<std::string> channel_names(names.begin(), names.end());
         for (const auto& r : ls.references)
           if (std::find(channel_names.begin(), channel_names.end(), r.channel) == channel_names.end()) {
             const std::string near = did_you_mean_hint(r.channel, channel_names);
             std::string list;
             for (const auto& c : channel_names) list += (list.empty() ? "" : ", ") + c;
-            issues.add({file, r.pointer, "unknown reference channel", list.empty() ? "none (this law reads no reference)" : "one of: " + list,
+            issues.add({file, r.pointer, "unknown reference channel",
+                        list.empty() ? "none (this law reads no reference)" : "one of: " + list,
                         "\"" + r.channel + "\"", near});
           }
         for (std::size_t c = 0; c < names.size() && c < kMaxReferences; ++c) {
@@ -258,8 +266,8 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
             if (!from.empty() && SignalRef::resolve(from, model, ref.signal)) ref.has_signal = true;
             else if (!from.empty()) {
               const std::string near = did_you_mean_hint(from, SignalRef::all_names(model));
-              issues.add({file, spec ? spec->pointer + "/from" : ls.plugin.pointer, "unknown signal", "a signal such as cop or theta.<joint>",
-                          "\"" + from + "\"", near});
+              issues.add({file, spec ? spec->pointer + "/from" : ls.plugin.pointer, "unknown signal",
+                          "a signal such as cop or theta.<joint>", "\"" + from + "\"", near});
             } else {
               ref.constant = true;  // no signal: starts at 0
             }
@@ -323,8 +331,10 @@ PhaseMachine::PhaseMachine(const Scenario& sc, const PluginRegistry& registry, c
   }
   for (std::size_t p = 0; p < names_.size(); ++p)
     if (initial != kEnd && !reached[p])
-      issues.add({file, sc.phases[p].pointer, "unreachable phase", "a phase reachable from run.initial_phase \"" + sc.run.initial_phase + "\"",
-                  "no exit leads to \"" + names_[p] + "\"", "add an exit with \"to\": \"" + names_[p] + "\" or remove the phase"});
+      issues.add({file, sc.phases[p].pointer, "unreachable phase",
+                  "a phase reachable from run.initial_phase \"" + sc.run.initial_phase + "\"",
+                  "no exit leads to \"" + names_[p] + "\"",
+                  "add an exit with \"to\": \"" + names_[p] + "\" or remove the phase"});
   issues.throw_if_any();
 }
 
@@ -397,7 +407,7 @@ Status PhaseMachine::step(const State& state, const JointTorques& previous, Join
   for (const auto& e : phase->exits)
     if (impl_->eval(e.guard, state, elapsed, *phase)) {
       if (const std::size_t f = e.touchdown_foot; f != RobotModel::npos && impl_->was_unloaded[f] &&
-                                                   impl_->max_height[f] >= e.clearance_m && state.feet[f].loaded)
+                                                  impl_->max_height[f] >= e.clearance_m && state.feet[f].loaded)
         ++steps_;
       enter(e.target, state, previous);
       if (current_ == kEnd) return Status::ok;

@@ -118,8 +118,7 @@ nlohmann::json expand_phase_templates(const nlohmann::json& phases, const std::s
       std::vector<std::string> names;
       for (auto it = phases.begin(); it != phases.end(); ++it) names.push_back(it.key());
       const std::string near = did_you_mean_hint(base, names);
-      issues.add({file, ptr + "/base", "unknown base phase", "the name of another phase", "\"" + base + "\"",
-                  near});
+      issues.add({file, ptr + "/base", "unknown base phase", "the name of another phase", "\"" + base + "\"", near});
       return nlohmann::json::object();
     }
     if (in_progress.count(name)) {
@@ -139,15 +138,15 @@ nlohmann::json expand_phase_templates(const nlohmann::json& phases, const std::s
     if (p.contains("mirror")) {
       if (!p["mirror"].is_boolean())
         issues.add({file, ptr + "/mirror", "wrong type", "true or false", describe_json(p["mirror"]), ""});
-      else if (p["mirror"].get<bool>())
-        result = mirror_phase(result);
+      else if (p["mirror"].get<bool>()) result = mirror_phase(result);
     }
     // Keys given beside "base" replace the base's (e.g. a phase's own "exits").
     for (auto it = p.begin(); it != p.end(); ++it)
       if (it.key() != "base" && it.key() != "mirror" && it.key() != "override") result[it.key()] = it.value();
     if (p.contains("override")) {
       if (!p["override"].is_object()) {
-        issues.add({file, ptr + "/override", "wrong type", "an object of \"dotted.path\": value", describe_json(p["override"]), ""});
+        issues.add({file, ptr + "/override", "wrong type", "an object of \"dotted.path\": value",
+                    describe_json(p["override"]), ""});
       } else {
         for (auto it = p["override"].begin(); it != p["override"].end(); ++it) {
           nlohmann::json* node = &result;
@@ -173,8 +172,7 @@ nlohmann::json expand_phase_templates(const nlohmann::json& phases, const std::s
           if (!ok)
             issues.add({file, ptr + "/override/" + pointer_token(key), "override path not found in the base phase",
                         "a dotted path to an existing value, e.g. laws.shift.params.kp", "\"" + key + "\"", ""});
-          else
-            *node = it.value();
+          else *node = it.value();
         }
       }
     }

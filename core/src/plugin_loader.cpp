@@ -60,8 +60,7 @@ constexpr const char* kSymAbiInfo = "zmpctl_plugin_abi";
 constexpr const char* kSymDescribe = "zmpctl_plugin_describe";
 constexpr const char* kSymCreate = "zmpctl_plugin_create";
 constexpr const char* kSymDestroy = "zmpctl_plugin_destroy";
-constexpr std::array<std::string_view, 4> kKinds = {"backend", "estimator", "law",
-                                                    "interpolator"};
+constexpr std::array<std::string_view, 4> kKinds = {"backend", "estimator", "law", "interpolator"};
 constexpr const char* kRebuild = "rebuild the plugin against this zmpctl";
 
 [[noreturn]] void fail(const fs::path& file, const std::string& reason) {
@@ -123,8 +122,7 @@ std::shared_ptr<Library> open_library(const fs::path& file) {
   auto library = std::make_shared<Library>();
   boost::dll::fs::error_code load_ec;
   ::dlerror();  // clear a stale message
-  library->load(key, boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now,
-                load_ec);
+  library->load(key, boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now, load_ec);
   if (load_ec || !library->is_loaded()) {
     // Boost.DLL reports only an errno-style code; the useful text is dlerror()'s, which
     // nothing has reset since the failed dlopen.
@@ -201,19 +199,19 @@ Loaded load_plugin(const fs::path& file) {
     if (!lib.has(symbol)) missing.emplace_back(symbol);
   }
   auto fail_missing = [&] {
-    fail(file, std::string(missing.size() == 1 ? "missing symbol " : "missing symbols ") +
-                   join(missing, ", ") + "; not a zmpctl plugin");
+    fail(file, std::string(missing.size() == 1 ? "missing symbol " : "missing symbols ") + join(missing, ", ") +
+                   "; not a zmpctl plugin");
   };
   if (!lib.has(kSymAbiVersion)) fail_missing();
   // The version first: a plugin of another ABI may well have other symbols.
   const std::uint32_t abi = lib.get<AbiVersionFn>(kSymAbiVersion)();
   if (abi != kPluginAbiVersion) {
-    fail(file, "plugin ABI version " + std::to_string(abi) + ", host expects " +
-                   std::to_string(kPluginAbiVersion) + "; " + kRebuild);
+    fail(file, "plugin ABI version " + std::to_string(abi) + ", host expects " + std::to_string(kPluginAbiVersion) +
+                   "; " + kRebuild);
   }
   if (!lib.has(kSymAbiInfo)) {
-    fail(file, std::string("missing symbol ") + kSymAbiInfo + ": built against a zmpctl SDK older than 1.0; " +
-                   kRebuild);
+    fail(file,
+         std::string("missing symbol ") + kSymAbiInfo + ": built against a zmpctl SDK older than 1.0; " + kRebuild);
   }
   const zmpctl_plugin_abi_info* abi_info = lib.get<AbiInfoFn>(kSymAbiInfo)();
   if (!abi_info) fail(file, std::string(kSymAbiInfo) + "() returned null");
@@ -228,9 +226,8 @@ Loaded load_plugin(const fs::path& file) {
                    std::to_string(kPluginAbiVersion) + "; " + kRebuild);
   }
   if (d->descriptor_size != sizeof(zmpctl_plugin_descriptor)) {
-    fail(file, "descriptor size " + std::to_string(d->descriptor_size) +
-                   " bytes, host expects " + std::to_string(sizeof(zmpctl_plugin_descriptor)) +
-                   "; " + kRebuild);
+    fail(file, "descriptor size " + std::to_string(d->descriptor_size) + " bytes, host expects " +
+                   std::to_string(sizeof(zmpctl_plugin_descriptor)) + "; " + kRebuild);
   }
   loaded.descriptor = d;
   loaded.create = &lib.get<CreateFn>(kSymCreate);
@@ -238,8 +235,7 @@ Loaded load_plugin(const fs::path& file) {
   return loaded;
 }
 
-std::string descriptor_string(const fs::path& file, const char* value, const char* field,
-                              bool required_non_empty) {
+std::string descriptor_string(const fs::path& file, const char* value, const char* field, bool required_non_empty) {
   if (!value) fail(file, std::string("descriptor field ") + field + " is null");
   std::string s(value);
   if (required_non_empty && s.empty()) fail(file, std::string("descriptor field ") + field + " is empty");
@@ -274,8 +270,7 @@ PluginInfo read_descriptor(const fs::path& file, const zmpctl_plugin_descriptor&
     fail(file, "params_schema is not valid JSON: " + std::string(e.what()));
   }
   if (!info.params_schema.is_object()) {
-    fail(file, "params_schema must be a JSON object, found " +
-                   std::string(info.params_schema.type_name()));
+    fail(file, "params_schema must be a JSON object, found " + std::string(info.params_schema.type_name()));
   }
   try {
     valijson::Schema schema;
@@ -291,8 +286,7 @@ PluginInfo read_descriptor(const fs::path& file, const zmpctl_plugin_descriptor&
     fail(file, "capabilities is not valid JSON: " + std::string(e.what()));
   }
   const bool all_strings =
-      caps.is_array() && std::all_of(caps.begin(), caps.end(),
-                                     [](const json& c) { return c.is_string(); });
+      caps.is_array() && std::all_of(caps.begin(), caps.end(), [](const json& c) { return c.is_string(); });
   if (!all_strings) fail(file, "capabilities must be a JSON array of strings, found " + caps.dump());
   for (const auto& c : caps) info.capabilities.push_back(c.get<std::string>());
   return info;
@@ -309,8 +303,7 @@ bool is_plugin_file_name(const std::string& name) {
 
 bool is_index(const std::string& step) {
   return !step.empty() && step.size() < 10 &&
-         std::all_of(step.begin(), step.end(),
-                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
+         std::all_of(step.begin(), step.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; });
 }
 
 std::string escape_pointer_token(const std::string& token) {
@@ -353,8 +346,7 @@ bool matches_pattern_property(const json* schema, const std::string& key) {
 }
 
 // The sub-schema that applies to @p step of @p parent (nullptr when it cannot be told).
-const json* child_schema(const json& root, const json* schema, const json& parent,
-                         const std::string& step) {
+const json* child_schema(const json& root, const json* schema, const json& parent, const std::string& step) {
   schema = resolve_ref(root, schema);
   if (!schema || !schema->is_object()) return nullptr;
   if (parent.is_object()) {
@@ -382,15 +374,14 @@ const json* child_schema(const json& root, const json* schema, const json& paren
 
 // Where a valijson error points: the value, its schema, and the JSON pointer to it.
 struct Located {
-  std::string pointer;        // relative to params, "" for params itself
+  std::string pointer;  // relative to params, "" for params itself
   const json* value = nullptr;
   const json* schema = nullptr;
 };
 
 // valijson's context is {"<root>", "[kp]", "[0]", ...}; brackets hold an object key or an
 // array index, which only the document can tell apart.
-Located locate(const json& params, const json& root_schema,
-               const std::vector<std::string>& context) {
+Located locate(const json& params, const json& root_schema, const std::vector<std::string>& context) {
   Located at{"", &params, resolve_ref(root_schema, &root_schema)};
   for (std::size_t i = 1; i < context.size(); ++i) {
     std::string step = context[i];
@@ -455,9 +446,7 @@ std::string tidy(std::string s) {
   return s;
 }
 
-bool starts_with(const std::string& s, std::string_view prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+bool starts_with(const std::string& s, std::string_view prefix) { return s.rfind(prefix, 0) == 0; }
 
 // valijson repeats a failure of a property or an item at every enclosing level; the
 // innermost error says it all.
@@ -479,9 +468,8 @@ std::vector<std::string> property_names(const json* schema) {
 // One valijson error → one or more issues. The common cases are recognised by valijson
 // 1.0's wording and rewritten with expected/found from the schema; anything else keeps
 // valijson's text (tidied), so a different valijson degrades the wording, not the pointer.
-void convert_error(const valijson::ValidationResults::Error& error, const json& params,
-                   const json& schema, const std::string& file, const std::string& base,
-                   std::vector<ConfigIssue>& out) {
+void convert_error(const valijson::ValidationResults::Error& error, const json& params, const json& schema,
+                   const std::string& file, const std::string& base, std::vector<ConfigIssue>& out) {
   const Located at = locate(params, schema, error.context);
   const std::string& d = error.description;
   ConfigIssue issue{file, base + at.pointer, tidy(d), "", "", ""};
@@ -493,9 +481,12 @@ void convert_error(const valijson::ValidationResults::Error& error, const json& 
       for (const auto& [key, unused] : at.value->items()) {
         if (std::find(known.begin(), known.end(), key) != known.end()) continue;
         if (matches_pattern_property(at.schema, key)) continue;
-        ConfigIssue unknown{file, issue.pointer + "/" + escape_pointer_token(key),
+        ConfigIssue unknown{file,
+                            issue.pointer + "/" + escape_pointer_token(key),
                             "unknown key " + in_quotes(key),
-                            known.empty() ? "no keys" : one_of(known), key, ""};
+                            known.empty() ? "no keys" : one_of(known),
+                            key,
+                            ""};
         const std::string guess = did_you_mean(key, known);
         if (!guess.empty()) unknown.hint = "did you mean " + in_quotes(guess) + "?";
         out.push_back(std::move(unknown));
@@ -624,8 +615,7 @@ PluginInfo PluginRegistry::inspect(const fs::path& file) {
   return read_descriptor(file, *loaded.descriptor);
 }
 
-const PluginInfo& PluginRegistry::find(const std::string& kind, const std::string& name,
-                                       const std::string& file,
+const PluginInfo& PluginRegistry::find(const std::string& kind, const std::string& name, const std::string& file,
                                        const std::string& pointer) const {
   std::vector<std::string> same_kind;
   const PluginInfo* other_kind = nullptr;
@@ -639,8 +629,7 @@ const PluginInfo& PluginRegistry::find(const std::string& kind, const std::strin
   ConfigIssue issue;
   issue.file = file;
   issue.pointer = pointer;
-  issue.expected = same_kind.empty() ? "an installed " + kind + " plugin (there are none)"
-                                     : one_of(same_kind);
+  issue.expected = same_kind.empty() ? "an installed " + kind + " plugin (there are none)" : one_of(same_kind);
   issue.found = name;
   if (other_kind) {
     issue.message = "plugin " + in_quotes(name) + " is a " + other_kind->kind + ", not a " + kind;
@@ -649,22 +638,22 @@ const PluginInfo& PluginRegistry::find(const std::string& kind, const std::strin
     issue.message = "unknown " + kind + " plugin " + in_quotes(name);
   }
   const std::string guess = did_you_mean(name, same_kind);
-  issue.hint = guess.empty() ? "run `zmpctl plugins` to list what is installed"
-                             : "did you mean " + in_quotes(guess) + "?";
+  issue.hint =
+      guess.empty() ? "run `zmpctl plugins` to list what is installed" : "did you mean " + in_quotes(guess) + "?";
   throw ConfigError(std::move(issue));
 }
 
-json PluginRegistry::validate_params(const PluginInfo& info, const json& params,
-                                     const std::string& file, const std::string& pointer) {
+json PluginRegistry::validate_params(const PluginInfo& info, const json& params, const std::string& file,
+                                     const std::string& pointer) {
   return validate_params_at(info, params, file, pointer + "/params");
 }
 
-json PluginRegistry::validate_params_at(const PluginInfo& info, const json& params,
-                                        const std::string& file, const std::string& base) {
+json PluginRegistry::validate_params_at(const PluginInfo& info, const json& params, const std::string& file,
+                                        const std::string& base) {
   const json given = params.is_null() ? json::object() : params;
   if (!given.is_object()) {
-    throw ConfigError(ConfigIssue{file, base, "params of " + in_quotes(info.name) + " must be an object",
-                                  "object", show_type(&given), ""});
+    throw ConfigError(ConfigIssue{file, base, "params of " + in_quotes(info.name) + " must be an object", "object",
+                                  show_type(&given), ""});
   }
 
   const json& schema_json = info.params_schema.is_null() ? json::object() : info.params_schema;
@@ -682,8 +671,7 @@ json PluginRegistry::validate_params_at(const PluginInfo& info, const json& para
     valijson::adapters::NlohmannJsonAdapter target(given);
     validator.validate(schema, target, &results);
   } catch (const std::exception& e) {
-    throw PluginError(info.name + " (" + info.path.string() +
-                      "): cannot validate params: " + e.what());
+    throw PluginError(info.name + " (" + info.path.string() + "): cannot validate params: " + e.what());
   }
 
   std::vector<valijson::ValidationResults::Error> errors(results.begin(), results.end());
@@ -692,8 +680,7 @@ json PluginRegistry::validate_params_at(const PluginInfo& info, const json& para
     if (is_summary(error.description)) {
       // Dropped when a more specific error lies at or below its context.
       const bool covered = std::any_of(errors.begin(), errors.end(), [&](const auto& other) {
-        return &other != &error && !is_summary(other.description) &&
-               other.context.size() >= error.context.size() &&
+        return &other != &error && !is_summary(other.description) && other.context.size() >= error.context.size() &&
                std::equal(error.context.begin(), error.context.end(), other.context.begin());
       });
       if (covered) continue;
@@ -726,21 +713,19 @@ void PluginRegistry::fill_defaults(const json& schema, json& params) {
   }
 }
 
-void* PluginRegistry::create_raw(const PluginInfo& info, const json& params,
-                                 const std::string& file, const std::string& pointer,
-                                 PluginDeleter& deleter) {
+void* PluginRegistry::create_raw(const PluginInfo& info, const json& params, const std::string& file,
+                                 const std::string& pointer, PluginDeleter& deleter) {
   return create_raw_at(info, params, file, pointer + "/params", deleter);
 }
 
-void* PluginRegistry::create_raw_at(const PluginInfo& info, const json& params,
-                                    const std::string& file, const std::string& params_pointer,
-                                    PluginDeleter& deleter) {
+void* PluginRegistry::create_raw_at(const PluginInfo& info, const json& params, const std::string& file,
+                                    const std::string& params_pointer, PluginDeleter& deleter) {
   const json full = validate_params_at(info, params, file, params_pointer);
   const Loaded loaded = load_plugin(info.path);
   const zmpctl_plugin_descriptor& d = *loaded.descriptor;
   if (!d.name || info.name != d.name || !d.kind || info.kind != d.kind) {
-    fail(info.path, "file changed since it was inspected: it no longer provides " + info.kind +
-                        " plugin " + in_quotes(info.name));
+    fail(info.path,
+         "file changed since it was inspected: it no longer provides " + info.kind + " plugin " + in_quotes(info.name));
   }
 
   const std::string text = full.dump();

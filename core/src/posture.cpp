@@ -70,7 +70,8 @@ PostureResult balanced_posture(const RobotModel& model, const Environment& env, 
       const double h = 1e-7;
       plus[static_cast<std::size_t>(j)] += h;
       minus[static_cast<std::size_t>(j)] -= h;
-      jac.col(j) = (residual(model, env, base_link, plus, cop_m) - residual(model, env, base_link, minus, cop_m)) / (2 * h);
+      jac.col(j) =
+          (residual(model, env, base_link, plus, cop_m) - residual(model, env, base_link, minus, cop_m)) / (2 * h);
     }
     // Least-change step: the minimum-norm solution of J·Δ = −r.
     const Eigen::VectorXd step = jac.completeOrthogonalDecomposition().solve(-r);

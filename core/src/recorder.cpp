@@ -153,7 +153,8 @@ void Recorder::close() {
   }
   wake_.notify_one();
   writer_.join();
-  if (::fsync(fd_) != 0 && error_.empty() && errno != EINVAL) error_ = "error writing " + path_ + ": " + std::strerror(errno);
+  if (::fsync(fd_) != 0 && error_.empty() && errno != EINVAL)
+    error_ = "error writing " + path_ + ": " + std::strerror(errno);
   if (::close(fd_) != 0 && error_.empty()) error_ = "error writing " + path_ + ": " + std::strerror(errno);
   fd_ = -1;
   if (!error_.empty()) throw std::runtime_error(error_);

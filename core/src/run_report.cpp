@@ -14,11 +14,14 @@ nlohmann::json backend_model_json(const BackendInfo& info) {
   m["com_m"] = {info.com_m.x, info.com_m.y};
   nlohmann::json links = nlohmann::json::array();
   for (const auto& l : info.links)
-    links.push_back({{"name", l.name}, {"mass_kg", l.mass_kg}, {"inertia_kgm2", l.inertia_kgm2},
+    links.push_back({{"name", l.name},
+                     {"mass_kg", l.mass_kg},
+                     {"inertia_kgm2", l.inertia_kgm2},
                      {"com_m", {l.com_m.x, l.com_m.y}}});
   m["links"] = links;
   nlohmann::json cells = nlohmann::json::array();
-  for (const auto& c : info.cells) cells.push_back({{"name", c.name}, {"position_m", {c.position_m.x, c.position_m.y}}});
+  for (const auto& c : info.cells)
+    cells.push_back({{"name", c.name}, {"position_m", {c.position_m.x, c.position_m.y}}});
   m["contact_points"] = cells;
   return m;
 }
@@ -27,8 +30,7 @@ std::string stop_message(const Runner& runner) {
   const StopCause& cause = runner.stop_cause();
   const State& state = runner.state();
   char buf[256];
-  const std::string signal =
-      cause.signal >= 0 ? runner.recorder().names()[static_cast<std::size_t>(cause.signal)] : "";
+  const std::string signal = cause.signal >= 0 ? runner.recorder().names()[static_cast<std::size_t>(cause.signal)] : "";
   if (cause.status != Status::ok) {
     if (cause.signal >= 0)
       std::snprintf(buf, sizeof buf, "simulation blew up at t = %.4f s: %s = %g (%s)", state.t_s, signal.c_str(),

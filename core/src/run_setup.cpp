@@ -36,8 +36,9 @@ void check_honoured(const Scenario& sc, const BackendInfo& info, IssueList& issu
     if (set && !contains(info.honoured, key))
       issues.add({sc.file, std::string("/environment/") + key, who + " cannot honour this setting",
                   "the default (or a backend that honours " + std::string(key) + ")", std::move(found),
-                  "remove environment." + std::string(key) + " or pick another backend with --backend; `zmpctl "
-                  "plugins` lists what each backend honours"});
+                  "remove environment." + std::string(key) +
+                      " or pick another backend with --backend; `zmpctl "
+                      "plugins` lists what each backend honours"});
   };
   const bool force = env.external_force_n.x != 0.0 || env.external_force_n.y != 0.0;
   need(env.slope_rad != def.slope_rad, "slope_rad", std::to_string(env.slope_rad));
@@ -48,13 +49,14 @@ void check_honoured(const Scenario& sc, const BackendInfo& info, IssueList& issu
   need(env.friction != def.friction, "friction", std::to_string(env.friction));
   const std::string mode = to_string(env.contact);
   if (!contains(info.capabilities, mode))
-    issues.add({sc.file, "/environment/contact", who + " does not support this contact mode",
-                "one of its capabilities", mode, "use another environment.contact or another backend"});
+    issues.add({sc.file, "/environment/contact", who + " does not support this contact mode", "one of its capabilities",
+                mode, "use another environment.contact or another backend"});
 }
 
 std::size_t physics_substeps(double control_period_s, double physics_step_s) noexcept {
   const double ratio = control_period_s / physics_step_s;
-  if (!(physics_step_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0) return 0;
+  if (!(physics_step_s > 0.0) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1.0)
+    return 0;
   return static_cast<std::size_t>(std::round(ratio));
 }
 
@@ -71,10 +73,10 @@ InitialState initial_posture(const Scenario& scenario, IssueList& issues) {
     const PostureResult p =
         balanced_posture(model, scenario.environment, initial.base_link, initial.theta_rad, scenario.initial.cop_m);
     if (!p.converged)
-      issues.add({scenario.file, "/initial/balanced", "no balanced posture found near the given joint angles",
-                  "a posture with every foot flat and the static CoP at " + std::to_string(scenario.initial.cop_m) +
-                      " m",
-                  "residual " + std::to_string(p.residual), "give initial.joint_angles_rad closer to a standing posture"});
+      issues.add(
+          {scenario.file, "/initial/balanced", "no balanced posture found near the given joint angles",
+           "a posture with every foot flat and the static CoP at " + std::to_string(scenario.initial.cop_m) + " m",
+           "residual " + std::to_string(p.residual), "give initial.joint_angles_rad closer to a standing posture"});
     initial.theta_rad = p.theta_rad;
   }
   return initial;
@@ -87,8 +89,8 @@ void build_backend(const Scenario& sc, const PluginRegistry& registry, RunPlugin
   const std::string& file = sc.file;
   try {
     // The block /backends/<name> is the parameter object itself (no "params" level).
-    run.backend = registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, file, sc.backend.pointer,
-                                              sc.backend.pointer);
+    run.backend =
+        registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, file, sc.backend.pointer, sc.backend.pointer);
     run.used.push_back(registry.find("backend", sc.backend.plugin, file, sc.backend.pointer));
     run.backend->load(sc.robot, sc.environment);
     check_honoured(sc, run.backend->describe(), issues);
@@ -120,7 +122,8 @@ RunPlugins build_plugins(const Scenario& sc, const PluginRegistry& registry, Iss
   build_backend(sc, registry, run, issues);
 
   try {
-    run.estimator = registry.create<StateEstimator>(sc.estimator.plugin, sc.estimator.params, file, sc.estimator.pointer);
+    run.estimator =
+        registry.create<StateEstimator>(sc.estimator.plugin, sc.estimator.params, file, sc.estimator.pointer);
     run.used.push_back(registry.find("estimator", sc.estimator.plugin, file, sc.estimator.pointer));
     SetupContext ectx = ctx;
     ectx.pointer = sc.estimator.pointer;

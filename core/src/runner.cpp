@@ -134,8 +134,8 @@ void Runner::record() noexcept {
   double* row = recorder_->next_row();
   if (!row) return;
   row[LogSchema::kT] = state_.t_s;
-  row[LogSchema::kPhase] = phases_->ended() ? static_cast<double>(phases_->phase_names().size())
-                                            : static_cast<double>(phases_->current());
+  row[LogSchema::kPhase] =
+      phases_->ended() ? static_cast<double>(phases_->phase_names().size()) : static_cast<double>(phases_->current());
   row[LogSchema::kSupport] = static_cast<double>(static_cast<int>(state_.support));
   row[LogSchema::kCop] = state_.cop_valid ? state_.cop_m : NAN;
   row[LogSchema::kCopRef] = phases_->reference(cop_ref_channel_);
@@ -221,9 +221,12 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   // The logs stream to disk while the run goes on (recorder.hpp); until the final summary
   // replaces it, summary.json says that the run has not finished.
   write_json(out_dir / "summary.json",
-             {{"complete", false}, {"scenario", scenario_.file}, {"control_period_s", scenario_.run.control_period_s},
-              {"message", "the run started and did not finish: it was interrupted (killed, or it crashed); "
-                          "log.csv and loop.csv hold the ticks up to shortly before"}});
+             {{"complete", false},
+              {"scenario", scenario_.file},
+              {"control_period_s", scenario_.run.control_period_s},
+              {"message",
+               "the run started and did not finish: it was interrupted (killed, or it crashed); "
+               "log.csv and loop.csv hold the ticks up to shortly before"}});
   recorder_->stream_to(out_dir / "log.csv");
   pacer_->stream_to(out_dir / "loop.csv");
   while (tick()) {

@@ -40,14 +40,15 @@ std::string pointer_from_dotted(const std::string& key) {
 void apply_override(nlohmann::json& doc, const std::string& assignment, const std::string& file) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw ConfigError(ConfigIssue{"--set " + assignment, "", "malformed override", "KEY=VALUE, e.g. environment.slope_rad=0.2",
-                                  "\"" + assignment + "\"", ""});
+    throw ConfigError(ConfigIssue{"--set " + assignment, "", "malformed override",
+                                  "KEY=VALUE, e.g. environment.slope_rad=0.2", "\"" + assignment + "\"", ""});
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   std::size_t parts = 1;
   for (char c : key) parts += c == '.' ? 1 : 0;
   if (parts > detail::kMaxJsonDepth)
-    throw ConfigError(ConfigIssue{"--set " + assignment.substr(0, std::min<std::size_t>(eq, 80)), "", "override key too deep",
+    throw ConfigError(ConfigIssue{"--set " + assignment.substr(0, std::min<std::size_t>(eq, 80)), "",
+                                  "override key too deep",
                                   "at most " + std::to_string(detail::kMaxJsonDepth) + " dot-separated keys",
                                   std::to_string(parts) + " keys", ""});
   nlohmann::json value;
@@ -126,18 +127,21 @@ GuardSpec read_guard(const nlohmann::json& j, const std::string& file, const std
   g.pointer = pointer;
   JsonReader r(j, file, pointer, issues);
   if (!r.ok()) return g;
-  static const std::vector<std::string> kinds = {"after_s", "signal", "touchdown", "liftoff", "reference_done", "entered", "all", "any"};
+  static const std::vector<std::string> kinds = {"after_s",        "signal",  "touchdown", "liftoff",
+                                                 "reference_done", "entered", "all",       "any"};
   std::string kind;
   for (const auto& k : kinds)
     if (r.has(k)) {
       if (!kind.empty() && !(kind == "signal")) {
-        r.error(k, "a guard has one kind", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
+        r.error(k, "a guard has one kind",
+                "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
                 "both \"" + kind + "\" and \"" + k + "\"", "combine guards with \"all\" or \"any\"");
       }
       if (kind.empty()) kind = k;
     }
   if (kind.empty()) {
-    r.error("", "empty guard", "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
+    r.error("", "empty guard",
+            "one of after_s, signal (+ above/below), touchdown, liftoff, reference_done, entered, all, any",
             detail::describe_json(j), "");
     r.finish();
     return g;
@@ -215,8 +219,8 @@ std::vector<SuccessCheckSpec> read_success(const nlohmann::json& j, const std::s
     }
     // A key that is none of these is reported by finish() as unknown, with did-you-mean; the
     // structural messages below are only for objects whose keys are all known.
-    static const std::vector<std::string> kKeys = {"description", "steps_at_least", "signal", "reached",
-                                                   "below", "above", "abs_below"};
+    static const std::vector<std::string> kKeys = {"description", "steps_at_least", "signal",   "reached",
+                                                   "below",       "above",          "abs_below"};
     bool unknown = false;
     for (auto it = j[i].begin(); it != j[i].end(); ++it)
       unknown = unknown || std::find(kKeys.begin(), kKeys.end(), it.key()) == kKeys.end();
@@ -232,7 +236,8 @@ std::vector<SuccessCheckSpec> read_success(const nlohmann::json& j, const std::s
       c.value = r.number("steps_at_least", std::nullopt, Range::between(0.0, 1e9),
                          "steps completed (the swing foot rose and landed again)");
       if (c.value != std::floor(c.value))
-        r.error("steps_at_least", "not an integer", "a non-negative integer", detail::describe_json(j[i].at("steps_at_least")));
+        r.error("steps_at_least", "not an integer", "a non-negative integer",
+                detail::describe_json(j[i].at("steps_at_least")));
     } else if (kind == "reached") {
       c.kind = SuccessCheckSpec::Kind::reached;
       c.name = r.string("reached", std::nullopt);
@@ -244,12 +249,13 @@ std::vector<SuccessCheckSpec> read_success(const nlohmann::json& j, const std::s
       if (tests.empty() && unknown) {
         for (const char* k : {"below", "above", "abs_below"}) r.allow(k);  // finish() names the unknown key
       } else if (tests.size() != 1) {
-        r.error(tests.empty() ? "" : tests[1], "a signal check needs exactly one of \"below\", \"above\" or \"abs_below\"",
+        r.error(tests.empty() ? "" : tests[1],
+                "a signal check needs exactly one of \"below\", \"above\" or \"abs_below\"",
                 "{\"signal\": S, \"below\": x}", detail::describe_json(j[i]), "");
         for (const char* k : {"below", "above", "abs_below"}) r.allow(k);
       } else {
         const std::string& t = tests.front();
-        c.kind = t == "below" ? SuccessCheckSpec::Kind::below
+        c.kind = t == "below"   ? SuccessCheckSpec::Kind::below
                  : t == "above" ? SuccessCheckSpec::Kind::above
                                 : SuccessCheckSpec::Kind::abs_below;
         c.value = r.number(t, std::nullopt, t == "abs_below" ? Range::positive() : Range::any(),
@@ -302,16 +308,17 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
           root.error("robot", "cannot read the robot description (" + p.string() + ": " + first.message + ")",
                      "a path to a robot file, e.g. ../robots/biped5_xf07.json", "\"" + r->get<std::string>() + "\"",
                      "paths are relative to the scenario file");
-        else
-          issues.add_all(e.issues());  // inside the robot file: its own file, pointer and line
+        else issues.add_all(e.issues());  // inside the robot file: its own file, pointer and line
       }
     } else if (r->is_object()) {
       robot_doc = *r;
     } else {
-      root.error("robot", "wrong type", "a path (string) or an inline robot description (object)", detail::describe_json(*r));
+      root.error("robot", "wrong type", "a path (string) or an inline robot description (object)",
+                 detail::describe_json(*r));
     }
   } else {
-    root.error("robot", "missing required key", "a path to a robot description", "nothing", "e.g. \"../robots/single_link_l010.json\"");
+    root.error("robot", "missing required key", "a path to a robot description", "nothing",
+               "e.g. \"../robots/single_link_l010.json\"");
   }
   bool robot_ok = false;
   if (!robot_doc.is_null()) {
@@ -332,7 +339,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     e.external_force_link = env->string("external_force_link", "body");
     e.friction = env->number("friction", 1.0, Range::non_negative());
     e.contact = env->string("contact", "unilateral", {"unilateral", "welded"}) == "welded" ? ContactMode::welded
-                                                                                         : ContactMode::unilateral;
+                                                                                           : ContactMode::unilateral;
     if (robot_ok && s.robot.link_index(e.external_force_link) == RobotModel::npos &&
         (e.external_force_n.x != 0.0 || e.external_force_n.y != 0.0)) {
       const std::string near = did_you_mean_hint(e.external_force_link, s.robot.link_names());
@@ -363,9 +370,11 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
       std::string list;
       for (const auto& n : backend_names) list += (list.empty() ? "" : ", ") + n;
       issues.add({file, "/backends/" + detail::pointer_token(s.backend_name),
-                  options.backend.empty() ? "no parameter block for the selected backend" : "no parameter block for --backend " + s.backend_name,
+                  options.backend.empty() ? "no parameter block for the selected backend"
+                                          : "no parameter block for --backend " + s.backend_name,
                   "one of: " + list, "\"" + s.backend_name + "\"",
-                  near.empty() ? "add a \"backends\": {\"" + s.backend_name + "\": {...}} block" : "did you mean \"" + near + "\"?"});
+                  near.empty() ? "add a \"backends\": {\"" + s.backend_name + "\": {...}} block"
+                               : "did you mean \"" + near + "\"?"});
     }
     b->finish();
   }
@@ -373,9 +382,11 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   // Run.
   if (auto r = root.object("run", true)) {
     s.run.duration_s = r->number("duration_s", std::nullopt, Range::positive(), "seconds of simulated (or wall) time");
-    s.run.control_period_s = r->number("control_period_s", 1e-3, Range{1e-6, 1.0, false}, "seconds, e.g. 0.001 for the paper's 1 ms loop");
+    s.run.control_period_s =
+        r->number("control_period_s", 1e-3, Range{1e-6, 1.0, false}, "seconds, e.g. 0.001 for the paper's 1 ms loop");
     const double every = r->number("log_every", 1.0, Range{1.0, 1e6, false}, "write every n-th tick");
-    if (every != std::floor(every)) r->error("log_every", "not an integer", "a positive integer", std::to_string(every));
+    if (every != std::floor(every))
+      r->error("log_every", "not an integer", "a positive integer", std::to_string(every));
     s.run.log_every = static_cast<std::size_t>(every);
     s.run.initial_phase = r->string("initial_phase", std::nullopt);
     r->finish();
@@ -407,7 +418,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     };
     per_joint("torque_limit_nm", s.actuator.torque_limit_nm);
     per_joint("rate_limit_nmps", s.actuator.rate_limit_nmps);
-    s.actuator.safe_mode = a->string("safe_mode", "damping", {"damping", "zero_torque"}) == "damping" ? SafeMode::damping : SafeMode::zero_torque;
+    s.actuator.safe_mode = a->string("safe_mode", "damping", {"damping", "zero_torque"}) == "damping"
+                               ? SafeMode::damping
+                               : SafeMode::zero_torque;
     s.actuator.safe_damping_nms = a->number("safe_damping_nms", 0.5, Range::non_negative());
     a->finish();
   }
@@ -415,7 +428,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   // Initial posture.
   if (auto in = root.object("initial", false)) {
     s.initial.pointer = in->pointer();
-    s.initial.base_link = in->string("base_link", robot_ok && !s.robot.feet().empty() ? s.robot.links()[s.robot.feet().front().link].name : std::string());
+    s.initial.base_link =
+        in->string("base_link", robot_ok && !s.robot.feet().empty() ? s.robot.links()[s.robot.feet().front().link].name
+                                                                    : std::string());
     if (robot_ok && s.robot.link_index(s.initial.base_link) == RobotModel::npos)
       in->error("base_link", "unknown link", "a link of the robot", "\"" + s.initial.base_link + "\"");
     s.initial.balanced = in->boolean("balanced", false);
@@ -428,10 +443,10 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
           if (!q->has(j.name)) continue;
           Range range = Range::between(std::max(-3.2, j.angle_min_rad), std::min(3.2, j.angle_max_rad));
           const bool limited = std::isfinite(j.angle_min_rad) || std::isfinite(j.angle_max_rad);
-          s.initial.joint_angles_rad[j.name] =
-              q->number(j.name, 0.0, range,
-                        limited ? "radians; within the joint's angle_limits_rad in the robot file (" + s.robot.name() + ")"
-                                : "radians (paper angles, docs/model.md 2.2)");
+          s.initial.joint_angles_rad[j.name] = q->number(
+              j.name, 0.0, range,
+              limited ? "radians; within the joint's angle_limits_rad in the robot file (" + s.robot.name() + ")"
+                      : "radians (paper angles, docs/model.md 2.2)");
         }
         q->finish();
       }
@@ -454,7 +469,8 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   if (doc.contains("phases")) expanded_phases = detail::expand_phase_templates(doc["phases"], file, issues);
   std::optional<JsonReader> ph;
   root.allow("phases");
-  if (!doc.contains("phases")) root.error("phases", "missing required key", "an object of phases keyed by name", "nothing");
+  if (!doc.contains("phases"))
+    root.error("phases", "missing required key", "an object of phases keyed by name", "nothing");
   else ph.emplace(expanded_phases, file, "/phases", issues);
   if (ph && ph->ok()) {
     const nlohmann::json& phases = expanded_phases;
@@ -488,8 +504,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
                 if (s.robot.joint_index(law.joints[k]) == RobotModel::npos) {
                   const std::string near = did_you_mean_hint(law.joints[k], s.robot.joint_names());
                   issues.add({file, lr.pointer_of("joints") + "/" + std::to_string(k), "unknown joint",
-                              "a joint of robot \"" + s.robot.name() + "\"", "\"" + law.joints[k] + "\"",
-                              near});
+                              "a joint of robot \"" + s.robot.name() + "\"", "\"" + law.joints[k] + "\"", near});
                 }
             if (auto refs = lr.object("references", false); refs && refs->ok()) {
               for (auto rt = lt.value()["references"].begin(); rt != lt.value()["references"].end(); ++rt) {
@@ -526,7 +541,8 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
         }
         if (const auto* exits = pr.raw("exits")) {
           if (!exits->is_array()) {
-            pr.error("exits", "wrong type", "an array of {\"to\": phase, \"when\": guard}", detail::describe_json(*exits));
+            pr.error("exits", "wrong type", "an array of {\"to\": phase, \"when\": guard}",
+                     detail::describe_json(*exits));
           } else {
             for (std::size_t i = 0; i < exits->size(); ++i) {
               JsonReader er((*exits)[i], file, pr.pointer_of("exits") + "/" + std::to_string(i), issues);
@@ -548,8 +564,8 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
           if (robot_ok)
             for (std::size_t k = 0; k < p.weld_feet.size(); ++k)
               if (s.robot.foot_index(p.weld_feet[k]) == RobotModel::npos)
-                issues.add({file, pr.pointer_of("weld") + "/" + std::to_string(k), "unknown foot", "a foot of the robot",
-                            "\"" + p.weld_feet[k] + "\"", ""});
+                issues.add({file, pr.pointer_of("weld") + "/" + std::to_string(k), "unknown foot",
+                            "a foot of the robot", "\"" + p.weld_feet[k] + "\"", ""});
         }
         pr.finish();
         s.phases.push_back(std::move(p));
@@ -559,7 +575,8 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     }
     ph->finish();
   }
-  if (const auto* success = root.raw("success")) s.success = read_success(*success, file, robot_ok ? &s.robot : nullptr, issues);
+  if (const auto* success = root.raw("success"))
+    s.success = read_success(*success, file, robot_ok ? &s.robot : nullptr, issues);
   root.finish();
 
   // Phase graph: targets exist, the initial phase exists.
@@ -574,16 +591,17 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   if (s.phases.size() > 1)
     for (const auto& p : s.phases)
       if (p.exits.empty() && !p.terminal)
-        issues.add({file, p.pointer + "/exits", "phase without an exit", "at least one exit {\"to\": ..., \"when\": ...}",
-                    "none", "add an exit, or \"terminal\": true if the phase should run until run.duration_s"});
+        issues.add({file, p.pointer + "/exits", "phase without an exit",
+                    "at least one exit {\"to\": ..., \"when\": ...}", "none",
+                    "add an exit, or \"terminal\": true if the phase should run until run.duration_s"});
   for (const auto& p : s.phases)
     for (const auto& e : p.exits)
       if (e.to != "end" && !s.phase(e.to)) {
         std::vector<std::string> names{"end"};
         for (const auto& q : s.phases) names.push_back(q.name);
         const std::string near = did_you_mean_hint(e.to, names);
-        issues.add({file, e.pointer + "/to", "unknown target phase", "a phase name or \"end\"", "\"" + e.to + "\"",
-                    near});
+        issues.add(
+            {file, e.pointer + "/to", "unknown target phase", "a phase name or \"end\"", "\"" + e.to + "\"", near});
       }
 
   // Success checks name phases that exist (or "end").

@@ -58,7 +58,8 @@ std::string one_of(const std::vector<std::string>& names) {
 }  // namespace
 
 std::size_t PluginSetup::joint(const std::string& name, const std::string& at) const {
-  return found_or_fail(*this, model_->joint_index(name), name, at, "joint", model_->joint_names(), "a joint of the model");
+  return found_or_fail(*this, model_->joint_index(name), name, at, "joint", model_->joint_names(),
+                       "a joint of the model");
 }
 
 std::size_t PluginSetup::cell(const std::string& name, const std::string& at) const {
@@ -90,8 +91,8 @@ PluginSetup::ToeHeel PluginSetup::toe_heel(const std::string& toe_name, const st
     const std::string at = params_pointer(std::string("/") + key);
     if (!name.empty()) return cell(name, at);
     if (foot == RobotModel::npos)
-      fail(at, "no default load cell: joint " + quoted(m.joints()[ankle].name) + " attaches no foot", "a load-cell name",
-           "\"\"", "name the cell explicitly");
+      fail(at, "no default load cell: joint " + quoted(m.joints()[ankle].name) + " attaches no foot",
+           "a load-cell name", "\"\"", "name the cell explicitly");
     return toe ? m.feet()[foot].inner_cell : m.feet()[foot].outer_cell;
   };
   ToeHeel th;
@@ -122,7 +123,8 @@ void StateEstimator::check_capacity() const {
   const RobotModel& m = setup_.model();
   auto too_many = [&](const char* what, std::size_t n, std::size_t cap) {
     if (n > cap)
-      setup_.fail(setup_.pointer(), std::string("too many ") + what, "at most " + std::to_string(cap), std::to_string(n));
+      setup_.fail(setup_.pointer(), std::string("too many ") + what, "at most " + std::to_string(cap),
+                  std::to_string(n));
   };
   too_many("joints", m.joints().size(), kMaxJoints);
   too_many("links", m.links().size(), kMaxLinks);

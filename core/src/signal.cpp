@@ -4,9 +4,9 @@ namespace zmpctl {
 
 bool SignalRef::resolve(const std::string& name, const RobotModel& model, SignalRef& out) {
   static const std::pair<const char*, Kind> plain[] = {
-      {"cop", Kind::cop},     {"cop_valid", Kind::cop_valid}, {"cop_static", Kind::cop_static}, {"phi", Kind::phi},
-      {"phi_dot", Kind::phi_dot}, {"com_x", Kind::com_x},   {"com_y", Kind::com_y},
-      {"force_total", Kind::force_total}};
+      {"cop", Kind::cop},     {"cop_valid", Kind::cop_valid},    {"cop_static", Kind::cop_static},
+      {"phi", Kind::phi},     {"phi_dot", Kind::phi_dot},        {"com_x", Kind::com_x},
+      {"com_y", Kind::com_y}, {"force_total", Kind::force_total}};
   for (const auto& [n, k] : plain)
     if (name == n) {
       out = SignalRef(k, 0);

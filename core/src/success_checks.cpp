@@ -16,8 +16,9 @@ SuccessChecks::SuccessChecks(const Scenario& sc, const std::vector<std::string>&
       case SuccessCheckSpec::Kind::above:
       case SuccessCheckSpec::Kind::abs_below:
         if (!SignalRef::resolve(spec.name, sc.robot, c.signal))
-          issues.add({sc.file, spec.pointer + "/signal", "unknown signal", "a signal such as cop, phi, com_x, theta.<joint>",
-                      "\"" + spec.name + "\"", did_you_mean_hint(spec.name, SignalRef::all_names(sc.robot))});
+          issues.add({sc.file, spec.pointer + "/signal", "unknown signal",
+                      "a signal such as cop, phi, com_x, theta.<joint>", "\"" + spec.name + "\"",
+                      did_you_mean_hint(spec.name, SignalRef::all_names(sc.robot))});
         break;
       case SuccessCheckSpec::Kind::reached: {
         bool found = spec.name == "end";
@@ -29,12 +30,14 @@ SuccessChecks::SuccessChecks(const Scenario& sc, const std::vector<std::string>&
         if (!found) {
           std::vector<std::string> names = phase_names;
           names.push_back("end");
-          issues.add({sc.file, spec.pointer + "/reached", "unknown phase", "the name of a phase under /phases, or \"end\"",
-                      "\"" + spec.name + "\"", did_you_mean_hint(spec.name, names)});
+          issues.add({sc.file, spec.pointer + "/reached", "unknown phase",
+                      "the name of a phase under /phases, or \"end\"", "\"" + spec.name + "\"",
+                      did_you_mean_hint(spec.name, names)});
         }
         break;
       }
-      case SuccessCheckSpec::Kind::steps_at_least: break;
+      case SuccessCheckSpec::Kind::steps_at_least:
+        break;
     }
     checks_.push_back(c);
   }
@@ -51,8 +54,8 @@ std::vector<SuccessOutcome> SuccessChecks::evaluate(const State& s, const PhaseM
         o.passed = o.value >= c.value;
         break;
       case SuccessCheckSpec::Kind::reached:
-        o.value = c.phase == PhaseMachine::kEnd ? (phases.ended() ? 1.0 : 0.0)
-                                                : static_cast<double>(phases.entries(c.phase));
+        o.value =
+            c.phase == PhaseMachine::kEnd ? (phases.ended() ? 1.0 : 0.0) : static_cast<double>(phases.entries(c.phase));
         o.passed = o.value >= 1.0;
         break;
       case SuccessCheckSpec::Kind::below:
@@ -81,7 +84,8 @@ std::string success_failure_message(const Scenario& sc, const std::vector<Succes
   if (failed == 0 || first >= sc.success.size()) return "";
   const SuccessCheckSpec& spec = sc.success[first];
   const double v = outcomes[first].value;
-  const bool count = spec.kind == SuccessCheckSpec::Kind::steps_at_least || spec.kind == SuccessCheckSpec::Kind::reached;
+  const bool count =
+      spec.kind == SuccessCheckSpec::Kind::steps_at_least || spec.kind == SuccessCheckSpec::Kind::reached;
   const std::string value = !std::isfinite(v) ? std::string("none (no value)")
                             : count           ? std::to_string(static_cast<std::uint64_t>(v))
                                               : nlohmann::json(v).dump();
@@ -91,16 +95,21 @@ std::string success_failure_message(const Scenario& sc, const std::vector<Succes
   char t[64];
   std::snprintf(t, sizeof t, "%.4f", t_end_s);
   switch (spec.kind) {
-    case SuccessCheckSpec::Kind::steps_at_least: measured = "steps_completed = " + value; break;
-    case SuccessCheckSpec::Kind::reached:
-      measured = spec.name == "end" ? std::string("the phases never reached \"end\" (the run stopped at run.duration_s)")
-                                    : "phase \"" + spec.name + "\" entered " + value + " times";
+    case SuccessCheckSpec::Kind::steps_at_least:
+      measured = "steps_completed = " + value;
       break;
-    default: measured = spec.name + " = " + value + " at the end of the run"; break;
+    case SuccessCheckSpec::Kind::reached:
+      measured = spec.name == "end"
+                     ? std::string("the phases never reached \"end\" (the run stopped at run.duration_s)")
+                     : "phase \"" + spec.name + "\" entered " + value + " times";
+      break;
+    default:
+      measured = spec.name + " = " + value + " at the end of the run";
+      break;
   }
-  std::string msg = "ran to t = " + std::string(t) + " s but did not meet its success checks: " +
-                    (sc.file.empty() ? std::string() : sc.file + ": ") + spec.pointer + " " + shown.dump() +
-                    " failed, " + measured;
+  std::string msg = "ran to t = " + std::string(t) +
+                    " s but did not meet its success checks: " + (sc.file.empty() ? std::string() : sc.file + ": ") +
+                    spec.pointer + " " + shown.dump() + " failed, " + measured;
   if (failed > 1) msg += " (" + std::to_string(failed) + " of " + std::to_string(outcomes.size()) + " checks failed)";
   return msg;
 }

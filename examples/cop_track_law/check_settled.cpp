@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   const auto& law = config["phases"]["track"]["laws"]["ankle"]["params"];
   const double kp = law["kp"], u_max = law["u_max_nm"];
   const double theta_d = config["initial"]["joint_angles_rad"]["ankle"];
-  const double mgl = body_mass * g * com_distance;                 // A L
+  const double mgl = body_mass * g * com_distance;  // A L
   const double f_n = (body_mass + foot_mass) * g * std::cos(alpha);
   double theta_expected = alpha + std::asin(p_d * f_n / mgl);
   double cop_expected = p_d;

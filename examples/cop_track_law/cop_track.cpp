@@ -83,7 +83,6 @@ class CopTrackLaw final : public zmpctl::ControlLaw {
 }  // namespace
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, CopTrackLaw,
-              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_track",
-                                        "law", "1.0.0",
-                                        "example: CoP tracking on one ankle, integral term with anti-windup clamp",
-                                        kSchema, R"([])"}))
+              (zmpctl_plugin_descriptor{
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_track", "law", "1.0.0",
+                  "example: CoP tracking on one ankle, integral term with anti-windup clamp", kSchema, R"([])"}))

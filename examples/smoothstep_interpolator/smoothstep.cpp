@@ -59,7 +59,6 @@ class Smoothstep final : public zmpctl::Interpolator {
 }  // namespace
 
 ZMPCTL_PLUGIN(zmpctl::Interpolator, Smoothstep,
-              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "smoothstep",
-                                        "interpolator", "1.0.0",
-                                        "example: cubic smoothstep from the value at entry to a target",
-                                        kSchema, R"(["analytic_rate"])"}))
+              (zmpctl_plugin_descriptor{
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "smoothstep", "interpolator", "1.0.0",
+                  "example: cubic smoothstep from the value at entry to a target", kSchema, R"(["analytic_rate"])"}))

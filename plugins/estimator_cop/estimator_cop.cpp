@@ -89,8 +89,8 @@ Params parse(const nlohmann::json& j) {
   p.contact_off_n = read_number(j, "contact_off_n");
   if (p.contact_off_n > p.contact_on_n)
     bad("/contact_off_n", "hysteresis thresholds in the wrong order", "contact_off_n <= contact_on_n",
-        "contact_off_n = " + zmpctl::params::num(p.contact_off_n) + " > contact_on_n = " +
-            zmpctl::params::num(p.contact_on_n));
+        "contact_off_n = " + zmpctl::params::num(p.contact_off_n) +
+            " > contact_on_n = " + zmpctl::params::num(p.contact_on_n));
   p.kinematic_base = read_text(j, "kinematic_base");
   return p;
 }
@@ -158,8 +158,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
 
   void do_reset(const zmpctl::SensorFrame& frame) noexcept override {
     active_base_ = base_link_;
-    for (std::size_t j = 0; j < zmpctl::kMaxJoints; ++j)
-      rate_[j] = j < n_joints_ ? frame.theta_dot_radps[j] : 0.0;
+    for (std::size_t j = 0; j < zmpctl::kMaxJoints; ++j) rate_[j] = j < n_joints_ ? frame.theta_dot_radps[j] : 0.0;
     std::array<double, zmpctl::kMaxFeet> force{};
     double total = 0.0, moment = 0.0;
     for (std::size_t i = 0; i < n_cells_; ++i) {
@@ -167,8 +166,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
       moment += frame.cell_force_n[i] * cell_x_[i];
       if (cell_foot_[i] != RobotModel::npos) force[cell_foot_[i]] += frame.cell_force_n[i];
     }
-    for (std::size_t f = 0; f < zmpctl::kMaxFeet; ++f)
-      loaded_[f] = f < n_feet_ && force[f] >= params_.contact_on_n;
+    for (std::size_t f = 0; f < zmpctl::kMaxFeet; ++f) loaded_[f] = f < n_feet_ && force[f] >= params_.contact_on_n;
     cop_m_ = total >= params_.contact_off_n && total > 0.0 ? moment / total : 0.0;
     if (!std::isfinite(cop_m_)) cop_m_ = 0.0;
   }
@@ -279,9 +277,12 @@ class CopEstimator final : public zmpctl::StateEstimator {
     if (n_feet_ == 1) return zmpctl::Support::single;
     if (n_loaded >= 2) return zmpctl::Support::double_support;
     switch (foot_side_[last_loaded]) {
-      case zmpctl::Side::left: return zmpctl::Support::left;
-      case zmpctl::Side::right: return zmpctl::Support::right;
-      case zmpctl::Side::center: break;
+      case zmpctl::Side::left:
+        return zmpctl::Support::left;
+      case zmpctl::Side::right:
+        return zmpctl::Support::right;
+      case zmpctl::Side::center:
+        break;
     }
     return zmpctl::Support::single;
   }
@@ -317,7 +318,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
   std::size_t n_plus_ = 0, n_minus_ = 0;
   double sway_scale_ = 0.0;
   std::size_t base_link_ = 0;
-  std::size_t active_base_ = 0;  // the foot assumed flat this tick
+  std::size_t active_base_ = 0;       // the foot assumed flat this tick
   zmpctl::Vec2 gravity_{0.0, -9.81};  // in the ground frame (tilted on a slope)
   std::array<double, zmpctl::kMaxCells> cell_x_{};
   std::array<zmpctl::Vec2, zmpctl::kMaxCells> cell_local_{};
@@ -336,8 +337,7 @@ class CopEstimator final : public zmpctl::StateEstimator {
 
 ZMPCTL_PLUGIN(zmpctl::StateEstimator, CopEstimator,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_estimator",
-                  "estimator", "1.0.0",
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_estimator", "estimator", "1.0.0",
                   "CoP by eq. (14)/(18), F_all by eq. (19), sway angle by eq. (25), contact "
                   "hysteresis, filtered rates, CoM and sole heights by kinematics",
                   kSchema, R"(["cop", "sway_angle", "contact_hysteresis", "velocity_filter", "com_kinematics"])"}))

@@ -47,7 +47,5 @@ class HoldInterpolator final : public zmpctl::Interpolator {
 
 ZMPCTL_PLUGIN(zmpctl::Interpolator, HoldInterpolator,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "hold",
-                  "interpolator", "1.0.0",
-                  "holds the reference at its value at phase entry (rate 0)", kSchema,
-                  R"(["analytic_rate"])"}))
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "hold", "interpolator", "1.0.0",
+                  "holds the reference at its value at phase entry (rate 0)", kSchema, R"(["analytic_rate"])"}))

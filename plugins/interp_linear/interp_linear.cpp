@@ -17,7 +17,6 @@ class LinearInterpolator final : public zmpctl::profile::ProfileInterpolator {
 
 ZMPCTL_PLUGIN(zmpctl::Interpolator, LinearInterpolator,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "linear",
-                  "interpolator", "1.0.0",
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "linear", "interpolator", "1.0.0",
                   "piecewise reference with linear segments (constant rate), then an optional seek rate",
                   zmpctl::profile::kParamsSchema, R"(["analytic_rate", "seek"])"}))

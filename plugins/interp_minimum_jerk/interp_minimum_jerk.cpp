@@ -16,8 +16,8 @@ class MinimumJerkInterpolator final : public zmpctl::profile::ProfileInterpolato
 }  // namespace
 
 ZMPCTL_PLUGIN(zmpctl::Interpolator, MinimumJerkInterpolator,
-              (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "minimum_jerk",
-                  "interpolator", "1.0.0",
-                  "piecewise reference with minimum-jerk segments (zero velocity and acceleration at segment ends), then an optional seek rate",
-                  zmpctl::profile::kParamsSchema, R"(["analytic_rate", "seek"])"}))
+              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "minimum_jerk",
+                                        "interpolator", "1.0.0",
+                                        "piecewise reference with minimum-jerk segments (zero velocity and "
+                                        "acceleration at segment ends), then an optional seek rate",
+                                        zmpctl::profile::kParamsSchema, R"(["analytic_rate", "seek"])"}))

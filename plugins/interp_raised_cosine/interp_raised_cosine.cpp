@@ -15,9 +15,9 @@ class RaisedCosineInterpolator final : public zmpctl::profile::ProfileInterpolat
 
 }  // namespace
 
-ZMPCTL_PLUGIN(zmpctl::Interpolator, RaisedCosineInterpolator,
-              (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "raised_cosine",
-                  "interpolator", "1.0.0",
-                  "piecewise reference with raised-cosine segments (zero velocity at segment ends), then an optional seek rate",
-                  zmpctl::profile::kParamsSchema, R"(["analytic_rate", "seek"])"}))
+ZMPCTL_PLUGIN(
+    zmpctl::Interpolator, RaisedCosineInterpolator,
+    (zmpctl_plugin_descriptor{
+        zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "raised_cosine", "interpolator", "1.0.0",
+        "piecewise reference with raised-cosine segments (zero velocity at segment ends), then an optional seek rate",
+        zmpctl::profile::kParamsSchema, R"(["analytic_rate", "seek"])"}))

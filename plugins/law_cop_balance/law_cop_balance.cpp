@@ -118,8 +118,7 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
       const auto& g = params_.gains;
       const auto& p = plant_;
       const std::string plant_txt = " (joint \"" + jt.name + "\": I = " + num(p.inertia_kgm2) +
-                                    " kg m^2, A L = " + num(p.al_nm) + " N m, l = " +
-                                    num(p.half_length_m) + " m)";
+                                    " kg m^2, A L = " + num(p.al_nm) + " N m, l = " + num(p.half_length_m) + " m)";
       const std::string hint = "set allow_unstable: true to run anyway";
       std::vector<ConfigIssue> issues;
       if (!c.eq5)
@@ -127,14 +126,12 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
                           "kp > A L = " + num(p.al_nm) + " > 0", "kp = " + num(g.kp), hint});
       if (!c.eq6)
         issues.push_back({ctx.file(), ctx.params_pointer("/kf"), "gains violate stability condition (6)" + plant_txt,
-                          "0 < kf < (l/I) kd = " + num(p.half_length_m / p.inertia_kgm2 * g.kd),
-                          "kf = " + num(g.kf), hint});
+                          "0 < kf < (l/I) kd = " + num(p.half_length_m / p.inertia_kgm2 * g.kd), "kf = " + num(g.kf),
+                          hint});
       if (!c.eq7)
         issues.push_back({ctx.file(), ctx.params_pointer("/kp"), "gains violate stability condition (7)" + plant_txt,
                           "(kd l - kf I) kp > kd l A L = " + num(g.kd * p.half_length_m * p.al_nm),
-                          "(kd l - kf I) kp = " +
-                              num((g.kd * p.half_length_m - g.kf * p.inertia_kgm2) * g.kp),
-                          hint});
+                          "(kd l - kf I) kp = " + num((g.kd * p.half_length_m - g.kf * p.inertia_kgm2) * g.kp), hint});
       throw ConfigError(std::move(issues));
     }
   }
@@ -162,7 +159,7 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
     const std::size_t j = joint();
     const double theta = state.theta_rad[j];
     const double theta_dot = state.theta_dot_radps[j];
-    const double df = state.cell_force_n[heel_] - state.cell_force_n[toe_];  // F_H − F_T
+    const double df = state.cell_force_n[heel_] - state.cell_force_n[toe_];            // F_H − F_T
     const double tau = -g.kd * theta_dot + g.kp * (theta_d_ - theta) + g.kf * tau_f_;  // eq. (4)
     out.driven[j] = true;
     if (!std::isfinite(tau) || !std::isfinite(df)) {
@@ -218,9 +215,8 @@ class CopBalanceLaw final : public zmpctl::ControlLaw {
 }  // namespace
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, CopBalanceLaw,
-              (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_balance",
-                  "law", "1.0.0",
-                  "ankle CoP balance, eq. (4): tau = -Kd theta' + Kp (theta_d - theta) + Kf "
-                  "int (F_H - F_T) dt, with the stability check (5)-(7)",
-                  kSchema, R"(["bumpless_start", "stability_check"])"}))
+              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_balance",
+                                        "law", "1.0.0",
+                                        "ankle CoP balance, eq. (4): tau = -Kd theta' + Kp (theta_d - theta) + Kf "
+                                        "int (F_H - F_T) dt, with the stability check (5)-(7)",
+                                        kSchema, R"(["bumpless_start", "stability_check"])"}))

@@ -79,8 +79,7 @@ Params parse(const nlohmann::json& j) {
   p.gains.kf = read_number(j, "kf");
   p.w_min = read_number(j, "w_min");
   p.null_space_blend_s = read_number(j, "null_space_blend_s");
-  if (!(p.w_min > 0.0 && p.w_min <= 1.0))
-    bad("/w_min", "bad value", "0 < w_min <= 1", j.at("w_min"));
+  if (!(p.w_min > 0.0 && p.w_min <= 1.0)) bad("/w_min", "bad value", "0 < w_min <= 1", j.at("w_min"));
   const auto& v = zmpctl::params::required(j, "distribution");
   if (v == "hip_weighted") p.distribution = Distribution::hip_weighted;
   else if (v == "pseudo_inverse") p.distribution = Distribution::pseudo_inverse;
@@ -93,8 +92,7 @@ double norm(Vec2 v) { return std::sqrt(zmpctl::dot(v, v)); }
 /// Difference of two angles, wrapped to (−π, π].
 double angle_diff(double a, double b) { return std::remainder(a - b, 2.0 * std::numbers::pi); }
 
-constexpr std::array<const char*, 4> kRole = {"right ankle (RA)", "right hip (RH)", "left hip (LH)",
-                                              "left ankle (LA)"};
+constexpr std::array<const char*, 4> kRole = {"right ankle (RA)", "right hip (RH)", "left hip (LH)", "left ankle (LA)"};
 constexpr std::array<std::string_view, 1> kReferences = {"cop"};
 constexpr const char* kOrderHint =
     "list the joints in the paper's order [RA, RH, LH, LA], e.g. "
@@ -173,8 +171,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     const auto& g = params_.gains;
     const double p_d = cop_ref_m_;
     const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));  // eq. (33)–(36)
-    const double tau_phi = -g.kd * state.phi_dot_radps + g.kp * (phi_d_ - state.phi_rad) +
-                           g.kf * tau_f_;  // eq. (26)
+    const double tau_phi = -g.kd * state.phi_dot_radps + g.kp * (phi_d_ - state.phi_rad) + g.kf * tau_f_;  // eq. (26)
     const ws::Vec4 tau_dist =
         params_.distribution == Distribution::hip_weighted
             ? ws::hip_weighted(jac, tau_phi, ws::hip_weights(geometry_.half_stance_m, p_d, params_.w_min))
@@ -209,9 +206,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     return {v[joint_[0]], v[joint_[1]], v[joint_[2]], v[joint_[3]]};
   }
 
-  const Vec2& anchor(const RobotModel& model, std::size_t k) const {
-    return model.joints()[joint_[k]].anchor_m;
-  }
+  const Vec2& anchor(const RobotModel& model, std::size_t k) const { return model.joints()[joint_[k]].anchor_m; }
 
   /// RA–RH share the right leg, RH–LH the body, LH–LA the left leg; the feet are the other
   /// links of RA and LA; the right ankle lies toward −x (docs/model.md §0).
@@ -228,12 +223,12 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     const std::array<const char*, 3> what = {"the right leg", "the body", "the left leg"};
     for (std::size_t k = 0; k < 3; ++k)
       if (link[k] == RobotModel::npos)
-        throw ConfigError(ConfigIssue{
-            ctx.file(), at, "joints are not the closed chain of Fig. 3",
-            std::string(kRole[k]) + " and " + kRole[k + 1] + " sharing a link (" + what[k] + ")",
-            "\"" + model.joints()[joint_[k]].name + "\" and \"" + model.joints()[joint_[k + 1]].name +
-                "\" share no link",
-            hint});
+        throw ConfigError(
+            ConfigIssue{ctx.file(), at, "joints are not the closed chain of Fig. 3",
+                        std::string(kRole[k]) + " and " + kRole[k + 1] + " sharing a link (" + what[k] + ")",
+                        "\"" + model.joints()[joint_[k]].name + "\" and \"" + model.joints()[joint_[k + 1]].name +
+                            "\" share no link",
+                        hint});
     auto other = [&](std::size_t k, std::size_t l) {
       const auto& j = model.joints()[joint_[k]];
       return j.parent == l ? j.child : j.parent;
@@ -257,16 +252,14 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     const double leg_l = norm(anchor(model, 2) - anchor(model, 3));
     const double half_stance = 0.5 * norm(anchor(model, 3) - anchor(model, 0));
     if (!(half_body > 1e-6 && leg_r > 1e-6 && leg_l > 1e-6 && half_stance > 1e-6))
-      throw ConfigError(ConfigIssue{ctx.file(), at, "degenerate chain geometry in the robot model",
-                                    "l_B, L, x_f > 0",
-                                    "l_B = " + num(half_body) + ", L = " + num(leg_r) + "/" + num(leg_l) +
-                                        ", x_f = " + num(half_stance) + " m",
-                                    "check the joint anchors"});
+      throw ConfigError(ConfigIssue{
+          ctx.file(), at, "degenerate chain geometry in the robot model", "l_B, L, x_f > 0",
+          "l_B = " + num(half_body) + ", L = " + num(leg_r) + "/" + num(leg_l) + ", x_f = " + num(half_stance) + " m",
+          "check the joint anchors"});
     if (std::abs(leg_r - leg_l) > 1e-6 * std::max(leg_r, leg_l))
-      throw ConfigError(ConfigIssue{ctx.file(), at, "the legs differ in length; eq. (35) assumes one L",
-                                    "equal ankle-to-hip distances",
-                                    "right " + num(leg_r) + " m, left " + num(leg_l) + " m",
-                                    "check the ankle and hip anchors"});
+      throw ConfigError(ConfigIssue{
+          ctx.file(), at, "the legs differ in length; eq. (35) assumes one L", "equal ankle-to-hip distances",
+          "right " + num(leg_r) + " m, left " + num(leg_l) + " m", "check the ankle and hip anchors"});
     geometry_ = {half_body, 0.5 * (leg_r + leg_l), half_stance};
   }
 
@@ -288,8 +281,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
             ctx.file(), at + "/" + std::to_string(k),
             "joint \"" + j.name + "\" (" + kRole[k] + ") does not measure the paper's angle",
             "theta = " + num(expected[k]) + " rad at q = 0 (reference pose, docs/model.md 2.2)",
-            "angle_offset_rad = " + num(found),
-            "fix angle_offset_rad of \"" + j.name + "\" in the robot file"});
+            "angle_offset_rad = " + num(found), "fix angle_offset_rad of \"" + j.name + "\" in the robot file"});
     }
   }
 
@@ -370,17 +362,16 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   ws::Geometry geometry_{};
   std::array<std::size_t, 4> joint_{};      // model joint indices of [RA, RH, LH, LA]
   std::array<std::size_t, 2> foot_link_{};  // right, left foot links
-  double phi_d_ = 0.0;      // φ_d, latched at start
-  double tau_f_ = 0.0;      // τ_f of eq. (26), m·s
-  double cop_ref_m_ = 0.0;  // last P_d
+  double phi_d_ = 0.0;                      // φ_d, latched at start
+  double tau_f_ = 0.0;                      // τ_f of eq. (26), m·s
+  double cop_ref_m_ = 0.0;                  // last P_d
 };
 
 }  // namespace
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, CopWeightShiftLaw,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_weight_shift",
-                  "law", "1.0.0",
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "cop_weight_shift", "law", "1.0.0",
                   "double-support weight shift, eq. (26): tau_phi = -Kd phi' + Kp (phi_d - phi) + Kf "
                   "int (P_d - P) dt, distributed to [RA, RH, LH, LA] by eq. (33)-(38)",
                   kSchema, R"(["bumpless_start", "cop_reference", "torque_distribution"])"}))

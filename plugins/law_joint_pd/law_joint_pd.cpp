@@ -187,8 +187,7 @@ class JointPdLaw final : public zmpctl::ControlLaw {
     const auto far = zmpctl::subtree_inertia(m, j, far_is_child_, poses, a);
     double moment = zmpctl::cross(far.com_m - a, far.mass_kg * gravity_);
     if (external_on_far_side_)
-      moment += zmpctl::cross(poses[external_link_].apply(m.links()[external_link_].com_m) - a,
-                              external_force_);
+      moment += zmpctl::cross(poses[external_link_].apply(m.links()[external_link_].com_m) - a, external_force_);
     const double u = far_is_child_ ? -moment : moment;
     return u / jt.angle_sign;
   }
@@ -213,8 +212,7 @@ class JointPdLaw final : public zmpctl::ControlLaw {
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, JointPdLaw,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "joint_pd", "law",
-                  "1.0.0",
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "joint_pd", "law", "1.0.0",
                   "joint PD with reference-velocity feed-forward: tau = Kp (theta_ref - theta) + Kd "
                   "(theta_ref' - theta') [+ static gravity compensation]",
                   kSchema, R"(["feedforward", "gravity_compensation"])"}))

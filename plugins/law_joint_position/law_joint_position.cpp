@@ -75,7 +75,6 @@ class JointPositionLaw final : public zmpctl::ControlLaw {
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, JointPositionLaw,
               (zmpctl_plugin_descriptor{
-                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "joint_position", "law",
-                  "1.0.0",
-                  "position PD of the experiment (Sec. V-B): tau = Kp (theta_ref - theta) - Kd theta'",
-                  kSchema, R"(["position_control"])"}))
+                  zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "joint_position", "law", "1.0.0",
+                  "position PD of the experiment (Sec. V-B): tau = Kp (theta_ref - theta) - Kd theta'", kSchema,
+                  R"(["position_control"])"}))

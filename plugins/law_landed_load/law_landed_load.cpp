@@ -84,8 +84,8 @@ Params parse(const nlohmann::json& j) {
   return p;
 }
 
-constexpr zmpctl::LawTraits kTraits{"landed_load", 1, "one model joint (the stance ankle)",
-                                    "use one landed_load law on the stance ankle", {}};
+constexpr zmpctl::LawTraits kTraits{
+    "landed_load", 1, "one model joint (the stance ankle)", "use one landed_load law on the stance ankle", {}};
 
 class LandedLoadLaw final : public zmpctl::ControlLaw {
  public:

@@ -41,9 +41,7 @@ int find(const mjModel* m, int type, const std::string& name) {
 
 }  // namespace
 
-MujocoBackend::MujocoBackend(const nlohmann::json& params) : params_(parse_params(params)) {
-  install_handlers();
-}
+MujocoBackend::MujocoBackend(const nlohmann::json& params) : params_(parse_params(params)) { install_handlers(); }
 
 MujocoBackend::~MujocoBackend() { free_engine(); }
 
@@ -57,8 +55,8 @@ void MujocoBackend::free_engine() noexcept {
 void MujocoBackend::load(const RobotModel& model, const Environment& environment) {
   // MuJoCo's friction coefficient is a finite number (the contact's friction cone).
   if (std::isinf(environment.friction))
-    throw ConfigError(ConfigIssue{"", "/environment/friction", "infinite friction for MuJoCo",
-                                  "a finite number >= 0", std::to_string(environment.friction),
+    throw ConfigError(ConfigIssue{"", "/environment/friction", "infinite friction for MuJoCo", "a finite number >= 0",
+                                  std::to_string(environment.friction),
                                   "MuJoCo has no infinite friction: give a large finite value, e.g. 100"});
   external_link_ = sim::check_environment(model, environment);
   ready_ = false;
@@ -143,7 +141,8 @@ void MujocoBackend::place(const InitialState& initial) {
   d_->qpos[root_qpos_ + 0] = root_com.x - m.links()[root].com_m.x;
   d_->qpos[root_qpos_ + 1] = root_com.y - m.links()[root].com_m.y;
   d_->qpos[root_qpos_ + 2] = poses[root].angle_rad;
-  for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qpos[qpos_adr_[j]] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+  for (std::size_t j = 0; j < m.joints().size(); ++j)
+    d_->qpos[qpos_adr_[j]] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
   // Contacts of every cell on, every weld off (a previous run may have left them switched).
   for (std::size_t c = 0; c < m.load_cells().size(); ++c) m_->geom_conaffinity[cell_geom_[c]] = 1;
   for (std::size_t f = 0; f < m.feet().size(); ++f) m_->eq_active[weld_eq_[f]] = 0;
@@ -195,7 +194,8 @@ void MujocoBackend::reset(const InitialState& initial) {
                                 " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (!std::isfinite(initial.theta_rad[j]))
-      throw std::invalid_argument("mujoco: reset(): initial angle of joint \"" + m.joints()[j].name + "\" is not finite");
+      throw std::invalid_argument("mujoco: reset(): initial angle of joint \"" + m.joints()[j].name +
+                                  "\" is not finite");
   ready_ = false;
   // A fresh mjData every reset: identical runs start from identical engine state (warm starts
   // included), and data left behind by an engine error is never stepped again.
@@ -318,7 +318,10 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
     if (d_->warning[w].number == 0 && !(d_->time < engine_time_before)) continue;
     const int dof = d_->warning[w].lastinfo;
     const char* what = w == mjWARN_BADQPOS ? "position" : w == mjWARN_BADQVEL ? "velocity" : "acceleration";
-    const char* signal = dof == root_dof_ ? "root x" : dof == root_dof_ + 1 ? "root y" : dof == root_dof_ + 2 ? "root angle" : "";
+    const char* signal = dof == root_dof_       ? "root x"
+                         : dof == root_dof_ + 1 ? "root y"
+                         : dof == root_dof_ + 2 ? "root angle"
+                                                : "";
     for (std::size_t j = 0; j < m.joints().size() && !*signal; ++j)
       if (dof_adr_[j] == dof) signal = m.joints()[j].name.c_str();
     char msg[512];
@@ -348,7 +351,8 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
              fault_;
   }
   for (std::size_t c = 0; c < m.load_cells().size(); ++c)
-    if (!std::isfinite(cell_force_n_[c])) return latch(Status::not_finite, "mujoco: a cell force is not finite"), fault_;
+    if (!std::isfinite(cell_force_n_[c]))
+      return latch(Status::not_finite, "mujoco: a cell force is not finite"), fault_;
   return Status::ok;
 }
 
@@ -412,7 +416,8 @@ BackendInfo MujocoBackend::describe() const {
       info.cells.push_back(BuiltCell{model_->load_cells()[c].name, built_cells_[c]});
     const unsigned long w = guard_state().warnings - warnings_at_reset_;
     if (w > 0)
-      info.warnings.push_back(std::to_string(w) + " MuJoCo warnings since the last reset; last: " + guard_state().warning);
+      info.warnings.push_back(std::to_string(w) +
+                              " MuJoCo warnings since the last reset; last: " + guard_state().warning);
     if (d_->warning[mjWARN_INERTIA].number > 0)
       info.warnings.push_back(std::to_string(d_->warning[mjWARN_INERTIA].number) +
                               " steps with a (near) singular inertia matrix");

@@ -34,7 +34,7 @@ class MujocoBackend final : public Backend {
 
  private:
   void free_engine() noexcept;
-  void compile();                        // model_ → m_ (throws)
+  void compile();                           // model_ → m_ (throws)
   void place(const InitialState& initial);  // fresh d_ at rest in @p initial (throws)
   void set_weld(std::size_t foot, bool on) noexcept;
   Status step_once(double t_before_s) noexcept;

@@ -16,8 +16,8 @@ std::string num(double v) {
 std::string vec3(double x, double y, double z) { return num(x) + " " + num(y) + " " + num(z); }
 
 std::string soft(const SoftConstraint& s) {
-  return " solref=\"" + num(s.time_constant_s) + " " + num(s.damping_ratio) + "\" solimp=\"" +
-         num(s.impedance_min) + " " + num(s.impedance_max) + " " + num(s.impedance_width_m) + " 0.5 2\"";
+  return " solref=\"" + num(s.time_constant_s) + " " + num(s.damping_ratio) + "\" solimp=\"" + num(s.impedance_min) +
+         " " + num(s.impedance_max) + " " + num(s.impedance_width_m) + " 0.5 2\"";
 }
 
 struct Writer {
@@ -53,8 +53,8 @@ struct Writer {
       // another cell or link (MuJoCo collides a pair if contype & conaffinity is non-zero
       // either way round).
       out += pad + "  <geom name=\"" + cell_geom_name(c) + "\" type=\"sphere\" size=\"" + num(r) + "\" pos=\"" +
-             vec3(at.x, at.y, 0.0) + "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" +
-             num(env.friction) + " 0 0\"" + soft(p.contact) + " mass=\"0\"/>\n";
+             vec3(at.x, at.y, 0.0) + "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + num(env.friction) +
+             " 0 0\"" + soft(p.contact) + " mass=\"0\"/>\n";
     }
     for (const std::size_t j : children[link]) body(m.joints()[j].child, l.com_m, j, depth + 1);
     out += pad + "</body>\n";
@@ -72,7 +72,8 @@ std::string make_mjcf(const RobotModel& model, const Environment& environment, c
                                                                            : "Euler";
   std::string& o = w.out;
   o += "<mujoco model=\"zmpctl\">\n";
-  o += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" coordinate=\"local\" boundmass=\"0\" boundinertia=\"0\"/>\n";
+  o += "  <compiler angle=\"radian\" inertiafromgeom=\"false\" coordinate=\"local\" boundmass=\"0\" "
+       "boundinertia=\"0\"/>\n";
   o += "  <option timestep=\"" + num(params.physics_step_s) + "\" gravity=\"" + vec3(g.x, g.y, 0.0) +
        "\" integrator=\"" + integrator + "\" iterations=\"" + std::to_string(params.solver_iterations) +
        "\" tolerance=\"" + num(params.solver_tolerance) + "\" impratio=\"" + num(params.impratio) + "\" cone=\"" +

@@ -7,19 +7,28 @@
 
 namespace zmpctl::mujoco {
 
-#define ZMPCTL_MJ_SOFT_SCHEMA(WHAT, TC, DR, D0, DW, W)                                                          \
-  "\"type\": \"object\", \"additionalProperties\": false, \"default\": {}, "                                   \
-  "\"description\": \"" WHAT "\", \"properties\": {"                                                            \
-  "\"time_constant_s\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 1, \"default\": " TC ", "  \
-  "\"description\": \"solref[0]: time constant of the constraint's mass-spring-damper in s; at least two physics steps\"}, " \
-  "\"damping_ratio\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 100, \"default\": " DR ", "   \
-  "\"description\": \"solref[1]: damping ratio (1 = critical)\"}, "                                             \
-  "\"impedance_min\": {\"type\": \"number\", \"minimum\": 0.0001, \"maximum\": 0.9999, \"default\": " D0 ", "    \
-  "\"description\": \"solimp[0]: impedance at zero violation (0..1; the fraction of the reference acceleration the constraint produces; 1 = rigid)\"}, " \
-  "\"impedance_max\": {\"type\": \"number\", \"minimum\": 0.0001, \"maximum\": 0.9999, \"default\": " DW ", "    \
-  "\"description\": \"solimp[1]: impedance at a violation of impedance_width_m or more\"}, "                     \
-  "\"impedance_width_m\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 0.1, \"default\": " W ", "  \
-  "\"description\": \"solimp[2]: violation over which the impedance rises from impedance_min to impedance_max, in m\"}"
+#define ZMPCTL_MJ_SOFT_SCHEMA(WHAT, TC, DR, D0, DW, W)                                                               \
+  "\"type\": \"object\", \"additionalProperties\": false, \"default\": {}, "                                         \
+  "\"description\": \"" WHAT                                                                                         \
+  "\", \"properties\": {"                                                                                            \
+  "\"time_constant_s\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 1, \"default\": " TC            \
+  ", "                                                                                                               \
+  "\"description\": \"solref[0]: time constant of the constraint's mass-spring-damper in s; at least two physics "   \
+  "steps\"}, "                                                                                                       \
+  "\"damping_ratio\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 100, \"default\": " DR            \
+  ", "                                                                                                               \
+  "\"description\": \"solref[1]: damping ratio (1 = critical)\"}, "                                                  \
+  "\"impedance_min\": {\"type\": \"number\", \"minimum\": 0.0001, \"maximum\": 0.9999, \"default\": " D0             \
+  ", "                                                                                                               \
+  "\"description\": \"solimp[0]: impedance at zero violation (0..1; the fraction of the reference acceleration the " \
+  "constraint produces; 1 = rigid)\"}, "                                                                             \
+  "\"impedance_max\": {\"type\": \"number\", \"minimum\": 0.0001, \"maximum\": 0.9999, \"default\": " DW             \
+  ", "                                                                                                               \
+  "\"description\": \"solimp[1]: impedance at a violation of impedance_width_m or more\"}, "                         \
+  "\"impedance_width_m\": {\"type\": \"number\", \"exclusiveMinimum\": 0, \"maximum\": 0.1, \"default\": " W         \
+  ", "                                                                                                               \
+  "\"description\": \"solimp[2]: violation over which the impedance rises from impedance_min to impedance_max, in "  \
+  "m\"}"
 
 const char* const kParamsSchema =
     "{\"$schema\": \"http://json-schema.org/draft-07/schema#\", \"title\": \"mujoco backend parameters\", "
@@ -48,9 +57,12 @@ const char* const kParamsSchema =
 
 const char* to_string(IntegratorKind k) noexcept {
   switch (k) {
-    case IntegratorKind::euler: return "euler";
-    case IntegratorKind::rk4: return "rk4";
-    case IntegratorKind::implicit: return "implicit";
+    case IntegratorKind::euler:
+      return "euler";
+    case IntegratorKind::rk4:
+      return "rk4";
+    case IntegratorKind::implicit:
+      return "implicit";
   }
   return "?";
 }
@@ -79,8 +91,7 @@ SoftConstraint soft(const nlohmann::json& params, const char* key, SoftConstrain
   if (s.time_constant_s < 2.0 * h)
     throw ConfigError(ConfigIssue{"", at + "/time_constant_s", "time constant below two physics steps",
                                   "at least 2 * physics_step_s = " + params::num(2.0 * h) + " s",
-                                  params::num(s.time_constant_s),
-                                  "raise time_constant_s or lower physics_step_s"});
+                                  params::num(s.time_constant_s), "raise time_constant_s or lower physics_step_s"});
   return s;
 }
 

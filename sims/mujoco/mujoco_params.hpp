@@ -18,10 +18,10 @@ const char* to_string(IntegratorKind k) noexcept;
 /// A soft constraint as MuJoCo describes it (solref = [time constant, damping ratio],
 /// solimp = [d0, d_width, width, midpoint 0.5, power 2]).
 struct SoftConstraint {
-  double time_constant_s = 5e-4;  ///< mass-spring-damper time constant; MuJoCo needs >= 2 steps
-  double damping_ratio = 1.0;     ///< 1 = critical damping
-  double impedance_min = 0.99;    ///< d0: impedance at zero penetration (0..1, 1 = rigid)
-  double impedance_max = 0.999;   ///< d_width: impedance at penetration >= width
+  double time_constant_s = 5e-4;    ///< mass-spring-damper time constant; MuJoCo needs >= 2 steps
+  double damping_ratio = 1.0;       ///< 1 = critical damping
+  double impedance_min = 0.99;      ///< d0: impedance at zero penetration (0..1, 1 = rigid)
+  double impedance_max = 0.999;     ///< d_width: impedance at penetration >= width
   double impedance_width_m = 1e-3;  ///< penetration over which the impedance goes d0 -> d_width
 };
 
@@ -34,10 +34,10 @@ struct MujocoParams {
   double contact_sphere_radius_m = 0.002;  ///< sphere on each load cell, touching y = 0 there
   /// The weld equality of a foot (welded mode): stiffer than a contact by default.
   SoftConstraint weld{2e-4, 1.0, 0.999, 0.9999, 1e-3};
-  int solver_iterations = 100;     ///< mjOption.iterations
-  double solver_tolerance = 1e-10; ///< mjOption.tolerance
-  double impratio = 1.0;           ///< mjOption.impratio (friction-to-normal impedance ratio)
-  bool elliptic_cone = false;      ///< mjOption.cone: false = pyramidal (MuJoCo's default)
+  int solver_iterations = 100;      ///< mjOption.iterations
+  double solver_tolerance = 1e-10;  ///< mjOption.tolerance
+  double impratio = 1.0;            ///< mjOption.impratio (friction-to-normal impedance ratio)
+  bool elliptic_cone = false;       ///< mjOption.cone: false = pyramidal (MuJoCo's default)
 };
 
 /// Parse @p params (already schema-checked by the host); throws ConfigError for values the

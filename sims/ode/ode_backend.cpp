@@ -28,9 +28,7 @@ constexpr double kMaxSpeed_mps = 1e3;
 constexpr double kMaxAngularSpeed_radps = 1e5;
 constexpr double kMaxDistance_m = 1e4;
 
-bool finite3(const dReal* v) noexcept {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
+bool finite3(const dReal* v) noexcept { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 double norm3(const dReal* v) noexcept { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
 void set_planar_rotation(dBodyID body, double angle_rad) noexcept {
@@ -40,9 +38,7 @@ void set_planar_rotation(dBodyID body, double angle_rad) noexcept {
 
 }  // namespace
 
-OdeBackend::OdeBackend(const nlohmann::json& params) : params_(parse_params(params)) {
-  ensure_ode_initialised();
-}
+OdeBackend::OdeBackend(const nlohmann::json& params) : params_(parse_params(params)) { ensure_ode_initialised(); }
 
 OdeBackend::~OdeBackend() { destroy_world(); }
 
@@ -164,12 +160,10 @@ void OdeBackend::reset(const InitialState& initial) {
   const RobotModel& m = *model_;
   if (initial.base_link >= m.links().size())
     throw std::invalid_argument("ode: reset(): base_link " + std::to_string(initial.base_link) +
-                                " out of range (the robot has " + std::to_string(m.links().size()) +
-                                " links)");
+                                " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (!std::isfinite(initial.theta_rad[j]))
-      throw std::invalid_argument("ode: reset(): initial angle of joint \"" + m.joints()[j].name +
-                                  "\" is not finite");
+      throw std::invalid_argument("ode: reset(): initial angle of joint \"" + m.joints()[j].name + "\" is not finite");
   ensure_ode_thread_data();
   ready_ = false;
   // A fresh world every reset: identical runs start from identical engine state, and a world
@@ -215,8 +209,8 @@ void OdeBackend::place(const InitialState& initial) {
     dJointGetHingeAnchor2(hinges_[j], a2);
     const double gap = std::hypot(a1[0] - a2[0], a1[1] - a2[1]);
     if (!(gap < 1e-9))
-      throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " +
-                               std::to_string(gap) + " m apart (inconsistent forward kinematics)");
+      throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " + std::to_string(gap) +
+                               " m apart (inconsistent forward kinematics)");
   }
   for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment_.contact == ContactMode::welded);
 }
@@ -236,10 +230,8 @@ void OdeBackend::set_weld(std::size_t foot, bool on) {
   for (std::size_t f = 0; f < model_->feet().size(); ++f) any = any || welded_[f];
   for (dJointID p : planes_) {
     if (!p) continue;
-    if (any)
-      dJointDisable(p);
-    else
-      dJointEnable(p);
+    if (any) dJointDisable(p);
+    else dJointEnable(p);
   }
 }
 
@@ -261,8 +253,7 @@ void OdeBackend::step_once(double h) {
     if (dCollide(spheres_[c], ground_, 1, &contact.geom, sizeof(dContact)) < 1) continue;
     // Normal as a spring-damper; one friction direction along x (a second one, along z,
     // would only duplicate the plane constraint); Coulomb box scaled by the normal force.
-    contact.surface.mode =
-        dContactSoftERP | dContactSoftCFM | dContactMu2 | dContactFDir1 | dContactApprox1_1;
+    contact.surface.mode = dContactSoftERP | dContactSoftCFM | dContactMu2 | dContactFDir1 | dContactApprox1_1;
     contact.surface.mu = std::isinf(environment_.friction) ? dInfinity : environment_.friction;
     contact.surface.mu2 = 0.0;
     contact.surface.soft_erp = contact_erp_;
@@ -276,8 +267,7 @@ void OdeBackend::step_once(double h) {
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (hinge_torque_nm_[j] != 0.0) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
   if (external_link_ != RobotModel::npos)
-    dBodyAddForce(bodies_[external_link_], environment_.external_force_n.x, environment_.external_force_n.y,
-                  0.0);
+    dBodyAddForce(bodies_[external_link_], environment_.external_force_n.x, environment_.external_force_n.y, 0.0);
 
   if (dWorldStep(world_, h) == 0) throw EngineError("ODE dWorldStep failed (out of step memory)");
   project_planar();
@@ -338,8 +328,7 @@ Status OdeBackend::check_state() const {
     const dReal* w = dBodyGetAngularVel(bodies_[i]);
     if (!finite3(p) || !finite3(v) || !finite3(w) || !std::isfinite(q[0]) || !std::isfinite(q[3]))
       return Status::not_finite;
-    if (norm3(p) > kMaxDistance_m || norm3(v) > kMaxSpeed_mps || norm3(w) > kMaxAngularSpeed_radps)
-      s = Status::runaway;
+    if (norm3(p) > kMaxDistance_m || norm3(v) > kMaxSpeed_mps || norm3(w) > kMaxAngularSpeed_radps) s = Status::runaway;
   }
   for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c])) return Status::not_finite;
@@ -429,10 +418,9 @@ BackendInfo OdeBackend::describe() const {
   info.engine_version = ZMPCTL_ODE_VERSION;
   info.capabilities = string_list(kCapabilities);
   if (warning_count() > 0)
-    info.warnings.push_back(std::to_string(warning_count()) + " ODE warnings (the solver went on); last: " +
-                            last_warning());
-  info.honoured = {"slope_rad",           "gravity_mps2", "external_force_n",
-                   "external_force_link", "friction",     "contact"};
+    info.warnings.push_back(std::to_string(warning_count()) +
+                            " ODE warnings (the solver went on); last: " + last_warning());
+  info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
   info.physics_step_s = params_.physics_step_s;
   if (model_) {
     const auto& links = model_->links();

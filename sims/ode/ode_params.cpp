@@ -57,8 +57,8 @@ double number_or(const nlohmann::json& obj, const char* key, double fallback, bo
   if (!it->is_number()) throw std::invalid_argument(where + key + ": expected a number");
   const double v = it->get<double>();
   if (!std::isfinite(v) || v < 0.0 || (strictly_positive && v == 0.0))
-    throw std::invalid_argument(where + key + ": expected a finite number " +
-                                (strictly_positive ? "> 0" : ">= 0") + ", found " + it->dump());
+    throw std::invalid_argument(where + key + ": expected a finite number " + (strictly_positive ? "> 0" : ">= 0") +
+                                ", found " + it->dump());
   return v;
 }
 
@@ -74,12 +74,9 @@ OdeParams parse_params(const nlohmann::json& params) {
   if (p.erp > 1.0) throw std::invalid_argument("/erp: expected a number in (0, 1]");
   if (const auto it = params.find("contact"); it != params.end() && !it->is_null()) {
     if (!it->is_object()) throw std::invalid_argument("/contact: expected an object");
-    p.contact_stiffness_n_per_m =
-        number_or(*it, "stiffness_n_per_m", p.contact_stiffness_n_per_m, true, "/contact/");
-    p.contact_damping_ns_per_m =
-        number_or(*it, "damping_ns_per_m", p.contact_damping_ns_per_m, false, "/contact/");
-    p.contact_sphere_radius_m =
-        number_or(*it, "sphere_radius_m", p.contact_sphere_radius_m, true, "/contact/");
+    p.contact_stiffness_n_per_m = number_or(*it, "stiffness_n_per_m", p.contact_stiffness_n_per_m, true, "/contact/");
+    p.contact_damping_ns_per_m = number_or(*it, "damping_ns_per_m", p.contact_damping_ns_per_m, false, "/contact/");
+    p.contact_sphere_radius_m = number_or(*it, "sphere_radius_m", p.contact_sphere_radius_m, true, "/contact/");
   }
   return p;
 }

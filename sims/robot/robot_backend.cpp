@@ -97,8 +97,9 @@ void RobotBackend::load(const RobotModel& model, const Environment& environment)
     if (!std::isfinite(tau_limit_[j]))
       issues.add({"", "/backends/robot/torque_limit_nm/" + model.joints()[j].name,
                   "a real robot needs a finite torque limit on every joint", "a limit in N m",
-                  "none (the model gives no torque_limit_nm)", "add backends.robot.torque_limit_nm." +
-                  model.joints()[j].name + " or torque_limit_nm in the robot description"});
+                  "none (the model gives no torque_limit_nm)",
+                  "add backends.robot.torque_limit_nm." + model.joints()[j].name +
+                      " or torque_limit_nm in the robot description"});
   issues.throw_if_any();
   weight_n_ = model.total_mass_kg() * environment.gravity_mps2;
   if (params_.load_cell_max_n == 0.0) params_.load_cell_max_n = 4.0 * weight_n_;
@@ -119,7 +120,8 @@ void RobotBackend::calibrate(const wire::SensorMessage& m, SensorFrame& out) con
     out.theta_rad[j] = enc_[j].direction * (m.angle_rad[j] - enc_[j].zero_rad);
     out.theta_dot_radps[j] = enc_[j].direction * m.velocity_radps[j];
   }
-  for (std::size_t k = 0; k < nc_; ++k) out.cell_force_n[k] = cell_[k].scale_n_per_unit * (m.cell_raw[k] - cell_[k].zero);
+  for (std::size_t k = 0; k < nc_; ++k)
+    out.cell_force_n[k] = cell_[k].scale_n_per_unit * (m.cell_raw[k] - cell_[k].zero);
   out.status = m.faults != 0 ? kSensorFault : kSensorOk;
 }
 
@@ -193,8 +195,7 @@ void RobotBackend::send_command(wire::CommandMode mode, const std::array<double,
   const std::size_t n = wire::encode(c, tx_buffer_);
   if (n != 0 && socket_.send(std::span<const std::uint8_t>(tx_buffer_.data(), n), robot_.address))
     ++stats_.commands_sent;
-  else
-    ++stats_.send_errors;
+  else ++stats_.send_errors;
   if (mode == wire::CommandMode::safe) ++stats_.safe_commands;
 }
 
@@ -292,11 +293,10 @@ void RobotBackend::reset(const InitialState& initial) {
     }
     const double dev = frames.back().theta_rad[j] - initial.theta_rad[j];
     if (std::abs(dev) > params_.initial_tolerance_rad)
-      throw std::runtime_error(head + "joint '" + m.joints()[j].name + "' is at " +
-                               fmt("%.4f", frames.back().theta_rad[j]) + " rad, the scenario starts at " +
-                               fmt("%.4f", initial.theta_rad[j]) + " rad (tolerance " +
-                               fmt("%.3g", params_.initial_tolerance_rad) +
-                               " rad): place the robot in its initial posture");
+      throw std::runtime_error(
+          head + "joint '" + m.joints()[j].name + "' is at " + fmt("%.4f", frames.back().theta_rad[j]) +
+          " rad, the scenario starts at " + fmt("%.4f", initial.theta_rad[j]) + " rad (tolerance " +
+          fmt("%.3g", params_.initial_tolerance_rad) + " rad): place the robot in its initial posture");
   }
   // Load cells: finite, in range, not stuck; the total carries the robot's weight.
   double total = 0.0;
@@ -400,7 +400,8 @@ const char* RobotBackend::fault_message() const noexcept {
   const char* who = model_ ? "" : "";
   (void)who;
   switch (fault_kind_) {
-    case Fault::none: return "";
+    case Fault::none:
+      return "";
     case Fault::watchdog:
       std::snprintf(fault_message_.data(), fault_message_.size(),
                     "watchdog: no valid sensor frame from %s for %.1f ms (limit %.1f ms); last good frame #%llu at "
@@ -420,7 +421,8 @@ const char* RobotBackend::fault_message() const noexcept {
                     fault_joint_ < nj_ ? model_->joints()[fault_joint_].name.c_str() : "?", fault_value_,
                     theta_min_[fault_joint_], theta_max_[fault_joint_]);
       break;
-    case Fault::send: return "cannot send commands";
+    case Fault::send:
+      return "cannot send commands";
   }
   return fault_message_.data();
 }
@@ -446,15 +448,15 @@ BackendInfo RobotBackend::describe() const {
                               " is not set by the robot backend: it must be the real floor's");
   }
   const RobotStats& s = stats_;
-  info.counters = {{"frames_received", s.received},     {"frames_accepted", s.accepted},
-                   {"frames_superseded", s.superseded}, {"frames_dropped", s.dropped()},
-                   {"frames_corrupt", s.corrupt},       {"frames_oversized", s.oversized},
-                   {"frames_wrong_shape", s.wrong_shape}, {"frames_foreign", s.foreign},
-                   {"frames_duplicate", s.duplicate}, {"frames_lost", s.lost},   {"frames_out_of_order", s.out_of_order},
-                   {"frames_stale", s.stale},           {"stale_reads", s.stale_reads},
-                   {"commands_sent", s.commands_sent},  {"send_errors", s.send_errors},
-                   {"torque_clamps", s.torque_clamps},  {"safe_commands", s.safe_commands},
-                   {"watchdog_trips", s.watchdog_trips}};
+  info.counters = {{"frames_received", s.received},         {"frames_accepted", s.accepted},
+                   {"frames_superseded", s.superseded},     {"frames_dropped", s.dropped()},
+                   {"frames_corrupt", s.corrupt},           {"frames_oversized", s.oversized},
+                   {"frames_wrong_shape", s.wrong_shape},   {"frames_foreign", s.foreign},
+                   {"frames_duplicate", s.duplicate},       {"frames_lost", s.lost},
+                   {"frames_out_of_order", s.out_of_order}, {"frames_stale", s.stale},
+                   {"stale_reads", s.stale_reads},          {"commands_sent", s.commands_sent},
+                   {"send_errors", s.send_errors},          {"torque_clamps", s.torque_clamps},
+                   {"safe_commands", s.safe_commands},      {"watchdog_trips", s.watchdog_trips}};
   for (std::size_t r = 1; r < s.corrupt_by_reason.size(); ++r)
     info.counters.emplace_back(std::string("frames_") + wire::to_string(static_cast<wire::DecodeError>(r)),
                                s.corrupt_by_reason[r]);

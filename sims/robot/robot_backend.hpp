@@ -19,10 +19,10 @@ namespace zmpctl::robot {
 /// Link counters, for tests and summary.json (backend.warnings carries them as
 /// "robot_stats: {json}").
 struct RobotStats {
-  std::uint64_t received = 0;      ///< datagrams read from the socket
-  std::uint64_t accepted = 0;      ///< decoded, newer than the last, used (or superseded)
-  std::uint64_t superseded = 0;    ///< accepted, but a newer one arrived in the same read
-  std::uint64_t corrupt = 0;       ///< rejected by the decoder (any reason below)
+  std::uint64_t received = 0;    ///< datagrams read from the socket
+  std::uint64_t accepted = 0;    ///< decoded, newer than the last, used (or superseded)
+  std::uint64_t superseded = 0;  ///< accepted, but a newer one arrived in the same read
+  std::uint64_t corrupt = 0;     ///< rejected by the decoder (any reason below)
   std::array<std::uint64_t, static_cast<std::size_t>(wire::DecodeError::kCount)> corrupt_by_reason{};
   std::uint64_t oversized = 0;     ///< longer than any frame (counted in corrupt as bad_length)
   std::uint64_t wrong_shape = 0;   ///< valid frame, but joint / cell counts differ from the model
@@ -93,16 +93,16 @@ class RobotBackend final : public Backend {
   // Per-tick state (fixed buffers).
   std::array<std::uint8_t, wire::kMaxDatagramBytes> rx_buffer_{};
   std::array<std::uint8_t, wire::kMaxCommandFrameBytes> tx_buffer_{};
-  wire::SensorMessage rx_{};       // newest accepted message
-  SensorFrame latest_{};           // rx_ calibrated
+  wire::SensorMessage rx_{};  // newest accepted message
+  SensorFrame latest_{};      // rx_ calibrated
   bool have_frame_ = false;
   std::uint32_t last_sequence_ = 0;
   std::uint64_t last_timestamp_us_ = 0;
-  std::uint64_t sequence64_ = 0;   // unwrapped wire sequence
-  std::int64_t last_rx_ns_ = 0;    // steady clock at the newest accepted frame
+  std::uint64_t sequence64_ = 0;  // unwrapped wire sequence
+  std::int64_t last_rx_ns_ = 0;   // steady clock at the newest accepted frame
   std::uint32_t tx_sequence_ = 0;
   bool ready_ = false;
-  bool enabled_once_ = false;      // a torque command was sent
+  bool enabled_once_ = false;  // a torque command was sent
   RobotStats stats_{};
 
   // Latched fault, formatted only in fault_message().

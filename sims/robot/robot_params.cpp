@@ -127,7 +127,8 @@ RobotParams parse_params(const nlohmann::json& j) {
       for (auto it = c.at("load_cells").begin(); it != c.at("load_cells").end(); ++it) {
         CellCalibration cc;
         const std::string at = "/calibration/load_cells/" + it.key();
-        if (it->contains("scale_n_per_unit")) cc.scale_n_per_unit = finite(it->at("scale_n_per_unit"), at + "/scale_n_per_unit");
+        if (it->contains("scale_n_per_unit"))
+          cc.scale_n_per_unit = finite(it->at("scale_n_per_unit"), at + "/scale_n_per_unit");
         if (it->contains("zero")) cc.zero = finite(it->at("zero"), at + "/zero");
         if (cc.scale_n_per_unit == 0.0)
           params::bad(at + "/scale_n_per_unit", "bad value", "a non-zero scale", it->at("scale_n_per_unit"));

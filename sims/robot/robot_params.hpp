@@ -34,7 +34,7 @@ struct RobotParams {
   int safe_repeats = 3;                     ///< safe commands sent at shutdown / on a fault (UDP may lose one)
   std::map<std::string, EncoderCalibration> encoders;
   std::map<std::string, CellCalibration> cells;
-  std::map<std::string, double> torque_limit_nm;                       ///< default: the model's
+  std::map<std::string, double> torque_limit_nm;                      ///< default: the model's
   std::map<std::string, std::pair<double, double>> joint_limits_rad;  ///< default: the model's
 };
 

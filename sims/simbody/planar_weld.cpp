@@ -54,8 +54,7 @@ void PlanarWeldImpl::calcPositionDotErrors(const State& state, const Array_<Spat
 }
 
 // d²/dt² perr: station acceleration, cos(ψ − ψ0)·α_z − sin(ψ − ψ0)·ω_z².
-void PlanarWeldImpl::calcPositionDotDotErrors(const State& state,
-                                              const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
+void PlanarWeldImpl::calcPositionDotDotErrors(const State& state, const Array_<SpatialVec, ConstrainedBodyIndex>& A_AB,
                                               const Array_<Real, ConstrainedQIndex>&, Array_<Real>& paerr) const {
   const ConstrainedBodyIndex b(kBody);
   const Vec3 a = findStationAcceleration(state, A_AB, b, station_B_);

@@ -12,8 +12,7 @@ namespace zmpctl::simbody {
 class PlanarWeldImpl final : public SimTK::Constraint::Custom::Implementation {
  public:
   /// @param station_B  the welded point on the body, in the body frame (the foot's sole centre)
-  PlanarWeldImpl(SimTK::SimbodyMatterSubsystem& matter, const SimTK::MobilizedBody& body,
-                 const SimTK::Vec3& station_B);
+  PlanarWeldImpl(SimTK::SimbodyMatterSubsystem& matter, const SimTK::MobilizedBody& body, const SimTK::Vec3& station_B);
   Implementation* clone() const override { return new PlanarWeldImpl(*this); }
 
   /// Fix the target at the body's current pose in @p state (realized to Position).
@@ -44,8 +43,8 @@ class PlanarWeldImpl final : public SimTK::Constraint::Custom::Implementation {
   void angle_error(const SimTK::Rotation& R, double& c, double& s) const;
 
   SimTK::Vec3 station_B_;
-  double x0_ = 0.0, y0_ = 0.0;     // target of the station in Ground
-  double c0_ = 1.0, s0_ = 0.0;     // cos ψ0, sin ψ0
+  double x0_ = 0.0, y0_ = 0.0;  // target of the station in Ground
+  double c0_ = 1.0, s0_ = 0.0;  // cos ψ0, sin ψ0
 };
 
 }  // namespace zmpctl::simbody

@@ -44,9 +44,9 @@ struct RobotForceData {
   std::size_t n_cells = 0;
   std::array<SimTK::MobilizedBodyIndex, kMaxCells> cell_body{};
   std::array<SimTK::Vec3, kMaxCells> cell_centre_B{};  // sphere centre, body frame
-  std::array<bool, kMaxCells> cell_disabled{};          // the foot is welded: no contact
-  std::array<double, kMaxCells> anchor_x_m{};           // friction anchor on the ground
-  std::array<bool, kMaxCells> anchored{};                // anchor valid (cell was touching)
+  std::array<bool, kMaxCells> cell_disabled{};         // the foot is welded: no contact
+  std::array<double, kMaxCells> anchor_x_m{};          // friction anchor on the ground
+  std::array<bool, kMaxCells> anchored{};              // anchor valid (cell was touching)
   ContactParams contact;
 
   bool external = false;

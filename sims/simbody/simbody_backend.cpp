@@ -100,7 +100,8 @@ Status SimbodyBackend::advance(double dt_s) noexcept {
       engine_->advance(sub);
       t_s_ += sub;
       switch (engine_->check()) {
-        case Health::ok: break;
+        case Health::ok:
+          break;
         case Health::not_finite:
           latch(Status::not_finite, "simbody: the state is not finite");
           return fault_;
@@ -177,7 +178,8 @@ BackendInfo SimbodyBackend::describe() const {
     }
     summarise_mass(info);
     const auto& cells = model_->load_cells();
-    for (std::size_t c = 0; c < cells.size(); ++c) info.cells.push_back(BuiltCell{cells[c].name, engine_->built_cell_m(c)});
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      info.cells.push_back(BuiltCell{cells[c].name, engine_->built_cell_m(c)});
     if (std::string w = engine_->warnings(); !w.empty()) info.warnings.push_back(std::move(w));
   }
   return info;

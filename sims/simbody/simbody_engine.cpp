@@ -119,8 +119,7 @@ Engine::Engine(const RobotModel& model, const Environment& environment, const Si
 
 Engine::~Engine() = default;
 
-void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q,
-                   bool weld_feet) {
+void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q, bool weld_feet) {
   using namespace SimTK;
   const RobotModel& m = model_;
   Impl& e = *impl_;
@@ -164,19 +163,33 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
 
   const double h = params_.physics_step_s;
   switch (params_.integrator) {
-    case IntegratorKind::rk2: e.integrator = std::make_unique<RungeKutta2Integrator>(e.system); break;
-    case IntegratorKind::rk3: e.integrator = std::make_unique<RungeKutta3Integrator>(e.system); break;
-    case IntegratorKind::rkmerson: e.integrator = std::make_unique<RungeKuttaMersonIntegrator>(e.system); break;
-    case IntegratorKind::rkf: e.integrator = std::make_unique<RungeKuttaFeldbergIntegrator>(e.system); break;
+    case IntegratorKind::rk2:
+      e.integrator = std::make_unique<RungeKutta2Integrator>(e.system);
+      break;
+    case IntegratorKind::rk3:
+      e.integrator = std::make_unique<RungeKutta3Integrator>(e.system);
+      break;
+    case IntegratorKind::rkmerson:
+      e.integrator = std::make_unique<RungeKuttaMersonIntegrator>(e.system);
+      break;
+    case IntegratorKind::rkf:
+      e.integrator = std::make_unique<RungeKuttaFeldbergIntegrator>(e.system);
+      break;
     case IntegratorKind::semi_explicit_euler:
       e.integrator = std::make_unique<SemiExplicitEulerIntegrator>(e.system, h);
       break;
     case IntegratorKind::semi_explicit_euler2:
       e.integrator = std::make_unique<SemiExplicitEuler2Integrator>(e.system);
       break;
-    case IntegratorKind::verlet: e.integrator = std::make_unique<VerletIntegrator>(e.system); break;
-    case IntegratorKind::explicit_euler: e.integrator = std::make_unique<ExplicitEulerIntegrator>(e.system, h); break;
-    case IntegratorKind::cpodes: e.integrator = std::make_unique<CPodesIntegrator>(e.system, CPodes::BDF); break;
+    case IntegratorKind::verlet:
+      e.integrator = std::make_unique<VerletIntegrator>(e.system);
+      break;
+    case IntegratorKind::explicit_euler:
+      e.integrator = std::make_unique<ExplicitEulerIntegrator>(e.system, h);
+      break;
+    case IntegratorKind::cpodes:
+      e.integrator = std::make_unique<CPodesIntegrator>(e.system, CPodes::BDF);
+      break;
   }
   Integrator& in = *e.integrator;
   if (params_.error_control) {
@@ -208,9 +221,7 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
   after_step();
 }
 
-void Engine::set_hinge_torques(const std::array<double, kMaxJoints>& u) noexcept {
-  impl_->data.hinge_torque_nm = u;
-}
+void Engine::set_hinge_torques(const std::array<double, kMaxJoints>& u) noexcept { impl_->data.hinge_torque_nm = u; }
 
 void Engine::set_weld(std::size_t foot, bool on) {
   using namespace SimTK;
@@ -285,8 +296,8 @@ void Engine::integrate(double dt_s) {
     // initialize() only reports the start of the interval.
     if (in.stepTo(t1, t1) == SimTK::Integrator::ReachedStepLimit)
       throw std::runtime_error("simbody: the " + std::string(in.getMethodName()) + " integrator took " +
-                               std::to_string(kMaxInternalSteps) + " steps without reaching t = " +
-                               std::to_string(t1) + " s (last step " + std::to_string(in.getPreviousStepSizeTaken()) +
+                               std::to_string(kMaxInternalSteps) + " steps without reaching t = " + std::to_string(t1) +
+                               " s (last step " + std::to_string(in.getPreviousStepSizeTaken()) +
                                " s): the state is blowing up or too stiff for the accuracy");
   }
   after_step();
@@ -366,8 +377,8 @@ std::string Engine::warnings() const {
   const SimTK::Integrator& in = *impl_->integrator;
   if (in.getNumErrorTestFailures() == 0 && in.getNumConvergenceTestFailures() == 0) return "";
   return std::to_string(in.getNumErrorTestFailures()) + " error-test and " +
-         std::to_string(in.getNumConvergenceTestFailures()) + " convergence failures of the " +
-         in.getMethodName() + " integrator since the last reset or weld switch (the steps were retried smaller)";
+         std::to_string(in.getNumConvergenceTestFailures()) + " convergence failures of the " + in.getMethodName() +
+         " integrator since the last reset or weld switch (the steps were retried smaller)";
 }
 
 std::string Engine::version() {

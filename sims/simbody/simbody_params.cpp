@@ -74,15 +74,24 @@ bool has_error_control(IntegratorKind k) noexcept {
 
 const char* to_string(IntegratorKind k) noexcept {
   switch (k) {
-    case IntegratorKind::rk2: return "rk2";
-    case IntegratorKind::rk3: return "rk3";
-    case IntegratorKind::rkmerson: return "rkmerson";
-    case IntegratorKind::rkf: return "rkf";
-    case IntegratorKind::semi_explicit_euler: return "semi_explicit_euler";
-    case IntegratorKind::semi_explicit_euler2: return "semi_explicit_euler2";
-    case IntegratorKind::verlet: return "verlet";
-    case IntegratorKind::explicit_euler: return "explicit_euler";
-    case IntegratorKind::cpodes: return "cpodes";
+    case IntegratorKind::rk2:
+      return "rk2";
+    case IntegratorKind::rk3:
+      return "rk3";
+    case IntegratorKind::rkmerson:
+      return "rkmerson";
+    case IntegratorKind::rkf:
+      return "rkf";
+    case IntegratorKind::semi_explicit_euler:
+      return "semi_explicit_euler";
+    case IntegratorKind::semi_explicit_euler2:
+      return "semi_explicit_euler2";
+    case IntegratorKind::verlet:
+      return "verlet";
+    case IntegratorKind::explicit_euler:
+      return "explicit_euler";
+    case IntegratorKind::cpodes:
+      return "cpodes";
   }
   return "?";
 }
@@ -96,15 +105,22 @@ double positive(const nlohmann::json& j, const char* key, double fallback, const
 }
 
 IntegratorKind integrator_from(const nlohmann::json& j) {
-  static const IntegratorKind all[] = {
-      IntegratorKind::rk2,          IntegratorKind::rk3,    IntegratorKind::rkmerson,
-      IntegratorKind::rkf,          IntegratorKind::semi_explicit_euler, IntegratorKind::semi_explicit_euler2,
-      IntegratorKind::verlet,       IntegratorKind::explicit_euler,      IntegratorKind::cpodes};
+  static const IntegratorKind all[] = {IntegratorKind::rk2,
+                                       IntegratorKind::rk3,
+                                       IntegratorKind::rkmerson,
+                                       IntegratorKind::rkf,
+                                       IntegratorKind::semi_explicit_euler,
+                                       IntegratorKind::semi_explicit_euler2,
+                                       IntegratorKind::verlet,
+                                       IntegratorKind::explicit_euler,
+                                       IntegratorKind::cpodes};
   if (!j.is_string()) params::bad("/integrator", "bad value", "a string", j);
   for (const IntegratorKind k : all)
     if (j.get<std::string>() == to_string(k)) return k;
-  params::bad("/integrator", "unknown integrator", "one of rk2, rk3, rkmerson, rkf, semi_explicit_euler, "
-              "semi_explicit_euler2, verlet, explicit_euler, cpodes", j);
+  params::bad("/integrator", "unknown integrator",
+              "one of rk2, rk3, rkmerson, rkf, semi_explicit_euler, "
+              "semi_explicit_euler2, verlet, explicit_euler, cpodes",
+              j);
 }
 
 }  // namespace
@@ -121,13 +137,14 @@ SimbodyParams parse_params(const nlohmann::json& params) {
   if (p.error_control && !has_error_control(p.integrator)) {
     if (params.contains("error_control"))
       throw ConfigError(ConfigIssue{"", "/error_control", "the integrator has no error control",
-                                    "false with integrator \"" + std::string(to_string(p.integrator)) + "\"",
-                                    "true", "set error_control to false or pick rkmerson, rk3, verlet ..."});
+                                    "false with integrator \"" + std::string(to_string(p.integrator)) + "\"", "true",
+                                    "set error_control to false or pick rkmerson, rk3, verlet ..."});
     p.error_control = false;  // the default of error_control does not apply to fixed-step methods
   }
   if (!p.error_control && p.integrator == IntegratorKind::cpodes)
-    throw ConfigError(ConfigIssue{"", "/error_control", "cpodes has no fixed-step mode", "true with integrator \"cpodes\"",
-                                  "false", "set error_control to true or pick a fixed-step method"});
+    throw ConfigError(ConfigIssue{"", "/error_control", "cpodes has no fixed-step mode",
+                                  "true with integrator \"cpodes\"", "false",
+                                  "set error_control to true or pick a fixed-step method"});
   p.accuracy = positive(params, "accuracy", p.accuracy, "");
   p.constraint_tolerance = positive(params, "constraint_tolerance", p.constraint_tolerance, "");
   if (const auto it = params.find("contact"); it != params.end() && !it->is_null()) {

@@ -52,6 +52,7 @@ SimbodyParams parse_params(const nlohmann::json& params);
 /// Draft-07 JSON Schema of the parameters (additionalProperties false at every level).
 extern const char* const kParamsSchema;
 /// The backend's capabilities, for its descriptor and its describe() alike.
-inline constexpr const char* kCapabilities = R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"])";
+inline constexpr const char* kCapabilities =
+    R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"])";
 
 }  // namespace zmpctl::simbody

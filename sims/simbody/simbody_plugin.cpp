@@ -18,7 +18,8 @@ zmpctl_plugin_descriptor simbody_descriptor() {
       "simbody",
       "backend",
       "0.1.0",
-      "Simbody " ZMPCTL_SIMBODY_VERSION " multibody simulation (Planar/Pin tree, compliant point contacts or "
+      "Simbody " ZMPCTL_SIMBODY_VERSION
+      " multibody simulation (Planar/Pin tree, compliant point contacts or "
       "planar welds, SimTK integrators in lockstep)",
       zmpctl::simbody::kParamsSchema,
       zmpctl::simbody::kCapabilities,

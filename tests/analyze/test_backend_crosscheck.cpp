@@ -12,8 +12,8 @@ using namespace zmpctl::test;
 
 namespace {
 
-Eigen::VectorXd ode_accel(const Scenario& s, const Eigen::VectorXd& theta, const Eigen::VectorXd& tau, std::size_t base_link,
-                          Eigen::VectorXd* cells) {
+Eigen::VectorXd ode_accel(const Scenario& s, const Eigen::VectorXd& theta, const Eigen::VectorXd& tau,
+                          std::size_t base_link, Eigen::VectorXd* cells) {
   auto backend = registry().create<Backend>(s.backend.plugin, s.backend.params, s.file, s.backend.pointer);
   Environment env = s.environment;
   env.contact = ContactMode::welded;
@@ -43,14 +43,16 @@ Eigen::VectorXd ode_accel(const Scenario& s, const Eigen::VectorXd& theta, const
 
 Eigen::VectorXd theta_of(const Scenario& s, const nlohmann::json& op) {
   Eigen::VectorXd th(static_cast<Eigen::Index>(s.robot.joints().size()));
-  for (std::size_t j = 0; j < s.robot.joints().size(); ++j) th[static_cast<Eigen::Index>(j)] = op.at("theta_rad").at(s.robot.joints()[j].name).get<double>();
+  for (std::size_t j = 0; j < s.robot.joints().size(); ++j)
+    th[static_cast<Eigen::Index>(j)] = op.at("theta_rad").at(s.robot.joints()[j].name).get<double>();
   return th;
 }
 
 Eigen::VectorXd tau_of(const Scenario& s, const nlohmann::json& op) {
   Eigen::VectorXd t = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(s.robot.joints().size()));
   for (std::size_t j = 0; j < s.robot.joints().size(); ++j)
-    if (op.at("torque_nm").contains(s.robot.joints()[j].name)) t[static_cast<Eigen::Index>(j)] = op.at("torque_nm").at(s.robot.joints()[j].name).get<double>();
+    if (op.at("torque_nm").contains(s.robot.joints()[j].name))
+      t[static_cast<Eigen::Index>(j)] = op.at("torque_nm").at(s.robot.joints()[j].name).get<double>();
   return t;
 }
 
@@ -79,7 +81,8 @@ TEST_CASE("single link: stiffness and input gain of the linearisation agree with
   };
   const double k_model = (model(d, 0) - model(-d, 0)) / (2 * d), k_ode = (engine(d, 0) - engine(-d, 0)) / (2 * d);
   const double b_model = (model(0, 0.01) - model(0, -0.01)) / 0.02, b_ode = (engine(0, 0.01) - engine(0, -0.01)) / 0.02;
-  MESSAGE("d theta''/d theta: model " << k_model << ", ODE " << k_ode << "; d theta''/d tau: model " << b_model << ", ODE " << b_ode);
+  MESSAGE("d theta''/d theta: model " << k_model << ", ODE " << k_ode << "; d theta''/d tau: model " << b_model
+                                      << ", ODE " << b_ode);
   CHECK(k_model == doctest::Approx(4.905 / 0.1333333).epsilon(1e-4));  // A L / I (docs/model.md 1.3)
   CHECK(k_ode == doctest::Approx(k_model).epsilon(2e-3));
   CHECK(b_ode == doctest::Approx(b_model).epsilon(2e-3));
@@ -117,8 +120,12 @@ TEST_CASE("five-link double support: the closed chain's stiffness, input gain an
   const double d = 1e-4;
   const Eigen::VectorXd thp = along(d), thm = along(-d);
   const double dphi = 0.5 * ((thp[jra] - thp[jla]) - (thm[jra] - thm[jla]));
-  const double k_model = (phi_dd(dyn.accelerate(thp, tau0).theta_ddot, jra, jla) - phi_dd(dyn.accelerate(thm, tau0).theta_ddot, jra, jla)) / dphi;
-  const double k_ode = (phi_dd(ode_accel(s, thp, tau0, right, nullptr), jra, jla) - phi_dd(ode_accel(s, thm, tau0, right, nullptr), jra, jla)) / dphi;
+  const double k_model = (phi_dd(dyn.accelerate(thp, tau0).theta_ddot, jra, jla) -
+                          phi_dd(dyn.accelerate(thm, tau0).theta_ddot, jra, jla)) /
+                         dphi;
+  const double k_ode = (phi_dd(ode_accel(s, thp, tau0, right, nullptr), jra, jla) -
+                        phi_dd(ode_accel(s, thm, tau0, right, nullptr), jra, jla)) /
+                       dphi;
   Eigen::VectorXd tp = tau0, tm = tau0;
   tp[jrh] += 0.05;
   tm[jrh] -= 0.05;
@@ -130,8 +137,8 @@ TEST_CASE("five-link double support: the closed chain's stiffness, input gain an
   const Eigen::VectorXd cells_p = Eigen::Map<const Eigen::VectorXd>(mp.cell_force_n.data(), cp.size());
   const Eigen::VectorXd cells_m = Eigen::Map<const Eigen::VectorXd>(mm.cell_force_n.data(), cm.size());
   const double p_model = (cop(cells_p) - cop(cells_m)) / 0.1, p_ode = (cop(cp) - cop(cm)) / 0.1;
-  MESSAGE("d phi''/d phi: model " << k_model << ", ODE " << k_ode << "; d phi''/d tau_RH: model " << b_model << ", ODE " << b_ode
-                                  << "; d P/d tau_RH: model " << p_model << ", ODE " << p_ode);
+  MESSAGE("d phi''/d phi: model " << k_model << ", ODE " << k_ode << "; d phi''/d tau_RH: model " << b_model << ", ODE "
+                                  << b_ode << "; d P/d tau_RH: model " << p_model << ", ODE " << p_ode);
   CHECK(k_ode == doctest::Approx(k_model).epsilon(5e-3));
   CHECK(b_ode == doctest::Approx(b_model).epsilon(5e-3));
   CHECK(p_ode == doctest::Approx(p_model).epsilon(5e-3));

@@ -12,7 +12,9 @@ TEST_CASE("zmpctl analyze runs on every shipped scenario and reports every phase
     INFO(entry.path().filename().string());
     const auto dir = temp_dir("analyze_cli_" + entry.path().stem().string());
     std::string output;
-    const int rc = run_command(std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " + entry.path().string() + " --out " + dir.string(), &output);
+    const int rc = run_command(
+        std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " + entry.path().string() + " --out " + dir.string(),
+        &output);
     INFO(output);
     REQUIRE(rc == 0);
     std::ifstream in(dir / "analysis.json");
@@ -33,10 +35,14 @@ TEST_CASE("zmpctl analyze runs on every shipped scenario and reports every phase
 
 TEST_CASE("zmpctl analyze: bad input exits 2 with a message") {
   std::string out;
-  CHECK(run_command(std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " + source_path("configs/scenarios/balance.json").string() +
-                        " --phase nope --out " + temp_dir("analyze_bad").string(), &out) == 2);
+  CHECK(run_command(std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " +
+                        source_path("configs/scenarios/balance.json").string() + " --phase nope --out " +
+                        temp_dir("analyze_bad").string(),
+                    &out) == 2);
   CHECK(out.find("unknown phase") != std::string::npos);
-  CHECK(run_command(std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " + source_path("configs/scenarios/balance.json").string() +
-                        " --design poles=-1,zz --out " + temp_dir("analyze_bad2").string(), &out) == 2);
+  CHECK(run_command(std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl analyze " +
+                        source_path("configs/scenarios/balance.json").string() + " --design poles=-1,zz --out " +
+                        temp_dir("analyze_bad2").string(),
+                    &out) == 2);
   CHECK(out.find("bad pole") != std::string::npos);
 }

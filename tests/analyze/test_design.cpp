@@ -31,7 +31,8 @@ TEST_CASE("design lqr on balance.json: K = R^-1 B^T X with X from scipy (inverte
   std::array<double, 3> k{};
   for (std::size_t col = 0; col < 3; ++col) {
     double sum = 0.0;
-    for (std::size_t row = 0; row < 3; ++row) sum += c.at("B").at(row).at(0).get<double>() * c.at("X").at(row).at(col).get<double>();
+    for (std::size_t row = 0; row < 3; ++row)
+      sum += c.at("B").at(row).at(0).get<double>() * c.at("X").at(row).at(col).get<double>();
     k[col] = sum / c.at("R").at(0).at(0).get<double>();
   }
   const Scenario s = scenario("balance.json");

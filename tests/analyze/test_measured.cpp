@@ -51,7 +51,8 @@ double settle(const Series& s, double final, double band) {
 Series run(const std::string& scenario_file, const std::vector<std::string>& set, const std::string& name,
            const std::string& column) {
   const auto dir = temp_dir(name);
-  std::string cmd = std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl run " + source_path("configs/scenarios/" + scenario_file).string();
+  std::string cmd =
+      std::string(ZMPCTL_BINARY_DIR) + "/bin/zmpctl run " + source_path("configs/scenarios/" + scenario_file).string();
   for (const auto& s : set) cmd += " --set " + s;
   cmd += " --out " + dir.string();
   std::string output;
@@ -86,8 +87,9 @@ TEST_CASE("balance.json: predicted settle time vs ODE (paper gains, and gains de
   const double predicted_fast = d.at("response").at("settle_time_2pct_s").get<double>();
   double peak = 0.0;
   for (double v : tau.y) peak = std::max(peak, std::abs(v));
-  MESSAGE("designed gains on ODE: settles (2 %) at " << t_fast << " s (predicted " << predicted_fast << " s), peak torque "
-                                                   << peak << " N m (predicted " << d.at("response").at("peak_torque_nm") << ")");
+  MESSAGE("designed gains on ODE: settles (2 %) at " << t_fast << " s (predicted " << predicted_fast
+                                                     << " s), peak torque " << peak << " N m (predicted "
+                                                     << d.at("response").at("peak_torque_nm") << ")");
   CHECK(predicted_fast == doctest::Approx(t_fast).epsilon(0.05));
   CHECK(t_fast * 5.0 <= t_nominal);
   CHECK(peak <= 20.0);  // balance.json's actuator limit

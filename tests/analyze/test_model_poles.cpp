@@ -34,7 +34,8 @@ TEST_CASE("single link: poles of docs/model.md 1.3 for l = 0.02 and 0.10, rod an
     REQUIRE(ph.at("linearised").get<bool>());
     const nlohmann::json op = op_of(ph, "rest");
     check_poles(poles(op), ref_poles(c.at("poles")), 6e-4);  // 4 significant digits
-    CHECK(op.at("conditions").at("plant").at("inertia_kgm2").get<double>() == doctest::Approx(c.at("inertia_kgm2").get<double>()).epsilon(1e-5));
+    CHECK(op.at("conditions").at("plant").at("inertia_kgm2").get<double>() ==
+          doctest::Approx(c.at("inertia_kgm2").get<double>()).epsilon(1e-5));
     CHECK(op.at("conditions").at("plant").at("al_nm").get<double>() == doctest::Approx(4.905).epsilon(1e-5));
     CHECK(op.at("conditions").at("hold").get<bool>());
     CHECK(op.at("stable_discrete").get<bool>());
@@ -54,8 +55,10 @@ TEST_CASE("stepping robot on one foot at lift-off: I, A L and poles of docs/mode
   const nlohmann::json ph = phase_of(analyse(s, "stance_left"), "stance_left");
   REQUIRE(ph.at("linearised").get<bool>());
   const nlohmann::json op = op_of(ph, "rest");
-  CHECK(op.at("conditions").at("plant").at("inertia_kgm2").get<double>() == doctest::Approx(c.at("inertia_kgm2").get<double>()).epsilon(2e-4));
-  CHECK(op.at("conditions").at("plant").at("al_nm").get<double>() == doctest::Approx(c.at("al_nm").get<double>()).epsilon(2e-4));
+  CHECK(op.at("conditions").at("plant").at("inertia_kgm2").get<double>() ==
+        doctest::Approx(c.at("inertia_kgm2").get<double>()).epsilon(2e-4));
+  CHECK(op.at("conditions").at("plant").at("al_nm").get<double>() ==
+        doctest::Approx(c.at("al_nm").get<double>()).epsilon(2e-4));
   check_poles(poles(op), ref_poles(c.at("poles")), 2e-3);  // given to 3-4 digits
   CHECK(op.at("conditions").at("hold").get<bool>());
 }
@@ -72,9 +75,11 @@ TEST_CASE("parallelogram weight shift: M_phi, k_g and poles of docs/model.md 3.1
   check_poles(poles(start), ref_poles(c.at("poles_p0")), 6e-4);
   check_poles(poles(end), ref_poles(c.at("poles_p50mm")), 2e-3);
   const auto& cond = start.at("conditions");
-  CHECK(cond.at("plant").at("m_phi_kgm2").get<double>() == doctest::Approx(c.at("m_phi_kgm2").get<double>()).epsilon(1e-4));
+  CHECK(cond.at("plant").at("m_phi_kgm2").get<double>() ==
+        doctest::Approx(c.at("m_phi_kgm2").get<double>()).epsilon(1e-4));
   CHECK(cond.at("plant").at("k_g_nm").get<double>() == doctest::Approx(c.at("k_g_nm").get<double>()).epsilon(1e-4));
   CHECK(cond.at("kp_gt_kg").at("bound").get<double>() == doctest::Approx(7.3575).epsilon(1e-4));
   CHECK(cond.at("hold").get<bool>());
-  CHECK(end.at("phi_rad").get<double>() == doctest::Approx(0.339837).epsilon(1e-5));  // docs/model.md 3.3 D1 (asin(1/3))
+  CHECK(end.at("phi_rad").get<double>() ==
+        doctest::Approx(0.339837).epsilon(1e-5));  // docs/model.md 3.3 D1 (asin(1/3))
 }

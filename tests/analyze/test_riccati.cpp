@@ -12,7 +12,8 @@ namespace {
 Eigen::MatrixXd mat(const nlohmann::json& j) {
   Eigen::MatrixXd m(static_cast<Eigen::Index>(j.size()), static_cast<Eigen::Index>(j.at(0).size()));
   for (Eigen::Index r = 0; r < m.rows(); ++r)
-    for (Eigen::Index c = 0; c < m.cols(); ++c) m(r, c) = j.at(static_cast<std::size_t>(r)).at(static_cast<std::size_t>(c)).get<double>();
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      m(r, c) = j.at(static_cast<std::size_t>(r)).at(static_cast<std::size_t>(c)).get<double>();
   return m;
 }
 }  // namespace
@@ -31,7 +32,8 @@ TEST_CASE("Riccati: double integrator, Q = I, R = 1: X = [[sqrt 3, 1], [1, sqrt 
 }
 
 TEST_CASE("Riccati: scalar, x = r (a + sqrt(a^2 + b^2 q / r)) / b^2") {
-  for (const auto& [a, b, q, r] : std::vector<std::array<double, 4>>{{2, 3, 4, 5}, {-1, 0.5, 10, 0.1}, {30, 1, 1, 1e-3}}) {
+  for (const auto& [a, b, q, r] :
+       std::vector<std::array<double, 4>>{{2, 3, 4, 5}, {-1, 0.5, 10, 0.1}, {30, 1, 1, 1e-3}}) {
     const CareResult res = solve_care(Eigen::MatrixXd::Constant(1, 1, a), Eigen::MatrixXd::Constant(1, 1, b),
                                       Eigen::MatrixXd::Constant(1, 1, q), Eigen::MatrixXd::Constant(1, 1, r));
     REQUIRE(res.ok);

@@ -31,8 +31,7 @@ bool identical(const SensorFrame& a, const SensorFrame& b) {
   return std::memcmp(&a.t_s, &b.t_s, sizeof a.t_s) == 0 && a.sequence == b.sequence &&
          std::memcmp(a.theta_rad.data(), b.theta_rad.data(), sizeof a.theta_rad) == 0 &&
          std::memcmp(a.theta_dot_radps.data(), b.theta_dot_radps.data(), sizeof a.theta_dot_radps) == 0 &&
-         std::memcmp(a.cell_force_n.data(), b.cell_force_n.data(), sizeof a.cell_force_n) == 0 &&
-         a.status == b.status;
+         std::memcmp(a.cell_force_n.data(), b.cell_force_n.data(), sizeof a.cell_force_n) == 0 && a.status == b.status;
 }
 
 std::size_t first_difference(const std::vector<SensorFrame>& a, const std::vector<SensorFrame>& b) {

@@ -11,9 +11,7 @@ namespace zc = zmpctl::conformance;
 using namespace zmpctl;
 
 namespace {
-bool is_blow_up(Status s) {
-  return s == Status::not_finite || s == Status::runaway || s == Status::engine_error;
-}
+bool is_blow_up(Status s) { return s == Status::not_finite || s == Status::runaway || s == Status::engine_error; }
 }  // namespace
 
 TEST_CASE("conformance: a huge torque is caught as a non-ok status, and reset recovers") {
@@ -33,8 +31,8 @@ TEST_CASE("conformance: a huge torque is caught as a non-ok status, and reset re
         Status s = Status::ok;
         int steps = 0;
         for (; steps < 2000 && s == Status::ok; ++steps) s = rig.step(tau);
-        MESSAGE(name << " (" << zc::str(mode) << "): tau = " << tau << " N m gave " << zc::str(s) << " after "
-                     << steps << " steps");
+        MESSAGE(name << " (" << zc::str(mode) << "): tau = " << tau << " N m gave " << zc::str(s) << " after " << steps
+                     << " steps");
         CHECK(is_blow_up(s));
         // The fault is latched until reset: stepping on does not pretend all is well.
         CHECK(rig.backend->advance(rig.h) != Status::ok);
@@ -167,9 +165,9 @@ TEST_CASE("conformance: describe() names the engine and the model as built") {
 TEST_CASE("conformance: backend parameters are checked against the plugin's schema") {
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
-    CHECK_THROWS_AS(test::registry().create<Backend>(name, nlohmann::json{{"no_such_key", 1}}, "conformance",
-                                                     "/backends/" + name),
-                    ConfigError);
+    CHECK_THROWS_AS(
+        test::registry().create<Backend>(name, nlohmann::json{{"no_such_key", 1}}, "conformance", "/backends/" + name),
+        ConfigError);
   }
 }
 

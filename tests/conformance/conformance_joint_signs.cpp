@@ -84,13 +84,14 @@ TEST_CASE("conformance: 5-link joint angles and torques have the signs of docs/m
         LinkPoses end{};
         REQUIRE(rig.backend->ground_truth(end));
         const double d_theta = rig.frame.theta_rad[j] - theta0[j];
-        const double d_rel = (end[child].angle_rad - end[parent].angle_rad) -
-                             (start[child].angle_rad - start[parent].angle_rad);
-        MESSAGE(name << ": " << std::string(base) << " welded, tau_" << std::string(row.joint) << " = +" << tau << " N m: d theta = " << d_theta
-                     << " rad, theta' = " << rig.frame.theta_dot_radps[j] << " rad/s, d(child - parent) = " << d_rel);
-        CHECK(d_theta > 0.0);                       // θ'' = (M⁻¹)_jj τ_j > 0
+        const double d_rel =
+            (end[child].angle_rad - end[parent].angle_rad) - (start[child].angle_rad - start[parent].angle_rad);
+        MESSAGE(name << ": " << std::string(base) << " welded, tau_" << std::string(row.joint) << " = +" << tau
+                     << " N m: d theta = " << d_theta << " rad, theta' = " << rig.frame.theta_dot_radps[j]
+                     << " rad/s, d(child - parent) = " << d_rel);
+        CHECK(d_theta > 0.0);  // θ'' = (M⁻¹)_jj τ_j > 0
         CHECK(rig.frame.theta_dot_radps[j] > 0.0);
-        CHECK(d_rel * row.s > 0.0);                 // the hinge table's s: q = (θ − c)/s
+        CHECK(d_rel * row.s > 0.0);  // the hinge table's s: q = (θ − c)/s
         // The angles the backend reports are §2.2's geometric definitions (pure geometry: 1e-9).
         const auto geo = paper_angles(model, end);
         for (std::size_t k = 0; k < 4; ++k) CHECK(std::fabs(rig.frame.theta_rad[k] - geo[k]) < 1e-9);

@@ -47,8 +47,7 @@ TEST_CASE("conformance: pendulum period matches 2 pi sqrt(I_pivot / (m g d))") {
     // Closed form, with the amplitude term of the exact period (θ0²/16 = 2.5e-5, kept so that
     // the comparison measures the engine, not the small-angle approximation).
     const double i_pivot = kInertiaCom + kMass * kDist * kDist;
-    const double period =
-        2.0 * M_PI * std::sqrt(i_pivot / (kMass * kG * kDist)) * (1.0 + theta0 * theta0 / 16.0);
+    const double period = 2.0 * M_PI * std::sqrt(i_pivot / (kMass * kG * kDist)) * (1.0 + theta0 * theta0 / 16.0);
 
     // Upward zero crossings of θ, linearly interpolated between physics steps.
     std::vector<double> crossings;
@@ -57,14 +56,12 @@ TEST_CASE("conformance: pendulum period matches 2 pi sqrt(I_pivot / (m g d))") {
     for (long i = 0; i < steps; ++i) {
       rig.step_ok(0.0);
       const double t = rig.frame.t_s, th = rig.frame.theta_rad[0];
-      if (th_prev < 0.0 && th >= 0.0)
-        crossings.push_back(t_prev + (t - t_prev) * (-th_prev) / (th - th_prev));
+      if (th_prev < 0.0 && th >= 0.0) crossings.push_back(t_prev + (t - t_prev) * (-th_prev) / (th - th_prev));
       t_prev = t;
       th_prev = th;
     }
     REQUIRE(crossings.size() >= 5);
-    const double measured =
-        (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+    const double measured = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
     const double rel_error = std::fabs(measured - period) / period;
     MESSAGE(name << ": pendulum period " << measured << " s, closed form " << period << " s, relative error "
                  << rel_error);

@@ -46,8 +46,7 @@ TEST_CASE("conformance: on a slope the body balances at theta_f = alpha with zer
     // 7.6 mrad from it the body would have moved by ~ 7.6e-3 (cosh(1.2) − 1) = 6 mrad.
     CHECK(std::fabs(drift) < 1e-5);
     // The CoM is over the ankle along the true vertical: F_H = F_T.
-    CHECK(std::fabs(rig.cell("heel") - rig.cell("toe")) <
-          1e-3 * rig.model.total_mass_kg() * env.gravity_mps2);
+    CHECK(std::fabs(rig.cell("heel") - rig.cell("toe")) < 1e-3 * rig.model.total_mass_kg() * env.gravity_mps2);
   }
 }
 

@@ -84,17 +84,14 @@ TEST_CASE("conformance: leaning, the toe/heel split balances the moment of the t
       const double rhs = g * mass_moment_x(rig.model, a.theta);
       const double rel = std::fabs(lhs - rhs) / std::fabs(rhs);
       MESSAGE(name << ": lean " << a.theta << " rad: F_toe " << a.toe << " N, F_heel " << a.heel
-                   << " N, sum F x = " << lhs << " N m, M g x_com = " << rhs << " N m, relative error "
-                   << rel);
+                   << " N, sum F x = " << lhs << " N m, M g x_com = " << rhs << " N m, relative error " << rel);
       // 1 %: exact statics, the cell x from ground truth; the measured θ (PD sag ~1 mrad) is
       // used for x_com. A toe/heel swap flips the sign (error 200 %); a CoM height error of
       // 1 cm shows as 5 %.
       CHECK(rel < 0.01);
       CHECK(std::fabs(a.toe + a.heel - weight) / weight < 5e-3);
-      if (theta_d > 0.0)
-        CHECK(a.toe > a.heel);  // leaning toward T loads T
-      else
-        CHECK(a.heel > a.toe);
+      if (theta_d > 0.0) CHECK(a.toe > a.heel);  // leaning toward T loads T
+      else CHECK(a.heel > a.toe);
     }
   }
 }
@@ -103,8 +100,7 @@ TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four 
   // docs/model.md §2.5: in static equilibrium P = r_G sin(φ − α)/cos α, so at φ = α the CoP is at
   // the ankle midpoint; with zero ankle torques each foot's inner and outer cell share equally
   // (F_RI = F_RO, eq. (18)), and by symmetry of the parallelogram so do the feet.
-  const RobotModel model =
-      RobotModel::from_file(test::source_path("configs/robots/biped5_xf07.json").string());
+  const RobotModel model = RobotModel::from_file(test::source_path("configs/robots/biped5_xf07.json").string());
   for (const auto& name : zc::backends()) {
     CAPTURE(name);
     if (!zc::has_capabilities(name, {"unilateral", "welded", "slope"})) continue;
@@ -127,8 +123,7 @@ TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four 
         while (rig.frame.t_s < 1.0) {
           // Hips held by a PD, ankles free (zero torque).
           for (std::size_t j = 1; j <= 2; ++j)
-            rig.command.tau_nm[j] =
-                100.0 * (theta0[j] - rig.frame.theta_rad[j]) - 2.0 * rig.frame.theta_dot_radps[j];
+            rig.command.tau_nm[j] = 100.0 * (theta0[j] - rig.frame.theta_rad[j]) - 2.0 * rig.frame.theta_dot_radps[j];
           rig.step_ok(0.0);
           if (rig.frame.t_s < 0.5) continue;
           for (std::size_t c = 0; c < 4; ++c) mean[c] += rig.frame.cell_force_n[c];
@@ -137,9 +132,8 @@ TEST_CASE("conformance: the 5-link robot balanced at phi = alpha loads all four 
         double load = 0.0;
         for (double& f : mean) load += (f /= static_cast<double>(n));
         const double expected = model.total_mass_kg() * env.gravity_mps2 * std::cos(alpha);
-        MESSAGE(name << " " << mode_name << " alpha " << alpha << ": cells " << mean[0] << ", " << mean[1]
-                     << ", " << mean[2] << ", " << mean[3] << " N; load " << load << " N, M g cos(alpha) "
-                     << expected);
+        MESSAGE(name << " " << mode_name << " alpha " << alpha << ": cells " << mean[0] << ", " << mean[1] << ", "
+                     << mean[2] << ", " << mean[3] << " N; load " << load << " N, M g cos(alpha) " << expected);
         CHECK(std::fabs(load - expected) / expected < 5e-3);  // as for the single link
         for (const double f : mean) CHECK(std::fabs(f - 0.25 * expected) < 0.01 * expected);
         CHECK(std::fabs(rig.frame.theta_rad[0] - alpha) < 1e-3);  // it stayed balanced

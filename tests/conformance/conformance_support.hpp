@@ -119,7 +119,8 @@ struct Rig {
   void step_ok(double tau0) {
     const Status s = step(tau0);
     if (s != Status::ok)
-      FAIL("step returned status " << str(s) << " at t = " << frame.t_s << " s: " << std::string(backend->fault_message()));
+      FAIL("step returned status " << str(s) << " at t = " << frame.t_s
+                                   << " s: " << std::string(backend->fault_message()));
   }
 
   double total_cell_force() const {

@@ -71,8 +71,8 @@ TEST_CASE("conformance: welded load cells match statics and the released foot's 
       const double moment = g * (2.5 * 0.2 * std::sin(theta) + foot.mass_kg * foot.com_m.x);
       const double toe = 0.5 * (weight + moment / 0.10), heel = 0.5 * (weight - moment / 0.10);
       MESSAGE(name << ": theta " << theta << ": welded toe/heel " << welded.toe << " / " << welded.heel
-                   << " N, released " << released.toe << " / " << released.heel << " N, statics " << toe
-                   << " / " << heel << " N");
+                   << " N, released " << released.toe << " / " << released.heel << " N, statics " << toe << " / "
+                   << heel << " N");
       // 1 % of the weight: both are exact at rest; a weld split about the wrong point (the CoM
       // of the body instead of the foot, or the torque sign) is off by newtons.
       CHECK(std::fabs(welded.toe - toe) < 0.01 * weight);

@@ -28,8 +28,8 @@ Trace run_balance(const std::string& scenario, std::vector<std::string> set) {
   Trace tr;
   tr.result = runner.run(test::temp_dir("balance"));
   const Recorder& rec = runner.recorder();
-  const std::size_t ct = rec.column("t"), cq = rec.column("q.ankle"), cc = rec.column("cop"),
-                    ft = rec.column("f.toe"), fh = rec.column("f.heel");
+  const std::size_t ct = rec.column("t"), cq = rec.column("q.ankle"), cc = rec.column("cop"), ft = rec.column("f.toe"),
+                    fh = rec.column("f.heel");
   for (std::size_t i = 0; i < rec.rows(); ++i) {
     tr.t.push_back(rec.row(i)[ct]);
     tr.theta.push_back(rec.row(i)[cq]);
@@ -91,14 +91,14 @@ TEST_CASE("balance.json settles to theta = slope with F_H = F_T, as the referenc
   const std::vector<Row> rows = reference_rows(0.10);
   for (const Row& r : rows) {
     CAPTURE(r.slope);
-    const Trace tr = run_balance("balance.json", {"environment.slope_rad=" + std::to_string(r.slope),
-                                                 "initial.joint_angles_rad.ankle=" + std::to_string(r.theta0),
-                                                 "run.duration_s=120"});
+    const Trace tr = run_balance("balance.json",
+                                 {"environment.slope_rad=" + std::to_string(r.slope),
+                                  "initial.joint_angles_rad.ankle=" + std::to_string(r.theta0), "run.duration_s=120"});
     REQUIRE(tr.result.exit_code == kExitOk);
     // Settled posture: θ = θ_f = α exactly (tilted gravity, docs/model.md §1.4), CoP = 0. The slow
     // pole is −0.0996 1/s, so after 120 s the residual is 0.2·e^(−12) ≈ 1e-6 rad.
     CHECK(std::abs(tr.theta.back() - r.slope) < 2e-5);
-    CHECK(std::abs(tr.cop.back()) < 1e-5);                        // m; F_H = F_T
+    CHECK(std::abs(tr.cop.back()) < 1e-5);                       // m; F_H = F_T
     CHECK(std::abs(tr.f_heel.back() - tr.f_toe.back()) < 0.01);  // N, of ~25 N
     // Settling times of the slow pole (−0.0996 1/s): within 3 % of the reference.
     const double band2 = 0.02 * std::abs(r.theta0 - r.slope);
@@ -116,9 +116,9 @@ TEST_CASE("balance_welded.json reproduces the l = 0.02 rows and samples of the r
   const std::vector<Row> rows = reference_rows(0.02);
   for (const Row& r : rows) {
     CAPTURE(r.slope);
-    const Trace tr = run_balance("balance_welded.json", {"environment.slope_rad=" + std::to_string(r.slope),
-                                                        "initial.joint_angles_rad.ankle=" + std::to_string(r.theta0),
-                                                        "run.duration_s=30"});
+    const Trace tr = run_balance("balance_welded.json",
+                                 {"environment.slope_rad=" + std::to_string(r.slope),
+                                  "initial.joint_angles_rad.ankle=" + std::to_string(r.theta0), "run.duration_s=30"});
     REQUIRE(tr.result.exit_code == kExitOk);
     // Slow pole −0.5075 1/s: residual after 30 s ≈ 0.2·e^(−15) ≈ 6e-8 rad.
     CHECK(std::abs(tr.theta.back() - r.slope) < 1e-5);

@@ -47,15 +47,15 @@ std::size_t csv_rows(const std::filesystem::path& p) {
 TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and exits 0") {
   const auto out = zmpctl::test::temp_dir("cli-run");
   std::string output;
-  const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
-                                               " --set run.duration_s=2 --set environment.slope_rad=0.1 --out " +
-                                               out.string(),
-                                           &output);
+  const int rc =
+      zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+                                    " --set run.duration_s=2 --set environment.slope_rad=0.1 --out " + out.string(),
+                                &output);
   INFO(output);
   REQUIRE(rc == 0);
   const auto cols = csv_header(out / "log.csv");
-  for (const char* c : {"t", "phase", "support", "cop", "cop_ref", "phi", "com_x", "q.ankle", "qd.ankle",
-                        "tau.ankle", "f.toe", "f.heel"})
+  for (const char* c : {"t", "phase", "support", "cop", "cop_ref", "phi", "com_x", "q.ankle", "qd.ankle", "tau.ankle",
+                        "f.toe", "f.heel"})
     CHECK_MESSAGE(std::find(cols.begin(), cols.end(), c) != cols.end(), c);
   CHECK(csv_rows(out / "log.csv") == 200);  // 2 s at 1 ms, every 10th tick
   const auto summary = nlohmann::json::parse(read_file(out / "summary.json"));
@@ -87,9 +87,9 @@ TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and 
 
 TEST_CASE("bad input exits 2 with the file, pointer and hint; validate lists every error") {
   std::string output;
-  int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
-                                         " --set environment.slope_radd=0.1 --set run.duration_s=-1",
-                                     &output);
+  int rc = zmpctl::test::run_command(
+      zmpctl_bin() + " run " + scenario("balance.json") + " --set environment.slope_radd=0.1 --set run.duration_s=-1",
+      &output);
   CHECK(rc == 2);
   CHECK(output.find("balance.json: /environment/slope_radd: unknown key") != std::string::npos);
   CHECK(output.find("did you mean \"slope_rad\"?") != std::string::npos);
@@ -115,7 +115,8 @@ TEST_CASE("a fall exits 1 and the log is complete up to that moment") {
   const int rc = zmpctl::test::run_command(
       zmpctl_bin() + " run " + scenario("balance.json") +
           " --set phases.balance.laws.ankle.params.kp=1 --set phases.balance.laws.ankle.params.kd=0.1"
-          " --set phases.balance.laws.ankle.params.allow_unstable=true --set run.log_every=1 --out " + out.string(),
+          " --set phases.balance.laws.ankle.params.allow_unstable=true --set run.log_every=1 --out " +
+          out.string(),
       &output);
   INFO(output);
   CHECK(rc == 1);
@@ -134,7 +135,8 @@ TEST_CASE("a simulation that blows up stops with exit 1 naming the time and the 
   std::string output;
   const int rc = zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance_welded.json") +
                                                " --set environment.external_force_n=[100000,0]"
-                                               " --set phases.balance.laws.ankle.params.allow_unstable=true --out " + out.string(),
+                                               " --set phases.balance.laws.ankle.params.allow_unstable=true --out " +
+                                               out.string(),
                                            &output);
   INFO(output);
   CHECK(rc == 1);
@@ -156,10 +158,11 @@ TEST_CASE("zmpctl plugins lists the installed plugins with kind, version and par
 TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory without a log is bad input") {
   const auto a = zmpctl::test::temp_dir("cli-plot-a"), b = zmpctl::test::temp_dir("cli-plot-b"),
              figs = zmpctl::test::temp_dir("cli-plot-figs");
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") + " --set run.duration_s=1 --out " +
-                                    a.string()) == 0);
   REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
-                                    " --set run.duration_s=1 --set environment.slope_rad=0.2 --out " + b.string()) == 0);
+                                    " --set run.duration_s=1 --out " + a.string()) == 0);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " run " + scenario("balance.json") +
+                                    " --set run.duration_s=1 --set environment.slope_rad=0.2 --out " + b.string()) ==
+          0);
   std::string output;
   const int rc = zmpctl::test::run_command(
       zmpctl_bin() + " plot " + a.string() + " " + b.string() + " --out " + figs.string(), &output);

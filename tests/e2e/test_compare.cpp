@@ -63,7 +63,8 @@ TEST_CASE("run: an environment setting the backend does not honour is refused, e
 
 TEST_CASE("describe prints the backend and its model as built, without running") {
   std::string output;
-  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario("balance.json") + " 2>/dev/null", &output) == 0);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " describe " + scenario("balance.json") + " 2>/dev/null", &output) ==
+          0);
   const auto j = nlohmann::json::parse(output);
   CHECK(j["backend"]["name"] == "ode");
   CHECK(j["backend"]["realtime"] == false);
@@ -105,7 +106,8 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   // The fake built 1 % heavier.
   int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
                                          " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
-                                         "\"mass_scale\":1.01}' --out " + out.string(),
+                                         "\"mass_scale\":1.01}' --out " +
+                                         out.string(),
                                      &output);
   INFO(output);
   CHECK(rc == 2);
@@ -118,7 +120,8 @@ TEST_CASE("compare: backends that built different models are refused with a tabl
   // The fake moved the toe contact point by 2 mm.
   rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
                                      " --backends ode,fake --set 'backends.fake={\"physics_step_s\":0.0001,"
-                                     "\"contact_offset_m\":0.002}' --out " + out.string(),
+                                     "\"contact_offset_m\":0.002}' --out " +
+                                     out.string(),
                                  &output);
   CHECK(rc == 2);
   CHECK(output.find("| contact_points[toe].position_m.x | 0.1 | 0.102 | 0.002 |") != std::string::npos);
@@ -130,7 +133,8 @@ TEST_CASE("compare: a backend whose run crashes without a log exits 1, naming th
   std::string output;
   const int rc = zmpctl::test::run_command(with_fake() + " compare " + scenario("balance.json") +
                                                " --backends fake --set run.duration_s=1 --set "
-                                               "'backends.fake={\"abort_after_s\":0.05}' --out " + out.string(),
+                                               "'backends.fake={\"abort_after_s\":0.05}' --out " +
+                                               out.string(),
                                            &output);
   INFO(output);
   CHECK(rc == 1);
@@ -220,7 +224,8 @@ TEST_CASE("compare: ODE and the fake on balance.json — outputs, verdicts and e
   CHECK_FALSE(fs::exists(out / "ode@half" / "log.csv"));  // --no-self-check: the earlier self-check is removed
 }
 
-TEST_CASE("compare: an external reference (docs/model.md test D1) is one more column, mapped from docs/model.md's names") {
+TEST_CASE(
+    "compare: an external reference (docs/model.md test D1) is one more column, mapped from docs/model.md's names") {
   const auto out = zmpctl::test::temp_dir("cmp-reference");
   // docs/model.md §3.3 test D1 (x_f = 0.07, α = 0): its samples (φ [rad], P) at t = 1, 2.5, 4, 5 s, in
   // the layout of ds_timeseries_*.csv (SI units); for the parallelogram θ_RA = φ.
@@ -249,7 +254,7 @@ TEST_CASE("compare: an external reference (docs/model.md test D1) is one more co
   const auto* phi = find(c["pairs"], "a", "ode", "signal", "phi");
   REQUIRE(phi);
   CHECK((*phi)["max_abs"].get<double>() < 4e-3);
-  CHECK((*phi)["max_abs"].get<double>() > 1e-4);  // but not equal: the foot mass shows
+  CHECK((*phi)["max_abs"].get<double>() > 1e-4);                            // but not equal: the foot mass shows
   const auto* q = find(c["pairs"], "a", "ode", "signal", "q.right_ankle");  // thRA
   REQUIRE(q);
   CHECK((*q)["max_abs"].get<double>() == doctest::Approx((*phi)["max_abs"].get<double>()).epsilon(0.05));

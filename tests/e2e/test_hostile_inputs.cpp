@@ -19,7 +19,9 @@ std::string bin() {
   const char* b = std::getenv("ZMPCTL_BIN");
   return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
 }
-std::string hostile(const std::string& name) { return zmpctl::test::source_path("tests/data/hostile/" + name).string(); }
+std::string hostile(const std::string& name) {
+  return zmpctl::test::source_path("tests/data/hostile/" + name).string();
+}
 std::string scenario(const std::string& name) {
   return zmpctl::test::source_path("configs/scenarios/" + name).string();
 }
@@ -145,7 +147,8 @@ TEST_CASE("hostile: run --out and plot --out onto a regular file exit 2 with the
   o = cli({"plot", (dir / "run").string(), "--out", (dir / "taken").string()});
   INFO(o.text);
   CHECK(o.code == 2);
-  CHECK((has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
+  CHECK(
+      (has(o, "--out " + (dir / "taken").string() + ": exists and is not a directory") || has(o, "gnuplot not found")));
   check_no_raw_message(o);
   o = cli({"compare", scenario("balance.json"), "--backends", "ode", "--out", (dir / "taken").string()});
   CHECK(o.code == 2);
@@ -196,7 +199,8 @@ TEST_CASE("hostile: physics step and total work have bounds from physics and cos
   CHECK_FALSE(has(o, "/backends/ode/params"));
   // 2e7 ticks x 100 physics steps = 2e9 > 1e9.
   for (const std::string cmd : {"validate", "run"}) {
-    o = cli({cmd, scenario("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
+    o = cli(
+        {cmd, scenario("balance.json"), "--set", "run.duration_s=20000", "--set", "backends.ode.physics_step_s=1e-5"});
     INFO(cmd << ": " << o.text);
     CHECK(o.code == 2);
     CHECK(has(o, scenario("balance.json") + ": /run/duration_s: run too long for its physics step"));

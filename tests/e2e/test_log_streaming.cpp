@@ -131,8 +131,8 @@ TEST_CASE("SIGTERM inside one long tick stops the run there, reported as a stop 
   const fs::path out = dir / "run";
   // One tick = 1 s of 1e6 physics steps of 1 us (seconds of wall time per tick).
   const pid_t pid = spawn({"run", zmpctl::test::source_path("configs/scenarios/balance.json").string(), "--set",
-                           "run.duration_s=10", "--set", "run.control_period_s=1.0", "--set", "run.log_every=1", "--set",
-                           "backends.ode.physics_step_s=1e-6", "--out", out.string()},
+                           "run.duration_s=10", "--set", "run.control_period_s=1.0", "--set", "run.log_every=1",
+                           "--set", "backends.ode.physics_step_s=1e-6", "--out", out.string()},
                           dir / "run.txt");
   REQUIRE(pid > 0);
   // The header is written when the first tick starts.

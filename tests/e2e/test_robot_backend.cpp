@@ -27,8 +27,8 @@ struct FakeRobot {
   bool have_host = false;
   std::uint32_t sequence = 100;
   std::uint64_t timestamp_us = 5'000'000;
-  double angle_raw = 0.05;                   // raw encoder angle
-  std::array<double, 2> cells{7.25, 12.5};   // raw toe, heel
+  double angle_raw = 0.05;                  // raw encoder angle
+  std::array<double, 2> cells{7.25, 12.5};  // raw toe, heel
   std::uint32_t faults = 0;
   bool noise = true;
   std::vector<wire::CommandMessage> commands;
@@ -67,7 +67,8 @@ struct FakeRobot {
       const long n = socket.receive(b, from);
       if (n <= 0) break;
       wire::CommandMessage c;
-      if (wire::decode(std::span<const std::uint8_t>(b.data(), static_cast<std::size_t>(n)), c) != wire::DecodeError::ok)
+      if (wire::decode(std::span<const std::uint8_t>(b.data(), static_cast<std::size_t>(n)), c) !=
+          wire::DecodeError::ok)
         continue;
       host = from;
       have_host = true;
@@ -81,12 +82,13 @@ struct FakeRobot {
 /// Stream frames every ms (answering the dry read) until stopped.
 class Streamer {
  public:
-  explicit Streamer(FakeRobot& r) : robot_(r), thread_([this] {
-      while (!stop_) {
-        robot_.receive(0.001);
-        if (robot_.have_host) robot_.send(robot_.frame());
-      }
-    }) {}
+  explicit Streamer(FakeRobot& r)
+      : robot_(r), thread_([this] {
+          while (!stop_) {
+            robot_.receive(0.001);
+            if (robot_.have_host) robot_.send(robot_.frame());
+          }
+        }) {}
   ~Streamer() { stop(); }
   void stop() {
     stop_ = true;
@@ -99,7 +101,9 @@ class Streamer {
   std::thread thread_;
 };
 
-RobotModel single_link() { return RobotModel::from_file(test::source_path("configs/robots/single_link_l010.json").string()); }
+RobotModel single_link() {
+  return RobotModel::from_file(test::source_path("configs/robots/single_link_l010.json").string());
+}
 
 PluginPtr<Backend> make(const nlohmann::json& params) {
   return test::registry().create<Backend>("robot", params, "test.json", "/backends/robot");
@@ -145,7 +149,8 @@ std::string refusal(FakeRobot& robot, const nlohmann::json& params, double initi
 
 }  // namespace
 
-TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, limits, no allocation" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, limits, no allocation" *
+          doctest::test_suite("realtime")) {
   FakeRobot robot;
   auto b = make(calibrated_params(robot));
   CHECK(b->realtime());
@@ -182,7 +187,7 @@ TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, 
   robot.send(old);  // out of order
   auto stale = robot.frame();
   stale.timestamp_us = m.timestamp_us;
-  robot.send(stale);  // newer sequence, same robot time
+  robot.send(stale);                      // newer sequence, same robot time
   robot.send(robot.frame(), 8 * 40 + 3);  // one bit flipped in the payload
   auto shape = robot.frame();
   shape.joints = 2;
@@ -275,7 +280,8 @@ TEST_CASE("robot backend: dry read, calibration, frame filtering with counters, 
   for (const auto& c : robot.commands) CHECK(c.mode == wire::CommandMode::safe);
 }
 
-TEST_CASE("robot backend: the watchdog commands safe mode and names the last good frame" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend: the watchdog commands safe mode and names the last good frame" *
+          doctest::test_suite("realtime")) {
   FakeRobot robot;
   auto b = make({{"address", robot.address()}, {"watchdog_s", 0.02}});
   b->load(single_link(), Environment{});
@@ -321,7 +327,8 @@ TEST_CASE("robot backend: the watchdog commands safe mode and names the last goo
   CHECK(robot.commands[0].mode == wire::CommandMode::safe);
 }
 
-TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a wrong weight or posture, no robot" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a wrong weight or posture, no robot" *
+          doctest::test_suite("realtime")) {
   FakeRobot robot;
   const nlohmann::json p = {{"address", robot.address()}};
   robot.cells = {25.0, 0.0};
@@ -339,7 +346,8 @@ TEST_CASE("robot backend: start-up refused for a dead, stuck or faulty sensor, a
   CHECK(refusal(robot, p).find("the robot reports faults 0x00000200 (load cell 'heel')") != std::string::npos);
   robot.faults = 0;
   robot.angle_raw = 0.6;
-  CHECK(refusal(robot, p).find("joint 'ankle' is at 0.6000 rad, the scenario starts at 0.0500 rad") != std::string::npos);
+  CHECK(refusal(robot, p).find("joint 'ankle' is at 0.6000 rad, the scenario starts at 0.0500 rad") !=
+        std::string::npos);
   robot.angle_raw = 1.5;
   CHECK(refusal(robot, p).find("encoder 'ankle' reads 1.5000 rad, outside its limits") != std::string::npos);
   robot.angle_raw = std::nan("");

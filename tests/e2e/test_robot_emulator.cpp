@@ -119,14 +119,16 @@ const std::vector<std::string> kSettle = {
 
 }  // namespace
 
-TEST_CASE("robot backend + emulator: the balance scenario settles like the direct ODE run" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: the balance scenario settles like the direct ODE run" *
+          doctest::test_suite("realtime")) {
   const RobotRun r = run_robot("robot-settle", kSettle, {});
   INFO(r.output);
   REQUIRE(r.rc == 0);
   // The independent reference: the same scenario on ODE directly (lockstep).
   const auto ref_dir = test::temp_dir("robot-settle-ode");
   std::string ref_out;
-  REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) == 0);
+  REQUIRE(test::run_command(bin() + " run " + balance() + set_args(kSettle) + " --out " + ref_dir.string(), &ref_out) ==
+          0);
   const Log ref = read_log(ref_dir / "log.csv");
   // Means over the last second: encoder quantisation (2 pi / 2^16 = 9.6e-5 rad) times Kp = 500
   // steps the torque by 0.05 N m, i.e. the CoP by 0.05 / (2.5 kg g) = 2 mm, per encoder count;
@@ -149,9 +151,10 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   };
   CHECK(std::abs(mean_last_second(ref, "q.ankle") - 0.1) < 1e-4);  // the reference has settled: theta = slope
   CHECK(std::abs(mean_last_second(r.log, "q.ankle") - mean_last_second(ref, "q.ankle")) < 2e-4);
-  MESSAGE("settled means robot/ode: q.ankle " << mean_last_second(r.log, "q.ankle") << " / "
-          << mean_last_second(ref, "q.ankle") << ", cop " << mean_last_second(r.log, "cop") << " / "
-          << mean_last_second(ref, "cop") << "; loop " << r.summary["loop"].dump());
+  MESSAGE("settled means robot/ode: q.ankle "
+          << mean_last_second(r.log, "q.ankle") << " / " << mean_last_second(ref, "q.ankle") << ", cop "
+          << mean_last_second(r.log, "cop") << " / " << mean_last_second(ref, "cop") << "; loop "
+          << r.summary["loop"].dump());
   CHECK(std::abs(mean_last_second(r.log, "cop") - mean_last_second(ref, "cop")) < 1e-3);
   for (const char* c : {"f.toe", "f.heel"})
     CHECK(std::abs(mean_last_second(r.log, c) - mean_last_second(ref, c)) < 0.2);
@@ -164,7 +167,8 @@ TEST_CASE("robot backend + emulator: the balance scenario settles like the direc
   CHECK(r.emu.commands_by_mode[1] > 9000);  // torque commands reached the robot
 }
 
-TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reordered frames are counted, never used" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reordered frames are counted, never used" *
+          doctest::test_suite("realtime")) {
   EmulatorOptions o;
   o.drop = 0.05;
   o.corrupt = 0.02;
@@ -179,7 +183,8 @@ TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reorde
   REQUIRE(r.rc == 0);  // it still completes
   CHECK(r.summary["ticks"] == 5000);
   const double sent = static_cast<double>(r.emu.frames_sent);
-  CHECK(static_cast<double>(r.emu.frames_dropped) == doctest::Approx(0.05 * (sent + static_cast<double>(r.emu.frames_dropped))).epsilon(0.2));
+  CHECK(static_cast<double>(r.emu.frames_dropped) ==
+        doctest::Approx(0.05 * (sent + static_cast<double>(r.emu.frames_dropped))).epsilon(0.2));
   // The emulator keeps sending for a moment after the run ends: allow that tail.
   auto near = [](std::uint64_t seen, std::uint64_t injected) {
     const double d = std::abs(static_cast<double>(seen) - static_cast<double>(injected));
@@ -189,7 +194,8 @@ TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reorde
   CHECK(r.emu.frames_corrupted > 40);
   CHECK(near(corrupt, r.emu.frames_corrupted));  // every corrupted frame was rejected by the CRC (or magic ...)
   std::uint64_t by_reason = 0;
-  for (const char* k : {"frames_bad_crc", "frames_bad_magic", "frames_bad_version", "frames_bad_counts", "frames_bad_length"})
+  for (const char* k :
+       {"frames_bad_crc", "frames_bad_magic", "frames_bad_version", "frames_bad_counts", "frames_bad_length"})
     by_reason += counter(r, k);
   CHECK(by_reason == corrupt);
   CHECK(counter(r, "frames_bad_crc") > corrupt / 2);
@@ -198,8 +204,8 @@ TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reorde
   CHECK(counter(r, "frames_duplicate") > r.emu.frames_duplicated / 2);
   CHECK(counter(r, "frames_duplicate") <= r.emu.frames_duplicated + 5);
   MESSAGE("emulator: sent " << r.emu.frames_sent << ", dropped " << r.emu.frames_dropped << ", corrupted "
-          << r.emu.frames_corrupted << ", duplicated " << r.emu.frames_duplicated << "; backend counters "
-          << r.summary["backend"]["counters"].dump());
+                            << r.emu.frames_corrupted << ", duplicated " << r.emu.frames_duplicated
+                            << "; backend counters " << r.summary["backend"]["counters"].dump());
   CHECK(counter(r, "frames_out_of_order") > 10);
   // Sequence gaps: frames never delivered (dropped) or rejected (corrupt, late).
   CHECK(near(counter(r, "frames_lost"), r.emu.frames_dropped + corrupt + counter(r, "frames_out_of_order")));
@@ -216,10 +222,11 @@ TEST_CASE("robot backend + emulator: 5 % dropped, corrupt, duplicated and reorde
   CHECK(std::abs(r.summary["final"]["theta_rad"]["ankle"].get<double>() - 0.1) < 0.01);
 }
 
-TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run in safe mode within the watchdog" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run in safe mode within the watchdog" *
+          doctest::test_suite("realtime")) {
   EmulatorOptions o;
-  o.die_after_s = 3.0;            // robot time
-  o.listen_after_death = true;    // keep listening: record when the safe command arrives
+  o.die_after_s = 3.0;          // robot time
+  o.listen_after_death = true;  // keep listening: record when the safe command arrives
   std::vector<std::string> set = kSettle;
   set.push_back("run.log_every=1");
   const RobotRun r = run_robot("robot-die", set, o, /*default_watchdog=*/true);
@@ -246,7 +253,8 @@ TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run
   CHECK(r.log.rows.size() >= r.summary["ticks"].get<std::size_t>());
 }
 
-TEST_CASE("robot backend + emulator: commands never exceed the limits, even when the law saturates" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: commands never exceed the limits, even when the law saturates" *
+          doctest::test_suite("realtime")) {
   // 0.2 N m cannot hold the 2.5 kg body at 0.05 rad (m g L sin 0.05 = 0.245 N m): the law
   // saturates, the robot tips over to the backend's angle limit, which commands safe mode.
   std::vector<std::string> set = {"initial.joint_angles_rad.ankle=0.05", "run.duration_s=10", "run.log_every=1",
@@ -269,17 +277,20 @@ TEST_CASE("robot backend + emulator: commands never exceed the limits, even when
   CHECK(counter(r, "torque_clamps") > 100);
 }
 
-TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused before any torque" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: a start-up with a dead load cell is refused before any torque" *
+          doctest::test_suite("realtime")) {
   EmulatorOptions o;
   o.dead_cells = {"heel"};
   const RobotRun r = run_robot("robot-dead-cell", {"run.duration_s=5"}, o);
   CHECK(r.rc == 1);
-  CHECK(r.output.find("refusing to start: load cell 'heel' reads 0.000 N in all 50 frames (dead?)") != std::string::npos);
+  CHECK(r.output.find("refusing to start: load cell 'heel' reads 0.000 N in all 50 frames (dead?)") !=
+        std::string::npos);
   CHECK(r.emu.commands_by_mode[0] >= 50);  // disabled during the dry read
   CHECK(r.emu.commands_by_mode[1] == 0);   // never torque
 }
 
-TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robot in safe mode" * doctest::test_suite("realtime")) {
+TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robot in safe mode" *
+          doctest::test_suite("realtime")) {
   Emulator emulator(scenario({}), test::registry(), [] {
     EmulatorOptions o;
     o.listen = "127.0.0.1:0";
@@ -288,11 +299,12 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
   emulator.start();
   const auto out = test::temp_dir("robot-sigint");
   std::string output;
-  const int rc = test::run_command(
-      "sh -c '" + bin() + " run " + balance() + " --backend robot --set backends.robot.watchdog_s=0.1"
-          " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) + " --out " + out.string() +
-          " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
-      &output);
+  const int rc = test::run_command("sh -c '" + bin() + " run " + balance() +
+                                       " --backend robot --set backends.robot.watchdog_s=0.1"
+                                       " --set backends.robot.address=127.0.0.1:" +
+                                       std::to_string(emulator.port()) + " --out " + out.string() +
+                                       " & p=$!; sleep 1.5; kill -INT $p; wait $p'",
+                                   &output);
   emulator.stop();
   INFO(output);
   CHECK(rc == 130);  // a user's stop, not a fall
@@ -309,18 +321,19 @@ TEST_CASE("robot backend + emulator: SIGINT finishes the log and leaves the robo
   CHECK(s.commands_by_mode[2] >= 1);  // the last word was safe
 }
 
-TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog" * doctest::test_suite("realtime")) {
+TEST_CASE("zmpctl emulate: the command plays the robot until --die-after-s; the run then stops on the watchdog" *
+          doctest::test_suite("realtime")) {
   const auto out = test::temp_dir("robot-emulate-cli");
   std::string output;
   const int free_port = test::free_udp_port();
   REQUIRE(free_port > 0);
   const std::string port = std::to_string(free_port);
-  const int rc = test::run_command(
-      "sh -c '" + bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
-          " --die-after-s 2 --drop 0.01 --seed 3 > " + (out / "emulate.txt").string() + " 2>&1 & e=$!; sleep 0.5; " +
-          bin() + " run " + balance() + " --backend robot --set backends.robot.address=127.0.0.1:" + port + " --out " +
-          out.string() + "; r=$?; wait $e; exit $r'",
-      &output);
+  const int rc = test::run_command("sh -c '" + bin() + " emulate " + balance() + " --listen 127.0.0.1:" + port +
+                                       " --die-after-s 2 --drop 0.01 --seed 3 > " + (out / "emulate.txt").string() +
+                                       " 2>&1 & e=$!; sleep 0.5; " + bin() + " run " + balance() +
+                                       " --backend robot --set backends.robot.address=127.0.0.1:" + port + " --out " +
+                                       out.string() + "; r=$?; wait $e; exit $r'",
+                                   &output);
   INFO(output);
   CHECK(rc == 1);
   CHECK(output.find("watchdog") != std::string::npos);
@@ -344,19 +357,23 @@ TEST_CASE("zmpctl emulate and the robot backend: bad input exits 2 naming the op
   CHECK(output.find("did you mean \"heel\"?") != std::string::npos);
   CHECK(test::run_command(bin() + " emulate " + balance() + " --backend robot --listen 127.0.0.1:0", &output) == 2);
   CHECK(output.find("the emulator needs a simulator backend") != std::string::npos);
-  CHECK(test::run_command(bin() + " run " + balance() + " --backend robot --set backends.robot.address=nonsense", &output) == 2);
+  CHECK(test::run_command(bin() + " run " + balance() + " --backend robot --set backends.robot.address=nonsense",
+                          &output) == 2);
   CHECK(output.find("/backends/robot/address: bad address; expected HOST:PORT") != std::string::npos);
-  CHECK(test::run_command(bin() + " run " + test::source_path("configs/scenarios/balance_welded.json").string() +
-                              " --backend robot", &output) == 2);
+  CHECK(test::run_command(
+            bin() + " run " + test::source_path("configs/scenarios/balance_welded.json").string() + " --backend robot",
+            &output) == 2);
   CHECK(output.find("does not support this contact mode") != std::string::npos);
   // Nobody listening: a run-time refusal (exit 1), not bad input.
-  CHECK(test::run_command(bin() + " run " + balance() +
-                              " --backend robot --set backends.robot.address=127.0.0.1:9 --set backends.robot.dry_read_timeout_s=0.3",
-                          &output) == 1);
+  CHECK(test::run_command(
+            bin() + " run " + balance() +
+                " --backend robot --set backends.robot.address=127.0.0.1:9 --set backends.robot.dry_read_timeout_s=0.3",
+            &output) == 1);
   CHECK(output.find("only 0 of 50 sensor frames within 0.3 s") != std::string::npos);
 }
 
-TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until torque, obeys the modes" * doctest::test_suite("realtime")) {
+TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until torque, obeys the modes" *
+          doctest::test_suite("realtime")) {
   const Scenario sc = scenario({});
   EmulatorOptions o;
   o.listen = "127.0.0.1:0";
@@ -413,7 +430,9 @@ TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until
     const long n = host.receive(buf, from);
     if (n <= 0) break;
     wire::SensorMessage m;
-    (wire::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), m) == wire::DecodeError::ok ? ok : bad)++;
+    (wire::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(n)), m) == wire::DecodeError::ok
+         ? ok
+         : bad)++;
   }
   CHECK(ok > 100);
   CHECK(bad > 0);

@@ -72,9 +72,9 @@ void check_run(const Run& r) {
   REQUIRE(r.result.exit_code == kExitOk);
   CHECK_FALSE(r.result.fell);
   // The phase graph of the file: 2 steps per side, then settle and end.
-  const std::vector<std::string> expected = {"shift_left", "stance_left", "hold_left", "shift_right", "stance_right",
-                                             "hold_right", "shift_left", "stance_left", "hold_left", "shift_right",
-                                             "stance_right", "hold_right", "settle", "end"};
+  const std::vector<std::string> expected = {
+      "shift_left",  "stance_left", "hold_left",   "shift_right",  "stance_right", "hold_right", "shift_left",
+      "stance_left", "hold_left",   "shift_right", "stance_right", "hold_right",   "settle",     "end"};
   std::vector<std::string> got;
   for (const auto& p : r.phases) got.push_back(p.first);
   CHECK(got == expected);
@@ -120,7 +120,8 @@ void check_holds(const Run& r, bool flat) {
       const double ankle = left ? 0.07 : -0.07;
       const double d = left ? ankle - r.com_x[i] : r.com_x[i] - ankle;
       const double lhs = f_l * 0.14, rhs = (f_out - f_in) * 0.02 + r.force_total[i] * d;
-      MESSAGE("hold ending " << r.t[i] << " s: F_L = " << f_l << " N, F_L D = " << lhs << " N m, (F_out - F_in) l_f + W d = " << rhs);
+      MESSAGE("hold ending " << r.t[i] << " s: F_L = " << f_l << " N, F_L D = " << lhs
+                             << " N m, (F_out - F_in) l_f + W d = " << rhs);
       // Exact for a static robot (it is Σ F_i x_i = W x_CoM rearranged); 0.02 N m = 0.4 mm of CoM
       // covers the residual motion and the estimator's kinematic CoM.
       CHECK(std::abs(lhs - rhs) < 0.02);
@@ -170,7 +171,7 @@ TEST_CASE("the paper's claim: the CoP profile is invariant to the slope while ph
   const double rms_cop = std::sqrt(sq / static_cast<double>(m));
   const double dphi = dphi_sum / static_cast<double>(k);
   MESSAGE("CoP RMS difference flat vs 0.2 rad: " << rms_cop * 1e3 << " mm; mean phi shift in left stance: " << dphi
-                                                  << " rad");
+                                                 << " rad");
   // "nearly the same" against a profile that swings ±70 mm: within 5 mm RMS.
   CHECK(rms_cop < 0.005);
   // The body tilts by about the slope (Sec. V-C, Fig. 6(c)); the parallelogram closed form of
@@ -193,7 +194,8 @@ TEST_CASE("composition: the switch threshold and the number of steps are JSON, n
   CHECK(low.cop[i - 1] == doctest::Approx(0.045).epsilon(0.03));
   CHECK(base.cop[i - 1] < 0.045);  // the unchanged file has not switched yet at that time
   // One step per side instead of two: settle after the first right step.
-  const Run one = run_stepping({"phases.hold_left.exits.0.when.all.1.at_least=1", "run.duration_s=45", "success.0.steps_at_least=2"});
+  const Run one = run_stepping(
+      {"phases.hold_left.exits.0.when.all.1.at_least=1", "run.duration_s=45", "success.0.steps_at_least=2"});
   CHECK(one.result.exit_code == kExitOk);
   CHECK(one.result.steps_completed == 2);
   CHECK(entry(one, "settle") < 40.0);
@@ -216,7 +218,8 @@ TEST_CASE("a control tick allocates nothing in any phase of stepping") {
     per_phase[phase] += n;
     ++ticks[phase];
   }
-  for (const char* p : {"shift_left", "stance_left", "hold_left", "shift_right", "stance_right", "hold_right", "settle"}) {
+  for (const char* p :
+       {"shift_left", "stance_left", "hold_left", "shift_right", "stance_right", "hold_right", "settle"}) {
     CAPTURE(p);
     CHECK(ticks[p] > 0);
     CHECK(per_phase[p] == 0);

@@ -45,7 +45,8 @@ Outcome run_mujoco(double slope) {
     if (!inside) ++out.single_outside;
   }
   for (std::size_t i = 0; i < runner.phases().history_size(); ++i)
-    out.phases.emplace_back(runner.phases().phase_name(runner.phases().history(i).phase), runner.phases().history(i).t_s);
+    out.phases.emplace_back(runner.phases().phase_name(runner.phases().history(i).phase),
+                            runner.phases().history(i).t_s);
   return out;
 }
 
@@ -60,8 +61,8 @@ void check(const Outcome& r, double lift_off_s, double touchdown_s) {
   CHECK_FALSE(r.result.fell);
   std::vector<std::string> got;
   for (const auto& p : r.phases) got.push_back(p.first);
-  const std::vector<std::string> expected = {"shift_left", "stance_left", "hold_left", "shift_right", "stance_right",
-                                             "hold_right", "settle"};
+  const std::vector<std::string> expected = {"shift_left",   "stance_left", "hold_left", "shift_right",
+                                             "stance_right", "hold_right",  "settle"};
   REQUIRE(got.size() >= expected.size());
   CHECK(std::vector<std::string>(got.begin(), got.begin() + static_cast<long>(expected.size())) == expected);
   CHECK(r.result.steps_completed == 2);

@@ -53,7 +53,8 @@ TEST_CASE("stepping_paper.json (50 mm, 38 mm, 0.9 rad, welded): four steps on fl
   }
 }
 
-TEST_CASE("stepping_experiment.json (Sec. V-B, position-controlled stance ankle, welded): four steps, docs/model.md events") {
+TEST_CASE(
+    "stepping_experiment.json (Sec. V-B, position-controlled stance ankle, welded): four steps, docs/model.md events") {
   for (double slope : {0.0, 0.2}) {
     CAPTURE(slope);
     const Events e = run("stepping_experiment.json", slope);

@@ -21,7 +21,9 @@ std::string bin() {
   const char* b = std::getenv("ZMPCTL_BIN");
   return b ? b : zmpctl::test::binary_path("bin/zmpctl").string();
 }
-std::string scenario(const std::string& name) { return zmpctl::test::source_path("configs/scenarios/" + name).string(); }
+std::string scenario(const std::string& name) {
+  return zmpctl::test::source_path("configs/scenarios/" + name).string();
+}
 
 struct Outcome {
   int code = -1;
@@ -58,8 +60,7 @@ fs::path scenario_copy(const fs::path& dir, const std::string& name, const std::
 double robot_mass(const std::string& robot_file) {
   double m = 0.0;
   const nlohmann::json robot = read_json(zmpctl::test::source_path("configs/robots/" + robot_file));
-  for (const auto& l : robot["links"])
-    m += l["mass_kg"].get<double>();
+  for (const auto& l : robot["links"]) m += l["mass_kg"].get<double>();
   return m;
 }
 
@@ -152,8 +153,9 @@ TEST_CASE("success: checks that hold exit 0 with passed: true and the measured v
   {
     const std::string success =
         R"([{"signal": "phi", "above": 0.195}, {"signal": "phi", "below": 0.205}, {"signal": "phi", "abs_below": 0.1}])";
-    const Outcome o = run({"run", scenario("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
-                          dir / "slope");
+    const Outcome o =
+        run({"run", scenario("balance.json"), "--set", "environment.slope_rad=0.2", "--set", "success=" + success},
+            dir / "slope");
     INFO(o.text);
     CHECK(o.code == 4);
     REQUIRE(o.summary.is_object());
@@ -204,7 +206,8 @@ TEST_CASE("success: bad success blocks are refused with exit 2, naming the file 
     }
   }
   // The signal hint is a did-you-mean; through --set the pointer is the same and the value is named.
-  const Outcome o = run({"validate", scenario("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
+  const Outcome o =
+      run({"validate", scenario("balance.json"), "--set", R"(success=[{"signal": "phy", "below": 0.1}])"}, dir / "o");
   INFO(o.text);
   CHECK(o.code == 2);
   CHECK(has(o, "balance.json: /success/0/signal: unknown signal"));

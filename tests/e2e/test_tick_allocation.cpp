@@ -44,7 +44,8 @@ TEST_CASE("a control tick allocates nothing: balance with a welded foot on a slo
 // touchdown and lift-off) only change eq_active / eq_data / geom_conaffinity in place.
 TEST_CASE("a control tick allocates nothing: MuJoCo, balance with real contact and welded on a slope") {
   CHECK(allocations_over_ticks("balance.json", {"run.duration_s=5"}, 2000, "mujoco") == 0);
-  CHECK(allocations_over_ticks("balance_welded.json", {"run.duration_s=5", "environment.slope_rad=0.2"}, 2000, "mujoco") == 0);
+  CHECK(allocations_over_ticks("balance_welded.json", {"run.duration_s=5", "environment.slope_rad=0.2"}, 2000,
+                               "mujoco") == 0);
 }
 
 TEST_CASE("a control tick allocates nothing: MuJoCo, stepping with real contacts through the first lift-off") {

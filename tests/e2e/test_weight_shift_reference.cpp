@@ -71,13 +71,13 @@ namespace {
 
 // docs/model.md §2.1 (the paper's Sec. IV-E values). The robot files must be this robot.
 constexpr double kG = 9.81;
-constexpr double kM = 2.5;     // body
-constexpr double kMLeg = 1.25; // each leg
-constexpr double kL = 0.20;    // ankle → hip
-constexpr double kLc = 0.10;   // ankle → leg CoM
-constexpr double kLB = 0.07;   // half the hip spacing
-constexpr double kLf = 0.02;   // ankle → sole edge
-constexpr double kPd = 0.05;   // final CoP reference, m
+constexpr double kM = 2.5;      // body
+constexpr double kMLeg = 1.25;  // each leg
+constexpr double kL = 0.20;     // ankle → hip
+constexpr double kLc = 0.10;    // ankle → leg CoM
+constexpr double kLB = 0.07;    // half the hip spacing
+constexpr double kLf = 0.02;    // ankle → sole edge
+constexpr double kPd = 0.05;    // final CoP reference, m
 
 // ---------------------------------------------------------------------------------------------
 // Independent static equilibrium of the closed chain (not the code under test): ankles at
@@ -262,12 +262,12 @@ struct Case {
   std::string name;
   std::vector<std::string> set;
   double alpha, x_f, duration_s;
-  double phi_inf_massless;  // docs/model.md §3.3 φ(∞)
+  double phi_inf_massless;                   // docs/model.md §3.3 φ(∞)
   std::array<double, 4> theta_inf_massless;  // RA, RH, LH, LA
   double tau_phi_inf_massless;
   double t38, p_max_mm, t_p_max, t_settle_1mm;  // from the reference (with_reference)
-  std::vector<Sample> samples;  // the reference's (t, φ, P) at 1 … 15 s
-  double min_force_n;           // the contact-force floor asserted for HIPW
+  std::vector<Sample> samples;                  // the reference's (t, φ, P) at 1 … 15 s
+  double min_force_n;                           // the contact-force floor asserted for HIPW
 };
 
 const std::vector<std::string> kXf10 = {"robot=../robots/biped5_xf10.json"};
@@ -288,7 +288,8 @@ Case with_reference(Case c, bool samples) {
   REQUIRE(found);
   if (samples) {
     for (const auto& r : test::read_reference("weight_shift_samples.csv"))
-      if (r.text("case") == c.name && r.num("t_s") <= 15.0) c.samples.push_back({r.num("t_s"), r.num("phi_rad"), r.num("p_mm")});
+      if (r.text("case") == c.name && r.num("t_s") <= 15.0)
+        c.samples.push_back({r.num("t_s"), r.num("phi_rad"), r.num("p_mm")});
     REQUIRE(c.samples.size() == 8);
   }
   return c;
@@ -391,15 +392,27 @@ void check_case(const Case& c) {
 // D1: parallelogram, flat ground. docs/model.md's minimum contact force with HIPW is 2.57 N (right
 // foot, at the overshoot); > 1 N asserts that all four cells stay clearly loaded.
 TEST_CASE("weight_shift.json D1 (x_f = 0.07, alpha = 0) matches docs/model.md 3.3 on ODE with real contacts") {
-  check_case(with_reference({"D1", {}, 0.0, 0.07, 30.0, 0.339837, {0.339837, 1.910633, 1.230959, -0.339837}, -2.4525,
-                             0, 0, 0, 0, {}, 1.0},
-                            true));
+  check_case(with_reference(
+      {"D1", {}, 0.0, 0.07, 30.0, 0.339837, {0.339837, 1.910633, 1.230959, -0.339837}, -2.4525, 0, 0, 0, 0, {}, 1.0},
+      true));
 }
 
 // D2: parallelogram on the 0.2 rad slope (docs/model.md: min contact force 2.51 N).
 TEST_CASE("weight_shift.json D2 (x_f = 0.07, alpha = 0.2) matches docs/model.md 3.3 on ODE with real contacts") {
-  check_case(with_reference({"D2", {"environment.slope_rad=0.2"}, 0.2, 0.07, 30.0, 0.532798,
-                             {0.532798, 2.103594, 1.037998, -0.532798}, -2.4036, 0, 0, 0, 0, {}, 1.0},
+  check_case(with_reference({"D2",
+                             {"environment.slope_rad=0.2"},
+                             0.2,
+                             0.07,
+                             30.0,
+                             0.532798,
+                             {0.532798, 2.103594, 1.037998, -0.532798},
+                             -2.4036,
+                             0,
+                             0,
+                             0,
+                             0,
+                             {},
+                             1.0},
                             true));
 }
 
@@ -407,9 +420,9 @@ TEST_CASE("weight_shift.json D2 (x_f = 0.07, alpha = 0.2) matches docs/model.md 
 // span [80, 120] mm, far from the 50 mm CoP, so only "loaded" (> 0.5 N, well above contact
 // noise) is asserted.
 TEST_CASE("weight_shift.json D3 (x_f = 0.10, alpha = 0) matches docs/model.md 3.3 on ODE with real contacts") {
-  check_case(with_reference({"D3", kXf10, 0.0, 0.10, 30.0, 0.344698, {0.509513, 2.239383, 1.231840, -0.179883}, -2.5567,
-                             0, 0, 0, 0, {}, 0.5},
-                            true));
+  check_case(with_reference(
+      {"D3", kXf10, 0.0, 0.10, 30.0, 0.344698, {0.509513, 2.239383, 1.231840, -0.179883}, -2.5567, 0, 0, 0, 0, {}, 0.5},
+      true));
 }
 
 // D4: trapezoid on the slope. The slowest case (|P−50| < 1 mm only after 19.24 s), so 45 s. No

@@ -50,8 +50,11 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
                    const char* robot = "biped5_xf07_light_feet") {
   LoadOptions o;
   o.backend = backend;
-  o.set = {"environment.contact=welded", std::string("robot=../robots/") + robot + ".json",
-           "environment.slope_rad=" + std::to_string(slope), "run.duration_s=7.6", "run.log_every=10",
+  o.set = {"environment.contact=welded",
+           std::string("robot=../robots/") + robot + ".json",
+           "environment.slope_rad=" + std::to_string(slope),
+           "run.duration_s=7.6",
+           "run.log_every=10",
            "success=[]"};  // 7.6 s: the CoP is still on its way to 50 mm; the file's checks judge the 20 s run
   const Scenario sc = load_scenario(test::source_path("configs/scenarios/weight_shift.json").string(), o);
   Runner runner(sc, test::registry());
@@ -76,7 +79,8 @@ void check_against(const std::string& backend, double slope, const std::array<Sa
 // The engines: ODE, Simbody, and MuJoCo where it was built (ZMPCTL_TEST_MUJOCO).
 const std::vector<const char*>& engines() {
   static const std::vector<const char*> names = {
-      "ode", "simbody",
+      "ode",
+      "simbody",
 #ifdef ZMPCTL_TEST_MUJOCO
       "mujoco",
 #endif
@@ -105,7 +109,8 @@ TEST_CASE("welded weight shift D2 (x_f = 0.07, slope 0.2): every engine follows 
 // first frame's measured CoP: Simbody's first frame carries the loads of the posture under zero
 // joint torques, P(0) = -1.04 mm here (the robot not yet held), ODE's none; started from that
 // measurement, Simbody missed the samples by up to 1.5 mm. In D1-D3 the zero-torque P(0) is 0.
-TEST_CASE("welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows the reference from tau_f0 = -Q_phi/K_f") {
+TEST_CASE(
+    "welded weight shift D4 (x_f = 0.10, slope 0.2): every engine follows the reference from tau_f0 = -Q_phi/K_f") {
   for (const char* b : engines()) {
     CAPTURE(b);
     check_against(b, 0.2, samples("D4"), "biped5_xf10_light_feet");

@@ -16,14 +16,15 @@ std::string g_last_params;
 class TestOkLaw : public zmpctl::ControlLaw {
  public:
   explicit TestOkLaw(const nlohmann::json& params)
-      : ControlLaw(zmpctl::LawTraits{"test_ok", 1, "one joint", "", {}}), kp_(params.at("kp").get<double>()), kd_(params.at("kd").get<double>()) {
+      : ControlLaw(zmpctl::LawTraits{"test_ok", 1, "one joint", "", {}}),
+        kp_(params.at("kp").get<double>()),
+        kd_(params.at("kd").get<double>()) {
     g_last_params = params.dump();
     ++g_live_objects;
   }
   ~TestOkLaw() override { --g_live_objects; }
   TestOkLaw(const TestOkLaw&) = delete;
   TestOkLaw& operator=(const TestOkLaw&) = delete;
-
 
  protected:
   void do_configure() override {}
@@ -64,7 +65,6 @@ ZMPCTL_PLUGIN_EXPORT int zmpctl_test_ok_live_objects(void) { return g_live_objec
 ZMPCTL_PLUGIN_EXPORT const char* zmpctl_test_ok_last_params(void) { return g_last_params.c_str(); }
 
 ZMPCTL_PLUGIN(zmpctl::ControlLaw, TestOkLaw,
-              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion,
-                                        sizeof(zmpctl_plugin_descriptor), "test_ok", "law",
+              (zmpctl_plugin_descriptor{zmpctl::kPluginAbiVersion, sizeof(zmpctl_plugin_descriptor), "test_ok", "law",
                                         "1.2.3", "minimal law for the loader tests", kSchema,
                                         R"(["test", "joint_pd"])"}))

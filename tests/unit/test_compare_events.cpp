@@ -31,8 +31,8 @@ TEST_CASE("compare: one extra brief support in one run does not shift the later 
   // bouncing at touchdown). By position, every row after the blip would pair double with left
   // and right with double; by name the blip gets its own row and the rest line up.
   const std::vector<Event> a = {{0.0, "double"}, {1.0, "right"}, {2.0, "double"}, {3.0, "left"}, {4.0, "double"}};
-  const std::vector<Event> b = {{0.0, "double"}, {1.01, "right"}, {2.01, "double"}, {2.05, "left"},
-                                {2.07, "double"}, {3.02, "left"}, {4.02, "double"}};
+  const std::vector<Event> b = {{0.0, "double"},  {1.01, "right"}, {2.01, "double"}, {2.05, "left"},
+                                {2.07, "double"}, {3.02, "left"},  {4.02, "double"}};
   const std::vector<Event> c = {{0.0, "double"}, {0.99, "right"}, {1.99, "double"}, {2.98, "left"}, {3.99, "double"}};
   const auto rows = align_events({a, b, c});
   REQUIRE(rows.size() == 7);

@@ -24,8 +24,8 @@ std::string signal_of(const std::vector<ReferenceColumn>& cols, const std::strin
 }  // namespace
 
 TEST_CASE("compare: the reference tool's columns map to the 5-link robot's joints and cells") {
-  const std::vector<std::string> header = {"t",     "phi",   "P",     "tauf",  "thRA", "thRH", "thLH", "thLA", "tauRA",
-                                           "tauRH", "tauLH", "tauLA", "FRO",   "FRI",  "FLI",  "FLO"};
+  const std::vector<std::string> header = {"t",     "phi",   "P",     "tauf",  "thRA", "thRH", "thLH", "thLA",
+                                           "tauRA", "tauRH", "tauLH", "tauLA", "FRO",  "FRI",  "FLI",  "FLO"};
   const auto cols = map_reference(header, "", biped(), "ds.csv");
   CHECK(signal_of(cols, "P") == "cop");
   CHECK(signal_of(cols, "phi") == "phi");
@@ -63,8 +63,9 @@ TEST_CASE("compare: unknown reference columns and bad map entries are errors nam
   CHECK_THROWS_WITH(map_reference({"t", "P", "cop"}, "", biped(), "ref.csv"), doctest::Contains("maps to cop"));
   // The single-link robot has no right ankle: thRA cannot be resolved.
   const RobotModel single = RobotModel::from_file(test::source_path("configs/robots/single_link_l010.json").string());
-  CHECK_THROWS_WITH(map_reference({"t", "thRA"}, "", single, "ref.csv"),
-                    doctest::Contains("a docs/model.md §3.3 name that robot \"single_link_l010\" has no joint or cell for"));
+  CHECK_THROWS_WITH(
+      map_reference({"t", "thRA"}, "", single, "ref.csv"),
+      doctest::Contains("a docs/model.md §3.3 name that robot \"single_link_l010\" has no joint or cell for"));
 }
 
 TEST_CASE("compare: analyse() judges each pair against the engines' self-checks; the reference adds a column") {
@@ -75,7 +76,8 @@ TEST_CASE("compare: analyse() judges each pair against the engines' self-checks;
   // A − ref = 0 → agree; B − ref = 1 mrad, B has no self-check (realtime) → floor only → disagree at 0.
   RunData a, b;
   a.backend = "ode";
-  a.log = LogTable::parse_csv("t,support,q.j\n0,double,0\n0.1,double,0.1\n0.2,right,0.2\n0.3,right,0.3\n0.4,right,0.4\n", "a");
+  a.log = LogTable::parse_csv(
+      "t,support,q.j\n0,double,0\n0.1,double,0.1\n0.2,right,0.2\n0.3,right,0.3\n0.4,right,0.4\n", "a");
   a.half_log = LogTable::parse_csv("t,q.j\n0,0\n0.1,0.1005\n0.2,0.2005\n0.3,0.3005\n0.4,0.4005\n", "ah");
   a.summary = nlohmann::json::parse(R"({"phases": [{"phase": "p", "t_s": 0}]})");
   b.backend = "robot";

@@ -72,8 +72,7 @@ TEST_CASE("compare: ramp — RMS, normalised RMS by the range, and the band from
   // A's own step-size error |A(h) − A(h/2)| = 0, .02, .01, .06, 0 → running max 0, .02, .02, .06, .06;
   // k = 4: band = 1e-4 (floor), .08, .08, .24, .24. |A − B| = 0, .05, .1, .15, .2: outside only at
   // t = 0.2 (.1 > .08).
-  const char* half =
-      "t,phi\n0,0\n0.1,0.08\n0.2,0.21\n0.3,0.24\n0.4,0.4\n";
+  const char* half = "t,phi\n0,0\n0.1,0.08\n0.2,0.21\n0.3,0.24\n0.4,0.4\n";
   const LogTable ah = LogTable::parse_csv(half, "a_half.csv");
   const Envelope e(difference(series(a, "phi"), series(ah, "phi")));
   CHECK(e.at(0.0) == doctest::Approx(0.0));

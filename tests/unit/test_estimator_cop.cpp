@@ -21,9 +21,9 @@
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kXf = 0.07, kLf = 0.02;        // ankle offset x_f and foot half-width ℓ_f
+constexpr double kXf = 0.07, kLf = 0.02;           // ankle offset x_f and foot half-width ℓ_f
 constexpr double kM = 2.5, km = 1.25, kmf = 0.02;  // body, leg, foot masses
-constexpr double kL = 0.20, kEll = 0.10;        // leg length, leg CoM from the ankle (eq. (23))
+constexpr double kL = 0.20, kEll = 0.10;           // leg length, leg CoM from the ankle (eq. (23))
 
 struct Rig {
   zmpctl::RobotModel model;
@@ -34,8 +34,8 @@ struct Rig {
 
   explicit Rig(const nlohmann::json& params = nlohmann::json::object(), double period = 1e-3)
       : model(zmpctl::RobotModel::from_json(zmpctl::test::five_link_json(), "five_link_test.json")),
-        est(zmpctl::test::registry().create<zmpctl::StateEstimator>("cop_estimator", params,
-                                                                   "test.json", "/estimator")) {
+        est(zmpctl::test::registry().create<zmpctl::StateEstimator>("cop_estimator", params, "test.json",
+                                                                    "/estimator")) {
     est->configure(zmpctl::SetupContext{model, env, period, "test.json", "/estimator"});
     ra = model.joint_index("right_ankle");
     rh = model.joint_index("right_hip");
@@ -77,8 +77,8 @@ TEST_CASE("cop_estimator: CoP of four hand-made cell forces equals eq. (18)") {
   CHECK(rig.est->update(frame, s) == zmpctl::Status::ok);
 
   const double F_all = F_RO + F_RI + F_LI + F_LO;  // eq. (19)
-  const double P = -F_RO / F_all * (kXf + kLf) - F_RI / F_all * (kXf - kLf) +
-                   F_LI / F_all * (kXf - kLf) + F_LO / F_all * (kXf + kLf);  // eq. (18)
+  const double P = -F_RO / F_all * (kXf + kLf) - F_RI / F_all * (kXf - kLf) + F_LI / F_all * (kXf - kLf) +
+                   F_LO / F_all * (kXf + kLf);  // eq. (18)
   CHECK(s.force_total_n == doctest::Approx(F_all));
   CHECK(s.cop_valid);
   CHECK(s.cop_m == doctest::Approx(P).epsilon(1e-14));
@@ -94,11 +94,11 @@ TEST_CASE("cop_estimator: CoP of four hand-made cell forces equals eq. (18)") {
 }
 
 TEST_CASE("cop_estimator: single-link CoP equals eq. (14), support is single, phi = theta") {
-  const auto model = zmpctl::RobotModel::from_file(
-      zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
+  const auto model =
+      zmpctl::RobotModel::from_file(zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
   const zmpctl::Environment env;
-  auto est = zmpctl::test::registry().create<zmpctl::StateEstimator>(
-      "cop_estimator", {{"sway", {{"plus", {"ankle"}}}}}, "test.json", "/estimator");
+  auto est = zmpctl::test::registry().create<zmpctl::StateEstimator>("cop_estimator", {{"sway", {{"plus", {"ankle"}}}}},
+                                                                     "test.json", "/estimator");
   est->configure(zmpctl::SetupContext{model, env, 1e-3, "test.json", "/estimator"});
   const std::size_t toe = model.cell_index("toe"), heel = model.cell_index("heel");
   const double ell = 0.10;
@@ -111,7 +111,7 @@ TEST_CASE("cop_estimator: single-link CoP equals eq. (14), support is single, ph
   zmpctl::State s;
   CHECK(est->update(f, s) == zmpctl::Status::ok);
   const double F_T = 15.0, F_H = 9.525;
-  CHECK(s.cop_m == doctest::Approx(ell * (F_T - F_H) / (F_T + F_H)).epsilon(1e-14));  // eq. (14)
+  CHECK(s.cop_m == doctest::Approx(ell * (F_T - F_H) / (F_T + F_H)).epsilon(1e-14));     // eq. (14)
   CHECK(s.cop_m == doctest::Approx(-(ell / (F_T + F_H)) * (F_H - F_T)).epsilon(1e-14));  // eq. (16)
   CHECK(s.support == zmpctl::Support::single);
   CHECK(s.phi_rad == doctest::Approx(0.123));
@@ -123,8 +123,8 @@ TEST_CASE("cop_estimator: single-link CoP equals eq. (14), support is single, ph
   CHECK(s.feet[0].height_m == doctest::Approx(0.0));
 
   // Default sway (no "sway" given): the only foot's ankle.
-  auto est2 = zmpctl::test::registry().create<zmpctl::StateEstimator>(
-      "cop_estimator", nlohmann::json::object(), "test.json", "/estimator");
+  auto est2 = zmpctl::test::registry().create<zmpctl::StateEstimator>("cop_estimator", nlohmann::json::object(),
+                                                                      "test.json", "/estimator");
   est2->configure(zmpctl::SetupContext{model, env, 1e-3, "test.json", "/estimator"});
   zmpctl::State s2;
   CHECK(est2->update(f, s2) == zmpctl::Status::ok);
@@ -135,8 +135,8 @@ TEST_CASE("cop_estimator: static CoP = the CoM projected along gravity; 0 for th
   // Single-link robot (rod M = 2.5 at L = 0.2 above the ankle plus the foot): on a slope α the
   // rod balances with θ = α (Sec. II), and then its line of gravity passes through the ankle,
   // so the static CoP is 0; at θ = 0 it lies L_c tan(α) downhill, L_c the CoM height.
-  const auto model = zmpctl::RobotModel::from_file(
-      zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
+  const auto model =
+      zmpctl::RobotModel::from_file(zmpctl::test::source_path("configs/robots/single_link_l010.json").string());
   for (const double alpha : {0.0, 0.1, 0.2}) {
     CAPTURE(alpha);
     zmpctl::Environment env;
@@ -191,7 +191,7 @@ TEST_CASE("cop_estimator: contact hysteresis per foot and the support flag") {
   // No load at all: the CoP is held at its last value and marked invalid.
   CHECK(step(20.0, 0.0) == zmpctl::Status::ok);
   const double last = s.cop_m;
-  CHECK(s.cop_m == doctest::Approx(-kXf));  // both right cells equally loaded
+  CHECK(s.cop_m == doctest::Approx(-kXf));              // both right cells equally loaded
   CHECK(step(0.4, 0.4) == zmpctl::Status::no_contact);  // F_all = 0.8 N < contact_off_n
   CHECK_FALSE(s.cop_valid);
   CHECK(s.cop_m == last);
@@ -209,8 +209,8 @@ TEST_CASE("cop_estimator: sway angle eq. (25) and CoM eq. (21)-(23) on the 5-lin
   rig.est->reset(f);
   zmpctl::State s;
   CHECK(rig.est->update(f, s) == zmpctl::Status::ok);
-  CHECK(s.phi_rad == doctest::Approx((0.3 - (-0.1)) / 2.0));       // eq. (25)
-  CHECK(s.phi_dot_radps == doctest::Approx((0.2 - 0.6) / 2.0));    // eq. (28)
+  CHECK(s.phi_rad == doctest::Approx((0.3 - (-0.1)) / 2.0));     // eq. (25)
+  CHECK(s.phi_dot_radps == doctest::Approx((0.2 - 0.6) / 2.0));  // eq. (28)
 
   // Parallelogram at φ = 0.339837 (test D1): x_G = 2ρ sin φ, y_G = 2ρ cos φ, eq. (21)–(23)
   // with σ = 0; with foot masses only the denominator of ρ changes (docs/model.md §2.3).
@@ -227,7 +227,7 @@ TEST_CASE("cop_estimator: sway angle eq. (25) and CoM eq. (21)-(23) on the 5-lin
 
   // Explicit sway lists give the same φ; a lifted foot shows its height.
   Rig explicit_rig(nlohmann::json{{"sway", {{"plus", {"right_ankle"}}, {"minus", {"left_ankle"}}}},
-                    {"kinematic_base", "left_foot"}});
+                                  {"kinematic_base", "left_foot"}});
   auto h = explicit_rig.frame(0.2, 0, 0, 10, 10);
   h.theta_rad[explicit_rig.lh] = kPi / 2 - 0.2 + 0.3;  // hip hike on the left stance hip
   explicit_rig.est->reset(h);
@@ -235,14 +235,14 @@ TEST_CASE("cop_estimator: sway angle eq. (25) and CoM eq. (21)-(23) on the 5-lin
   CHECK(s.phi_rad == doctest::Approx(0.2));
   CHECK(s.support == zmpctl::Support::left);
   CHECK(std::abs(s.feet[1].height_m) < 1e-12);  // the base foot stays on the ground
-  CHECK(s.feet[0].height_m > 0.01);            // the swing foot rose
+  CHECK(s.feet[0].height_m > 0.01);             // the swing foot rose
 }
 
 TEST_CASE("cop_estimator: first-order velocity filter matches 1 - exp(-2 pi fc t)") {
   const double fc = 10.0, dt = 1e-3;
   Rig rig(nlohmann::json{{"velocity_filter_hz", fc}}, dt);
   zmpctl::SensorFrame f = rig.frame(0.0, 5, 5, 5, 5);
-  rig.est->reset(f);  // at rest
+  rig.est->reset(f);                // at rest
   f.theta_dot_radps[rig.rh] = 1.0;  // unit step in the measured rate
   zmpctl::State s;
   for (int k = 1; k <= 50; ++k) {
@@ -271,8 +271,7 @@ TEST_CASE("cop_estimator: configuration errors name the pointer") {
     CHECK(e.issues()[0].hint.find("right_ankle") != std::string::npos);
   }
   CHECK_THROWS_AS(zmpctl::test::registry().create<zmpctl::StateEstimator>(
-                      "cop_estimator", {{"contact_on_n", 1.0}, {"contact_off_n", 2.0}}, "test.json",
-                      "/estimator"),
+                      "cop_estimator", {{"contact_on_n", 1.0}, {"contact_off_n", 2.0}}, "test.json", "/estimator"),
                   zmpctl::PluginError);
 }
 

@@ -4,9 +4,7 @@
 #include "interp_test_helpers.hpp"
 #include "plugin_schema_check.hpp"
 
-TEST_CASE("hold: descriptor and schema") {
-  zmpctl::test::check_plugin_descriptor("hold", "interpolator");
-}
+TEST_CASE("hold: descriptor and schema") { zmpctl::test::check_plugin_descriptor("hold", "interpolator"); }
 
 TEST_CASE("hold: keeps the entry value with zero rate; finished after duration_s") {
   auto in = zmpctl::test::make_interpolator("hold", {{"duration_s", 1.0}});

@@ -10,14 +10,12 @@
 using zmpctl::test::fd_rate;
 using zmpctl::test::make_interpolator;
 
-TEST_CASE("linear: descriptor and schema") {
-  zmpctl::test::check_plugin_descriptor("linear", "interpolator");
-}
+TEST_CASE("linear: descriptor and schema") { zmpctl::test::check_plugin_descriptor("linear", "interpolator"); }
 
 TEST_CASE("linear: endpoints and continuity of to / hold / delta segments") {
-  auto in = make_interpolator("linear", {{"segments", {{{"to", 1.0}, {"duration_s", 2.0}},
-                                                       {{"hold_s", 1.0}},
-                                                       {{"delta", -0.5}, {"duration_s", 1.0}}}}});
+  auto in = make_interpolator(
+      "linear",
+      {{"segments", {{{"to", 1.0}, {"duration_s", 2.0}}, {{"hold_s", 1.0}}, {{"delta", -0.5}, {"duration_s", 1.0}}}}});
   const double t0 = 3.0, y0 = 0.2;
   in->start(t0, y0);
   CHECK(in->sample(t0 - 1.0).value == doctest::Approx(y0));
@@ -46,10 +44,11 @@ TEST_CASE("linear: endpoints and continuity of to / hold / delta segments") {
 
 TEST_CASE("linear: POS ankle profile, -0.2 rad in 3 s, hold 2 s, +0.2 rad in 3 s") {
   // docs/model.md §4 "POS": θ_SA(t_SS) − 0.2·a(t'), a ramps 0→1 in 3 s, holds 2 s, returns in 3 s.
-  auto in = make_interpolator("linear", {{"segments", {{{"delta", -0.2}, {"duration_s", 3.0}},
-                                                       {{"hold_s", 2.0}},
-                                                       {{"delta", 0.2}, {"duration_s", 3.0}}}}});
-  const double t0 = 4.144, th0 = 0.3398;  // lift-off time (docs/model.md §4.3) and a start angle (D1's settled θ_RA, §3.3)
+  auto in = make_interpolator(
+      "linear", {{"segments",
+                  {{{"delta", -0.2}, {"duration_s", 3.0}}, {{"hold_s", 2.0}}, {{"delta", 0.2}, {"duration_s", 3.0}}}}});
+  const double t0 = 4.144,
+               th0 = 0.3398;  // lift-off time (docs/model.md §4.3) and a start angle (D1's settled θ_RA, §3.3)
   in->start(t0, th0);
   auto a = [](double tp) {  // the ramp a(t') written out by hand
     if (tp <= 0) return 0.0;
@@ -70,8 +69,7 @@ TEST_CASE("linear: POS ankle profile, -0.2 rad in 3 s, hold 2 s, +0.2 rad in 3 s
 }
 
 TEST_CASE("linear: then_rate without blending continues at the rate after the last segment") {
-  auto in = make_interpolator("linear", {{"segments", {{{"delta", 1.0}, {"duration_s", 1.0}}}},
-                                         {"then_rate", 0.25}});
+  auto in = make_interpolator("linear", {{"segments", {{{"delta", 1.0}, {"duration_s", 1.0}}}}, {"then_rate", 0.25}});
   in->start(0.0, 0.0);
   CHECK(in->sample(1.0).value == doctest::Approx(1.0));
   CHECK(in->sample(3.0).value == doctest::Approx(1.5));
@@ -80,9 +78,10 @@ TEST_CASE("linear: then_rate without blending continues at the rate after the la
 }
 
 TEST_CASE("linear: analytic rate matches the finite difference; sample() allocates nothing") {
-  auto in = make_interpolator("linear", {{"segments", {{{"to", 0.05}, {"duration_s", 5.0}},
-                                                       {{"delta", -0.02}, {"duration_s", 0.5}}}},
-                                         {"then_rate", 0.01}, {"then_tau_s", 0.3}});
+  auto in = make_interpolator(
+      "linear", {{"segments", {{{"to", 0.05}, {"duration_s", 5.0}}, {{"delta", -0.02}, {"duration_s", 0.5}}}},
+                 {"then_rate", 0.01},
+                 {"then_tau_s", 0.3}});
   in->start(1.0, 0.01);
   for (double t : {1.3, 2.0, 4.9, 5.8, 6.2, 7.0, 9.0}) {
     INFO("t = " << t);

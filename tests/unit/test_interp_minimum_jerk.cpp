@@ -16,8 +16,8 @@ TEST_CASE("minimum_jerk: descriptor and schema") {
 }
 
 TEST_CASE("minimum_jerk: endpoints, closed form and zero velocity/acceleration at the ends") {
-  auto in = make_interpolator("minimum_jerk", {{"segments", {{{"to", 0.5}, {"duration_s", 2.0}},
-                                                             {{"delta", -1.5}, {"duration_s", 3.0}}}}});
+  auto in = make_interpolator(
+      "minimum_jerk", {{"segments", {{{"to", 0.5}, {"duration_s", 2.0}}, {{"delta", -1.5}, {"duration_s", 3.0}}}}});
   const double t0 = 1.0, y0 = -0.1;
   in->start(t0, y0);
   CHECK(in->sample(t0).value == doctest::Approx(y0));
@@ -45,10 +45,11 @@ TEST_CASE("minimum_jerk: endpoints, closed form and zero velocity/acceleration a
 }
 
 TEST_CASE("minimum_jerk: analytic rate matches the finite difference; no allocation") {
-  auto in = make_interpolator("minimum_jerk", {{"segments", {{{"delta", 0.9}, {"duration_s", 5.0}},
-                                                             {{"hold_s", 1.0}},
-                                                             {{"delta", -0.9}, {"duration_s", 5.0}}}},
-                                               {"then_rate", -0.1}, {"then_tau_s", 0.5}});
+  auto in = make_interpolator(
+      "minimum_jerk",
+      {{"segments", {{{"delta", 0.9}, {"duration_s", 5.0}}, {{"hold_s", 1.0}}, {{"delta", -0.9}, {"duration_s", 5.0}}}},
+       {"then_rate", -0.1},
+       {"then_tau_s", 0.5}});
   in->start(0.0, 1.57);
   for (double t : {0.3, 1.7, 2.5, 4.1, 5.5, 6.9, 8.0, 10.6, 11.5, 14.0}) {
     INFO("t = " << t);

@@ -14,8 +14,7 @@ using zmpctl::test::make_interpolator;
 
 namespace {
 constexpr double kPi = std::numbers::pi;
-const nlohmann::json kHipSegments = {{{"delta", 0.9}, {"duration_s", 5.0}},
-                                     {{"delta", -0.9}, {"duration_s", 5.0}}};
+const nlohmann::json kHipSegments = {{{"delta", 0.9}, {"duration_s", 5.0}}, {{"delta", -0.9}, {"duration_s", 5.0}}};
 }  // namespace
 
 TEST_CASE("raised_cosine: descriptor and schema") {
@@ -26,7 +25,7 @@ TEST_CASE("raised_cosine: the midpoint is half way, ends have zero rate") {
   auto in = make_interpolator("raised_cosine", {{"segments", {{{"to", 0.05}, {"duration_s", 4.0}}}}});
   in->start(2.0, -0.01);
   CHECK(in->sample(4.0).value == doctest::Approx(0.02).epsilon(1e-12));  // (−0.01 + 0.05)/2
-  CHECK(in->sample(4.0).rate == doctest::Approx(0.06 * kPi / 8.0));     // Δ·π/(2T)
+  CHECK(in->sample(4.0).rate == doctest::Approx(0.06 * kPi / 8.0));      // Δ·π/(2T)
   CHECK(in->sample(2.0).value == doctest::Approx(-0.01));
   CHECK(in->sample(6.0).value == doctest::Approx(0.05));
   CHECK(std::abs(in->sample(2.0 + 1e-9).rate) < 1e-8);
@@ -35,7 +34,8 @@ TEST_CASE("raised_cosine: the midpoint is half way, ends have zero rate") {
 
 TEST_CASE("raised_cosine: reproduces the docs/model.md support-hip profile") {
   auto in = make_interpolator("raised_cosine", {{"segments", kHipSegments}});
-  const double t_ss = 4.144, th0 = 1.910633;  // SS entry time (docs/model.md §4.3) and a start angle (D1's settled θ_RH, §3.3)
+  const double t_ss = 4.144,
+               th0 = 1.910633;  // SS entry time (docs/model.md §4.3) and a start angle (D1's settled θ_RH, §3.3)
   in->start(t_ss, th0);
   for (double tp : {0.0, 0.4, 1.3, 2.5, 3.9, 5.0, 6.1, 6.7, 8.25, 9.0, 9.99, 10.0}) {
     INFO("t' = " << tp);
@@ -53,8 +53,7 @@ TEST_CASE("raised_cosine: reproduces the docs/model.md support-hip profile") {
 TEST_CASE("raised_cosine: then_rate seek keeps flexing at 0.1 rad/s blended in with 0.5 s") {
   // docs/model.md §4 REC "seek": after t' = 10 s keep flexing the support hip at 0.1 rad/s, the
   // reference velocity blended in with a 0.5 s time constant, until a guard (touchdown) fires.
-  auto in = make_interpolator("raised_cosine",
-                              {{"segments", kHipSegments}, {"then_rate", -0.1}, {"then_tau_s", 0.5}});
+  auto in = make_interpolator("raised_cosine", {{"segments", kHipSegments}, {"then_rate", -0.1}, {"then_tau_s", 0.5}});
   const double th0 = 1.2;
   in->start(0.0, th0);
   CHECK(in->sample(10.0).value == doctest::Approx(th0));
@@ -79,16 +78,15 @@ TEST_CASE("raised_cosine: then_rate seek keeps flexing at 0.1 rad/s blended in w
   }
   CHECK(in->sample(20.0).rate == doctest::Approx(-0.1).epsilon(1e-6));  // fully blended in
   // Closed form after the blend: y = y_e + r·(Δt − τ(1 − e^{−Δt/τ})).
-  CHECK(in->sample(20.0).value ==
-        doctest::Approx(th0 - 0.1 * (10.0 - 0.5 * (1.0 - std::exp(-20.0)))).epsilon(1e-12));
+  CHECK(in->sample(20.0).value == doctest::Approx(th0 - 0.1 * (10.0 - 0.5 * (1.0 - std::exp(-20.0)))).epsilon(1e-12));
   CHECK(in->finished(10.0));  // finished refers to the segments; the seek runs on
   CHECK(fd_rate(*in, 10.7) == doctest::Approx(in->sample(10.7).rate).epsilon(1e-6));
 }
 
 TEST_CASE("raised_cosine: analytic rate matches the finite difference; no allocation") {
-  auto in = make_interpolator("raised_cosine", {{"segments", {{{"to", 0.05}, {"duration_s", 5.0}},
-                                                              {{"hold_s", 1.0}},
-                                                              {{"to", -0.05}, {"duration_s", 5.0}}}}});
+  auto in = make_interpolator(
+      "raised_cosine",
+      {{"segments", {{{"to", 0.05}, {"duration_s", 5.0}}, {{"hold_s", 1.0}}, {{"to", -0.05}, {"duration_s", 5.0}}}}});
   in->start(0.5, 0.0);
   for (double t : {0.6, 1.0, 3.3, 5.4, 6.0, 7.2, 9.9, 11.4}) {
     INFO("t = " << t);

@@ -39,9 +39,7 @@ const cb::Gains kPaperGains{30.0, 500.0, 1.0};   // Sec. IV-E
 std::vector<std::complex<double>> state_matrix_poles(const cb::Gains& g, double I, double AL, double ell) {
   Eigen::Matrix3d A;
   // τ row: [−K_p, −K_d, K_f]
-  A << 0.0, 1.0, 0.0,
-       (AL - g.kp) / I, -g.kd / I, g.kf / I,
-       -g.kp / ell, -g.kd / ell, g.kf / ell;
+  A << 0.0, 1.0, 0.0, (AL - g.kp) / I, -g.kd / I, g.kf / I, -g.kp / ell, -g.kd / ell, g.kf / ell;
   Eigen::EigenSolver<Eigen::Matrix3d> es(A);
   std::vector<std::complex<double>> p(es.eigenvalues().data(), es.eigenvalues().data() + 3);
   std::sort(p.begin(), p.end(), [](auto a, auto b) { return a.real() < b.real(); });
@@ -76,8 +74,8 @@ zmpctl::PluginPtr<zmpctl::ControlLaw> make_law(const nlohmann::json& params) {
 /// Returns x at the requested times.
 struct LinearLoop {
   double I, AL, ell, dt;
-  std::vector<double> run(zmpctl::ControlLaw& law, double x0, const std::vector<double>& times,
-                          std::size_t toe, std::size_t heel) const {
+  std::vector<double> run(zmpctl::ControlLaw& law, double x0, const std::vector<double>& times, std::size_t toe,
+                          std::size_t heel) const {
     const double W = kM * kG;  // F_T + F_H (eq. (10)+(11)); it cancels in F_H − F_T
     zmpctl::State s;
     zmpctl::JointTorques out, previous;
@@ -86,8 +84,8 @@ struct LinearLoop {
       s.t_s = t;
       s.theta_rad[0] = x;
       s.theta_dot_radps[0] = v;
-      s.cell_force_n[toe] = 0.5 * W - tau_applied / (2.0 * ell);  // eq. (10)
-      s.cell_force_n[heel] = 0.5 * W + tau_applied / (2.0 * ell); // eq. (11)
+      s.cell_force_n[toe] = 0.5 * W - tau_applied / (2.0 * ell);   // eq. (10)
+      s.cell_force_n[heel] = 0.5 * W + tau_applied / (2.0 * ell);  // eq. (11)
     };
     fill();
     law.start(s, previous);  // previous τ = 0: τ_f(0) = 0, θ_d = x0
@@ -119,9 +117,7 @@ struct LinearLoop {
 
 }  // namespace
 
-TEST_CASE("cop_balance: descriptor and schema") {
-  zmpctl::test::check_plugin_descriptor("cop_balance", "law");
-}
+TEST_CASE("cop_balance: descriptor and schema") { zmpctl::test::check_plugin_descriptor("cop_balance", "law"); }
 
 TEST_CASE("cop_balance: conditions (5)-(7) for the docs/model.md 1.3 table") {
   for (double ell : {0.02, 0.10}) {
@@ -158,8 +154,8 @@ TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs docs/mo
     std::array<double, 3> model_poles;  // docs/model.md §1.3, rod inertia
     double t1, t2;                      // window for the observed decay rate
   };
-  for (const Case& c : {Case{0.02, {-150.39, -24.10, -0.5075}, 2.0, 8.0},
-                        Case{0.10, {-196.07, -18.83, -0.0996}, 3.0, 30.0}}) {
+  for (const Case& c :
+       {Case{0.02, {-150.39, -24.10, -0.5075}, 2.0, 8.0}, Case{0.10, {-196.07, -18.83, -0.0996}, 3.0, 30.0}}) {
     INFO("l = " << c.ell);
     // (1) Eigenvalues of the state matrix built here, (2) companion roots of the polynomial
     // written here (independent of the plugin), (3) companion roots of the plugin's polynomial.
@@ -173,9 +169,8 @@ TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs docs/mo
       CHECK(cr[k].real() == doctest::Approx(sm[k].real()).epsilon(1e-9));
       CHECK(pr[k].real() == doctest::Approx(sm[k].real()).epsilon(1e-9));
     }
-    MESSAGE("l = " << c.ell << ": state-matrix poles " << sm[0].real() << ", " << sm[1].real() << ", "
-                   << sm[2].real() << "; slow-pole estimate "
-                   << cb::slow_pole_estimate(kPaperGains, cb::Plant{kI, kAL, c.ell}));
+    MESSAGE("l = " << c.ell << ": state-matrix poles " << sm[0].real() << ", " << sm[1].real() << ", " << sm[2].real()
+                   << "; slow-pole estimate " << cb::slow_pole_estimate(kPaperGains, cb::Plant{kI, kAL, c.ell}));
 
     // (4) Simulate the plugin on the linearised plant and read the slow decay rate off x(t).
     const auto model = single_link(c.ell);
@@ -192,8 +187,8 @@ TEST_CASE("cop_balance: closed-loop poles and the observed slow decay vs docs/mo
     REQUIRE(xs[0] > 0.0);
     REQUIRE(xs[1] > 0.0);
     const double observed = std::log(xs[1] / xs[0]) / (c.t2 - c.t1);
-    MESSAGE("l = " << c.ell << ": observed slow decay " << observed << " 1/s (docs/model.md "
-                   << c.model_poles[2] << ", eigenvalue " << sm[2].real() << ")");
+    MESSAGE("l = " << c.ell << ": observed slow decay " << observed << " 1/s (docs/model.md " << c.model_poles[2]
+                   << ", eigenvalue " << sm[2].real() << ")");
     CHECK(observed == doctest::Approx(c.model_poles[2]).epsilon(2e-3));
     CHECK(observed == doctest::Approx(sm[2].real()).epsilon(1e-3));
   }
@@ -211,7 +206,7 @@ TEST_CASE("cop_balance: the closed loop follows the docs/model.md test S samples
   const auto xs = loop.run(*law, 0.05, {1.0, 5.0, 20.0}, model.cell_index("toe"), model.cell_index("heel"));
   // The nonlinear reference (sin θ) and this linear plant differ by O(θ³) ≈ 1e-4 relative.
   MESSAGE("test S samples: theta(1 s) = " << xs[0] << " (docs/model.md 0.03117), theta(5 s) = " << xs[1]
-                                         << " (0.00409), theta(20 s) = " << xs[2] << " (0.00000)");
+                                          << " (0.00409), theta(20 s) = " << xs[2] << " (0.00000)");
   CHECK(xs[0] == doctest::Approx(0.03117).epsilon(2e-3));
   CHECK(xs[1] == doctest::Approx(0.00409).epsilon(5e-3));
   CHECK(std::abs(xs[2]) < 1e-4);
@@ -324,9 +319,7 @@ TEST_CASE("cop_balance: on a stance ankle of the 5-link model the check uses the
   const double ell = 0.02;  // LI at 0.05, LO at 0.09
   const std::array<std::size_t, 1> joints{la};
   const zmpctl::SetupContext ctx{model, env, 1e-3, "scenario.json", "/phases/ss/law"};
-  auto number_after_eq = [](const std::string& text) {
-    return std::stod(text.substr(text.find("= ") + 2));
-  };
+  auto number_after_eq = [](const std::string& text) { return std::stod(text.substr(text.find("= ") + 2)); };
   {
     auto law = make_law({{"kp", 0.99 * AL}});
     try {
@@ -349,8 +342,7 @@ TEST_CASE("cop_balance: on a stance ankle of the 5-link model the check uses the
       for (const auto& i : e.issues())
         if (i.pointer == "/phases/ss/law/params/kf") eq6 = &i;
       REQUIRE(eq6);
-      MESSAGE("left stance ankle: hand I = " << I << " kg m^2, (l/I) kd = " << kf_max
-                                             << ", plugin: " << eq6->expected);
+      MESSAGE("left stance ankle: hand I = " << I << " kg m^2, (l/I) kd = " << kf_max << ", plugin: " << eq6->expected);
       CHECK(number_after_eq(eq6->expected) == doctest::Approx(kf_max).epsilon(1e-5));
     }
   }

@@ -108,8 +108,8 @@ std::array<std::size_t, 4> chain_joints(const zmpctl::RobotModel& m) {
 }
 
 /// A State at posture θ = [RA, RH, LH, LA] with φ, φ' from eq. (25)/(28).
-zmpctl::State state_at(const std::array<std::size_t, 4>& j, const Vec4& theta, const Vec4& theta_dot,
-                       double cop_m, bool cop_valid = true) {
+zmpctl::State state_at(const std::array<std::size_t, 4>& j, const Vec4& theta, const Vec4& theta_dot, double cop_m,
+                       bool cop_valid = true) {
   zmpctl::State s;
   for (std::size_t k = 0; k < 4; ++k) {
     s.theta_rad[j[k]] = theta[k];
@@ -206,9 +206,8 @@ TEST_CASE("cop_weight_shift: HIPW and the pseudo-inverse vs docs/model.md 3.2 at
   CHECK(std::abs(hipw[1] / hipw[2]) == doctest::Approx(w.right / w.left).epsilon(1e-5));
   CHECK(hipw[1] == doctest::Approx(w.right * tau_phi).epsilon(1e-5));
   CHECK(hipw[2] == doctest::Approx(-w.left * tau_phi).epsilon(1e-5));
-  MESSAGE("D1: pseudo-inverse tau = [" << mp[0] << ", " << mp[1] << ", " << mp[2] << ", " << mp[3]
-                                       << "], HIPW tau = [" << hipw[0] << ", " << hipw[1] << ", "
-                                       << hipw[2] << ", " << hipw[3] << "]");
+  MESSAGE("D1: pseudo-inverse tau = [" << mp[0] << ", " << mp[1] << ", " << mp[2] << ", " << mp[3] << "], HIPW tau = ["
+                                       << hipw[0] << ", " << hipw[1] << ", " << hipw[2] << ", " << hipw[3] << "]");
 
   // The weights clip at w_min beyond the feet, and both solutions satisfy (37) on the trapezoid
   // too; the pseudo-inverse is the minimum-norm one.
@@ -375,8 +374,8 @@ TEST_CASE("cop_weight_shift: refusals name the file and pointer") {
   const zmpctl::Environment env;
   const zmpctl::SetupContext ctx{model, env, 1e-3, "scenario.json", "/phases/ds/laws/0"};
   const auto j = chain_joints(model);
-  auto expect_issue = [&](const zmpctl::RobotModel& m, std::span<const std::size_t> joints,
-                          const std::string& pointer, const std::string& text) {
+  auto expect_issue = [&](const zmpctl::RobotModel& m, std::span<const std::size_t> joints, const std::string& pointer,
+                          const std::string& text) {
     auto law = make_law(nlohmann::json::object());
     const zmpctl::SetupContext c{m, env, 1e-3, "scenario.json", "/phases/ds/laws/0"};
     try {
@@ -552,13 +551,38 @@ TEST_CASE("cop_weight_shift: closed loop on the reduced parallelogram plant vs d
     std::vector<std::array<double, 2>> ref;  // (φ, P mm) at t = 1, 2.5, 4, 5, 6, 7.5, 10, 15, 20 s
   };
   const std::vector<double> times = {1, 2.5, 4, 5, 6, 7.5, 10, 15, 20};
-  const std::vector<Case> cases = {
-      {"D1", 0.0, 0.339837, -2.4525, 4.150, 55.35, 6.10,
-       {{0.0254, 3.55}, {0.1722, 25.87}, {0.2496, 36.97}, {0.3159, 46.55}, {0.3754, 55.27},
-        {0.3252, 47.77}, {0.3517, 51.74}, {0.3375, 49.65}, {0.3399, 50.01}}},
-      {"D2", 0.2, 0.532798, -2.4036, 4.160, 55.40, 6.08,
-       {{0.2253, 3.62}, {0.3694, 25.97}, {0.4439, 36.88}, {0.5104, 46.72}, {0.5682, 55.35},
-        {0.5170, 47.55}, {0.5442, 51.71}, {0.5301, 49.59}, {0.5331, 50.04}}}};
+  const std::vector<Case> cases = {{"D1",
+                                    0.0,
+                                    0.339837,
+                                    -2.4525,
+                                    4.150,
+                                    55.35,
+                                    6.10,
+                                    {{0.0254, 3.55},
+                                     {0.1722, 25.87},
+                                     {0.2496, 36.97},
+                                     {0.3159, 46.55},
+                                     {0.3754, 55.27},
+                                     {0.3252, 47.77},
+                                     {0.3517, 51.74},
+                                     {0.3375, 49.65},
+                                     {0.3399, 50.01}}},
+                                   {"D2",
+                                    0.2,
+                                    0.532798,
+                                    -2.4036,
+                                    4.160,
+                                    55.40,
+                                    6.08,
+                                    {{0.2253, 3.62},
+                                     {0.3694, 25.97},
+                                     {0.4439, 36.88},
+                                     {0.5104, 46.72},
+                                     {0.5682, 55.35},
+                                     {0.5170, 47.55},
+                                     {0.5442, 51.71},
+                                     {0.5301, 49.59},
+                                     {0.5331, 50.04}}}};
   for (const Case& c : cases) {
     INFO(std::string(c.name));
     const LoopResult r = run_ds_loop(c.alpha, 1e-3, times, 40.0);
@@ -569,12 +593,13 @@ TEST_CASE("cop_weight_shift: closed loop on the reduced parallelogram plant vs d
       worst_p = std::max(worst_p, std::abs(r.samples[k].p_mm - c.ref[k][1]));
     }
     const Sample& end = r.samples.back();
-    MESSAGE(std::string(c.name) << " (control period 1 ms): max |phi - MODEL| = " << worst_phi << " rad, max |P - MODEL| = "
-                   << worst_p << " mm over the 9 samples; phi(40 s) = " << end.phi << " (MODEL " << c.phi_end
-                   << "), P(40 s) = " << end.p_mm << " mm, tau_phi(40 s) = " << r.tau_phi_end << " (MODEL "
-                   << c.tau_phi_end << "), P >= 38 mm at " << r.t_lift << " s (MODEL " << c.t_lift
-                   << "), P_max = " << r.p_max_mm << " mm at " << r.t_p_max << " s (MODEL " << c.p_max
-                   << " at " << c.t_p_max << ")");
+    MESSAGE(std::string(c.name) << " (control period 1 ms): max |phi - MODEL| = " << worst_phi
+                                << " rad, max |P - MODEL| = " << worst_p
+                                << " mm over the 9 samples; phi(40 s) = " << end.phi << " (MODEL " << c.phi_end
+                                << "), P(40 s) = " << end.p_mm << " mm, tau_phi(40 s) = " << r.tau_phi_end << " (MODEL "
+                                << c.tau_phi_end << "), P >= 38 mm at " << r.t_lift << " s (MODEL " << c.t_lift
+                                << "), P_max = " << r.p_max_mm << " mm at " << r.t_p_max << " s (MODEL " << c.p_max
+                                << " at " << c.t_p_max << ")");
     CHECK(worst_phi < 2e-3);
     CHECK(worst_p < 0.3);
     CHECK(end.phi == doctest::Approx(c.phi_end).epsilon(1e-5));
@@ -618,7 +643,8 @@ TEST_CASE("cop_weight_shift: the mirrored joint list [LA, LH, RH, RA] drives the
   }
 }
 
-TEST_CASE("cop_weight_shift: a run starts from the generalised force that holds the robot at rest (docs/model.md 3.3 D4)") {
+TEST_CASE(
+    "cop_weight_shift: a run starts from the generalised force that holds the robot at rest (docs/model.md 3.3 D4)") {
   // D4 (x_f = 0.10, α = 0.2) at t = 0: φ0 = α, the balanced posture of ds_timeseries_xf10_a2.csv
   // row 0, and τ_f0 = −Q_φ(φ0)/K_f = −5.256272e-4 with K_f = 100, i.e. τ_φ0 = −0.05256272 N·m.
   // With nothing applied before (zero previous torques, no joint driven), the law's first τ_φ

@@ -180,10 +180,10 @@ TEST_CASE("joint_pd: gravity compensation on a 2-link model holds the far link (
     const zmpctl::Vec2 gv = env.gravity_vector();
     REQUIRE(gv.x == doctest::Approx(-kG * std::sin(alpha)));
     REQUIRE(gv.y == doctest::Approx(-kG * std::cos(alpha)));
-    auto arm_side = make("joint_pd", {{"kp", 0.0}, {"kd", 0.0},
-                                      {"gravity_compensation", {{"enabled", true}, {"base_link", "base"}}}});
-    auto base_side = make("joint_pd", {{"kp", 0.0}, {"kd", 0.0},
-                                       {"gravity_compensation", {{"enabled", true}, {"base_link", "arm"}}}});
+    auto arm_side = make(
+        "joint_pd", {{"kp", 0.0}, {"kd", 0.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "base"}}}});
+    auto base_side = make(
+        "joint_pd", {{"kp", 0.0}, {"kd", 0.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "arm"}}}});
     arm_side->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
     base_side->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
     for (double q : {0.0, 0.4, -1.1, 2.5}) {
@@ -212,7 +212,7 @@ TEST_CASE("joint_pd: gravity compensation on a 2-link model holds the far link (
       CHECK(std::abs(-kSign * tau_base + m_base) < 1e-12);
       if (q == 0.0 && alpha == 0.0)
         MESSAGE("horizontal arm: tau_gc = " << tau_arm << " N m, m g d = " << kArmMass * kG * kArmD
-                                             << "; base side tau_gc = " << tau_base << " N m");
+                                            << "; base side tau_gc = " << tau_base << " N m");
     }
   }
 }
@@ -223,10 +223,10 @@ TEST_CASE("joint_pd: gravity compensation with the external force, and the PD on
   zmpctl::Environment env;
   env.external_force_n = {1.5, -2.0};
   env.external_force_link = "arm";
-  auto arm_side = make("joint_pd", {{"kp", 40.0}, {"kd", 3.0},
-                                    {"gravity_compensation", {{"enabled", true}, {"base_link", "base"}}}});
-  auto base_side = make("joint_pd", {{"kp", 0.0}, {"kd", 0.0},
-                                     {"gravity_compensation", {{"enabled", true}, {"base_link", "arm"}}}});
+  auto arm_side = make(
+      "joint_pd", {{"kp", 40.0}, {"kd", 3.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "base"}}}});
+  auto base_side =
+      make("joint_pd", {{"kp", 0.0}, {"kd", 0.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "arm"}}}});
   arm_side->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
   base_side->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
   const double q = 0.7;
@@ -257,8 +257,8 @@ TEST_CASE("joint_pd: gravity compensation on biped5_xf07 vs hand statics") {
     // (body→leg), so they sit at rotate((0, −ℓ), q) from the hip.
     const std::size_t j = model.joint_index("left_hip");
     const std::array<std::size_t, 1> joints{j};
-    auto law = make("joint_pd", {{"kp", 0.0}, {"kd", 0.0},
-                                 {"gravity_compensation", {{"enabled", true}, {"base_link", "body"}}}});
+    auto law = make("joint_pd",
+                    {{"kp", 0.0}, {"kd", 0.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "body"}}}});
     law->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
     for (double q : {0.0, 0.3, -0.45}) {
       zmpctl::State s;
@@ -279,8 +279,9 @@ TEST_CASE("joint_pd: gravity compensation on biped5_xf07 vs hand statics") {
     // (right hip leg→body: θ_RH = π/2 + q; right ankle θ = 0).
     const std::size_t j = model.joint_index("right_hip");
     const std::array<std::size_t, 1> joints{j};
-    auto law = make("joint_pd", {{"kp", 0.0}, {"kd", 0.0},
-                                 {"gravity_compensation", {{"enabled", true}, {"base_link", "right_foot"}}}});
+    auto law =
+        make("joint_pd",
+             {{"kp", 0.0}, {"kd", 0.0}, {"gravity_compensation", {{"enabled", true}, {"base_link", "right_foot"}}}});
     law->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, joints);
     const double q = 0.25;
     zmpctl::State s;

@@ -23,7 +23,7 @@ TEST_CASE("loop stats: coarse tier (1 us bins beyond 200 us) and values past 200
   DurationHistogram h;
   h.add(1.5e-3);
   h.add(2.5e-3);
-  h.add(0.5);  // beyond the last bin: counted there, max exact
+  h.add(0.5);                                                         // beyond the last bin: counted there, max exact
   CHECK(h.quantile(0.0) == doctest::Approx(1.501e-3).epsilon(1e-9));  // first value's bin upper edge
   CHECK(h.quantile(0.5) == doctest::Approx(2.501e-3).epsilon(1e-9));
   CHECK(h.max() == doctest::Approx(0.5));

@@ -36,7 +36,8 @@ TEST_CASE("the single-link robot: M = 2.5 kg, I about the ankle = 4/3 M L^2 (doc
   CHECK(com.y == doctest::Approx(0.2 * std::cos(0.3)));
 }
 
-TEST_CASE("5-link x_f = 0.07: D1's settled posture closes the loop and gives phi = asin(1/3) (docs/model.md 2.2, 2.3, 3.3)") {
+TEST_CASE(
+    "5-link x_f = 0.07: D1's settled posture closes the loop and gives phi = asin(1/3) (docs/model.md 2.2, 2.3, 3.3)") {
   const RobotModel m = robot("biped5_xf07");
   const auto th = thetas(0.339837, 1.910633, 1.230959, -0.339837);
   CHECK(-th[0] + th[1] + th[2] - th[3] == doctest::Approx(M_PI).epsilon(1e-6));  // closure (29)

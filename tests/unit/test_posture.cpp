@@ -28,7 +28,7 @@ TEST_CASE("balanced posture of the 5-link model: phi = slope by eq. (25), feet f
       REQUIRE(p.converged);
       const auto& th = p.theta_rad;
       CHECK((th[0] - th[3]) / 2 == doctest::Approx(alpha).epsilon(1e-9).scale(1.0));  // φ0 = α, docs/model.md 2.5
-      CHECK(-th[0] + th[1] + th[2] - th[3] == doctest::Approx(M_PI));                   // closure (29)
+      CHECK(-th[0] + th[1] + th[2] - th[3] == doctest::Approx(M_PI));                 // closure (29)
       // Static CoP in closed form: P = x_G − y_G tan α (docs/model.md 2.5).
       LinkPoses poses;
       forward_kinematics(m, m.link_index("right_foot"), Pose2{}, std::span<const double>(th.data(), 4), poses);

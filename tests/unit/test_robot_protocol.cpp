@@ -64,7 +64,7 @@ TEST_CASE("sensor frame layout is little-endian, byte by byte, as documented") {
   REQUIRE(n == 28 + 16 + 8 + 4);
   REQUIRE(n == sensor_frame_bytes(1, 1));
   const std::uint8_t expected[] = {
-      'Z', 'M', 'P', 'S',                              // magic
+      'Z',  'M',  'P',  'S',                           // magic
       0x01, 0x00,                                      // version 1
       0x01, 0x01,                                      // 1 joint, 1 cell
       0x01, 0x02, 0x03, 0x04,                          // sequence
@@ -96,7 +96,7 @@ TEST_CASE("command frame layout is little-endian, byte by byte, as documented") 
   c.torque_nm[0] = -2.0;
   std::array<std::uint8_t, kMaxDatagramBytes> buf{};
   REQUIRE(encode(c, buf) == command_frame_bytes(1));
-  const std::uint8_t expected[] = {'Z', 'M', 'P', 'C', 0x01, 0x00, 0x02, 0x01, 0x0D, 0x0C, 0x0B, 0x0A,
+  const std::uint8_t expected[] = {'Z',  'M',  'P',  'C',  0x01, 0x00, 0x02, 0x01, 0x0D, 0x0C, 0x0B, 0x0A,
                                    0x04, 0x03, 0x02, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0};
   for (std::size_t i = 0; i < sizeof expected; ++i) {
     CAPTURE(i);
@@ -278,7 +278,8 @@ TEST_CASE("endpoints: HOST:PORT parsed and resolved, bad text refused with what 
   const Endpoint e = parse_endpoint("127.0.0.1:47001");
   CHECK(to_string(e.address) == "127.0.0.1:47001");
   CHECK(to_string(parse_endpoint("localhost:0").address) == "127.0.0.1:0");
-  for (const char* bad : {"127.0.0.1", ":47001", "127.0.0.1:", "127.0.0.1:70000", "127.0.0.1:12a", "no.such.host.invalid:1"}) {
+  for (const char* bad :
+       {"127.0.0.1", ":47001", "127.0.0.1:", "127.0.0.1:70000", "127.0.0.1:12a", "no.such.host.invalid:1"}) {
     CAPTURE(bad);
     try {
       (void)parse_endpoint(bad);

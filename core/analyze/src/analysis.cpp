@@ -83,7 +83,8 @@ Eigen::RowVectorXd signal_row(const ClosedLoop& loop, const std::function<double
   return row;
 }
 
-OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r, const std::string& name) {
+OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r,
+                                   const std::string& name) {
   OpAnalysis op;
   ClosedLoop& loop = *pm.loop;
   json& j = op.json;
@@ -98,7 +99,8 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
   const Measurement m = loop.measurement();
   const Eigen::VectorXd u0 = loop.torque();
   json th = json::object(), tq = json::object();
-  for (std::size_t k = 0; k < model.joints().size(); ++k) th[model.joints()[k].name] = m.theta[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < model.joints().size(); ++k)
+    th[model.joints()[k].name] = m.theta[static_cast<Eigen::Index>(k)];
   for (std::size_t k : loop.driven()) tq[model.joints()[k].name] = u0[static_cast<Eigen::Index>(k)];
   j["theta_rad"] = th;
   j["torque_nm"] = tq;
@@ -106,11 +108,13 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
   j["cop_m"] = m.cop;
   j["force_total_n"] = m.force_total;
   json refs = json::object();
-  for (std::size_t k = 0; k < pm.refs.size(); ++k) refs[pm.refs[k].law + "." + pm.refs[k].channel] = r[static_cast<Eigen::Index>(k)];
+  for (std::size_t k = 0; k < pm.refs.size(); ++k)
+    refs[pm.refs[k].law + "." + pm.refs[k].channel] = r[static_cast<Eigen::Index>(k)];
   j["references"] = refs;
   json ws = json::object();
   for (std::size_t l = 0; l < pm.law_names.size(); ++l)
-    if (loop.laws()[l]->states() > 0) ws[pm.law_names[l] + ".tau_f"] = loop.w()[static_cast<Eigen::Index>(loop.law_state_offset(l))];
+    if (loop.laws()[l]->states() > 0)
+      ws[pm.law_names[l] + ".tau_f"] = loop.w()[static_cast<Eigen::Index>(loop.law_state_offset(l))];
   j["law_states"] = ws;
 
   op.blocks = loop.linearize();
@@ -138,7 +142,8 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
   // Plant alone: reduced mass and stiffness, controllability from the driven joints.
   const auto d = static_cast<Eigen::Index>(loop.dof());
   Eigen::MatrixXd bd(op.blocks.B.rows(), static_cast<Eigen::Index>(op.driven.size()));
-  for (std::size_t k = 0; k < op.driven.size(); ++k) bd.col(static_cast<Eigen::Index>(k)) = op.blocks.B.col(static_cast<Eigen::Index>(op.driven[k]));
+  for (std::size_t k = 0; k < op.driven.size(); ++k)
+    bd.col(static_cast<Eigen::Index>(k)) = op.blocks.B.col(static_cast<Eigen::Index>(op.driven[k]));
   const Controllability ctrb = controllability(op.blocks.A, bd);
   j["plant"] = {{"dof", d},
                 {"open_loop_poles", json::array()},
@@ -179,10 +184,12 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
     const Eigen::RowVectorXd phi_y = signal_row(loop, [](const Measurement& mm) { return mm.phi; });
     const auto n = static_cast<Eigen::Index>(model.joints().size());
     const double cphi = (phi_y.head(n) * op.blocks.C.topRows(n)).col(0)(0);
-    const Eigen::VectorXd dist = op.blocks.Cw.col(static_cast<Eigen::Index>(loop.law_state_offset(pl))) / law.gain("kf");
+    const Eigen::VectorXd dist =
+        op.blocks.Cw.col(static_cast<Eigen::Index>(loop.law_state_offset(pl))) / law.gain("kf");
     const double bphi = (op.blocks.B.row(1) * dist)(0);
     const double m_phi = 1.0 / (cphi * bphi), k_g = op.blocks.A(1, 0) / (cphi * bphi);
-    j["conditions"] = conditions_weight_shift(law.gain("kd"), law.gain("kp"), law.gain("kf"), m_phi, k_g, m.force_total);
+    j["conditions"] =
+        conditions_weight_shift(law.gain("kd"), law.gain("kp"), law.gain("kf"), m_phi, k_g, m.force_total);
   }
 
   // Loop-at-a-time margins at each driven joint's actuator.
@@ -202,8 +209,14 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
   j["environment"] = {{"slope_rad", s.environment.slope_rad},
                       {"external_force_n", {s.environment.external_force_n.x, s.environment.external_force_n.y}},
                       {"contact", to_string(s.environment.contact)}};
-  j["method"] = "planar rigid-body dynamics of the robot file (mass matrix, gravity; held feet and locked joints as constraints), the laws' control equations and the estimator's signals, linearised by central differences about each operating point; discrete model: zero-order hold at the control period, forward-Euler integrators as in the plugins, load cells read one tick late";
-  j["not_checked"] = json::array({"the analytic stability boundary over K_p drawn on a simulated fall map: it needs the sweep command, which is not built yet"});
+  j["method"] =
+      "planar rigid-body dynamics of the robot file (mass matrix, gravity; held feet and locked joints as "
+      "constraints), the laws' control equations and the estimator's signals, linearised by central differences about "
+      "each operating point; discrete model: zero-order hold at the control period, forward-Euler integrators as in "
+      "the plugins, load cells read one tick late";
+  j["not_checked"] =
+      json::array({"the analytic stability boundary over K_p drawn on a simulated fall map: it needs the sweep "
+                   "command, which is not built yet"});
   j["phases"] = json::array();
   bool found = options.phase.empty();
   for (const PhaseSpec& phase : s.phases) {
@@ -281,9 +294,11 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
   if (!found) {
     std::vector<std::string> names;
     for (const auto& p : s.phases) names.push_back(p.name);
-    throw ConfigError(ConfigIssue{s.file, "/phases", "unknown phase (--phase " + options.phase + ")", "a phase of the scenario",
-                                  "\"" + options.phase + "\"",
-                                  did_you_mean(options.phase, names).empty() ? "" : "did you mean \"" + did_you_mean(options.phase, names) + "\"?"});
+    throw ConfigError(ConfigIssue{s.file, "/phases", "unknown phase (--phase " + options.phase + ")",
+                                  "a phase of the scenario", "\"" + options.phase + "\"",
+                                  did_you_mean(options.phase, names).empty()
+                                      ? ""
+                                      : "did you mean \"" + did_you_mean(options.phase, names) + "\"?"});
   }
   return out;
 }

@@ -28,7 +28,8 @@ double max_abs(const std::vector<std::complex<double>>& p);
 double settle_estimate(const std::vector<std::complex<double>>& p);
 Eigen::RowVectorXd signal_row(const ClosedLoop& loop, const std::function<double(const Measurement&)>& f);
 
-OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r, const std::string& name);
+OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r,
+                                   const std::string& name);
 
 /// (5)–(7) with their margins; the parallelogram analogue for eq. (26) (docs/model.md §3.1).
 nlohmann::json conditions_cop_balance(double kd, double kp, double kf, double inertia, double al, double l);
@@ -53,7 +54,8 @@ struct Augmented {
 };
 Augmented augmented_model(PhaseModel& pm, const OpAnalysis& op);
 
-nlohmann::json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& registry, const Eigen::VectorXd& r_end,
-                            const DesignSpec& spec, const Eigen::VectorXd& r_sim, AnalyzeResult& out);
+nlohmann::json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& registry,
+                            const Eigen::VectorXd& r_end, const DesignSpec& spec, const Eigen::VectorXd& r_sim,
+                            AnalyzeResult& out);
 
 }  // namespace zmpctl::analyze

@@ -9,12 +9,12 @@
 namespace zmpctl::analyze {
 
 namespace {
-constexpr double kStepZ = 1e-5;   // rad (reduced coordinates are angle-like)
-constexpr double kStepV = 1e-5;   // rad/s
-constexpr double kStepU = 1e-3;   // N m (the dynamics are linear in τ)
-constexpr double kStepW = 1e-4;   // law states (τ_f), scaled by max(1, |w|)
-constexpr double kStepR = 1e-5;   // references (m or rad)
-constexpr double kStepY = 1e-5;   // measurements
+constexpr double kStepZ = 1e-5;  // rad (reduced coordinates are angle-like)
+constexpr double kStepV = 1e-5;  // rad/s
+constexpr double kStepU = 1e-3;  // N m (the dynamics are linear in τ)
+constexpr double kStepW = 1e-4;  // law states (τ_f), scaled by max(1, |w|)
+constexpr double kStepR = 1e-5;  // references (m or rad)
+constexpr double kStepY = 1e-5;  // measurements
 }  // namespace
 
 ClosedLoop::ClosedLoop(PlanarDynamics dynamics, EstimatorModel estimator, std::vector<std::unique_ptr<LawModel>> laws,
@@ -30,7 +30,8 @@ ClosedLoop::ClosedLoop(PlanarDynamics dynamics, EstimatorModel estimator, std::v
   recentre(theta_entry);
   w0_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nw_));
   r0_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(nr_));
-  const Measurement entry = measure(Eigen::VectorXd::Zero(basis_.cols()), Eigen::VectorXd::Zero(basis_.cols()), nullptr);
+  const Measurement entry =
+      measure(Eigen::VectorXd::Zero(basis_.cols()), Eigen::VectorXd::Zero(basis_.cols()), nullptr);
   for (auto& l : laws_) l->latch(entry);
 }
 
@@ -62,7 +63,8 @@ Eigen::VectorXd ClosedLoop::theta_at(const Eigen::VectorXd& z) const {
   return th;
 }
 
-Measurement ClosedLoop::measure(const Eigen::VectorXd& z, const Eigen::VectorXd& v, const Eigen::VectorXd* cells) const {
+Measurement ClosedLoop::measure(const Eigen::VectorXd& z, const Eigen::VectorXd& v,
+                                const Eigen::VectorXd* cells) const {
   Measurement m;
   m.theta = theta_at(z);
   m.theta_dot = basis_ * v;
@@ -94,7 +96,8 @@ bool ClosedLoop::solve_equilibrium(const Eigen::VectorXd& r, std::string& why) {
     Measurement y = measure(z, v, nullptr);
     const Eigen::VectorXd tau = law_output(w, r, y);
     const Accel acc = dyn_.accelerate(y.theta, tau);
-    y.cells = Eigen::Map<const Eigen::VectorXd>(acc.cell_force_n.data(), static_cast<Eigen::Index>(acc.cell_force_n.size()));
+    y.cells =
+        Eigen::Map<const Eigen::VectorXd>(acc.cell_force_n.data(), static_cast<Eigen::Index>(acc.cell_force_n.size()));
     est_.derive(y);
     Eigen::VectorXd f(d + nw);
     f.head(d) = basis_.transpose() * acc.theta_ddot;
@@ -145,7 +148,8 @@ Measurement ClosedLoop::measurement() const {
   const auto d = basis_.cols();
   Measurement y = measure(Eigen::VectorXd::Zero(d), Eigen::VectorXd::Zero(d), nullptr);
   const Accel acc = dyn_.accelerate(y.theta, torque());
-  y.cells = Eigen::Map<const Eigen::VectorXd>(acc.cell_force_n.data(), static_cast<Eigen::Index>(acc.cell_force_n.size()));
+  y.cells =
+      Eigen::Map<const Eigen::VectorXd>(acc.cell_force_n.data(), static_cast<Eigen::Index>(acc.cell_force_n.size()));
   est_.derive(y);
   return y;
 }
@@ -290,7 +294,8 @@ Eigen::MatrixXd continuous_closed_loop_scaled(const LinearBlocks& b, std::size_t
   return assemble(b, k).A;
 }
 
-void zoh(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double period_s, Eigen::MatrixXd& phi, Eigen::MatrixXd& gamma) {
+void zoh(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double period_s, Eigen::MatrixXd& phi,
+         Eigen::MatrixXd& gamma) {
   const auto n = a.rows(), m = b.cols();
   Eigen::MatrixXd big = Eigen::MatrixXd::Zero(n + m, n + m);
   big.topLeftCorner(n, n) = a * period_s;
@@ -300,7 +305,8 @@ void zoh(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double period_s, Ei
   gamma = e.topRightCorner(n, m);
 }
 
-ClosedLoopMatrices discrete_closed_loop(const LinearBlocks& b, double period_s, const std::vector<std::size_t>& driven) {
+ClosedLoopMatrices discrete_closed_loop(const LinearBlocks& b, double period_s,
+                                        const std::vector<std::size_t>& driven) {
   const auto nx = b.A.rows(), nw = b.Aw.rows(), n = b.B.cols();
   const auto np = static_cast<Eigen::Index>(driven.size());
   Eigen::MatrixXd s = Eigen::MatrixXd::Zero(np, n);  // u_prev = S u
@@ -371,7 +377,8 @@ std::vector<std::complex<double>> eigenvalues(const Eigen::MatrixXd& m) {
   if (m.rows() == 0) return out;
   Eigen::EigenSolver<Eigen::MatrixXd> es(m, false);
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) out.push_back(es.eigenvalues()[i]);
-  std::sort(out.begin(), out.end(), [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() > b.imag(); });
+  std::sort(out.begin(), out.end(),
+            [](auto a, auto b) { return a.real() != b.real() ? a.real() < b.real() : a.imag() > b.imag(); });
   return out;
 }
 

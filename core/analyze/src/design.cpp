@@ -21,7 +21,8 @@ std::complex<double> parse_pole(const std::string& text, const std::string& what
   for (char c : text)
     if (c != ' ') t += c;
   auto bad = [&]() {
-    return ConfigError(ConfigIssue{"<--design>", "", "bad pole \"" + text + "\"", "a real number or a+bj (conjugate implied)", what,
+    return ConfigError(ConfigIssue{"<--design>", "", "bad pole \"" + text + "\"",
+                                   "a real number or a+bj (conjugate implied)", what,
                                    "e.g. --design poles=-2,-20,-150 or poles=-1+2j,-10"});
   };
   if (t.empty()) throw bad();
@@ -68,8 +69,8 @@ DesignSpec parse_design(const std::string& design, const std::string& q, const s
     }
     for (const auto& p : spec.poles)
       if (!(p.real() < 0.0))
-        throw ConfigError(ConfigIssue{"<--design>", "", "a pole is not in the left half-plane", "Re(pole) < 0",
-                                      design, "the closed loop must be stable"});
+        throw ConfigError(ConfigIssue{"<--design>", "", "a pole is not in the left half-plane", "Re(pole) < 0", design,
+                                      "the closed loop must be stable"});
     if (!q.empty() || !r.empty())
       throw ConfigError(ConfigIssue{"<--design>", "", "--q/--r are for --design lqr", "", "--q " + q + " --r " + r,
                                     "drop --q/--r or use --design lqr"});
@@ -85,12 +86,13 @@ DesignSpec parse_design(const std::string& design, const std::string& q, const s
         if (used != v.size() || !(x >= 0.0) || !std::isfinite(x)) throw std::invalid_argument(v);
         spec.q.push_back(x);
       } catch (const std::exception&) {
-        throw ConfigError(ConfigIssue{"<--q>", "", "bad LQR state weight \"" + v + "\"", "three numbers >= 0",
-                                      qs, "weights on [coordinate (theta or phi), its rate, tau_f], e.g. --q 100,1,1"});
+        throw ConfigError(ConfigIssue{"<--q>", "", "bad LQR state weight \"" + v + "\"", "three numbers >= 0", qs,
+                                      "weights on [coordinate (theta or phi), its rate, tau_f], e.g. --q 100,1,1"});
       }
     }
     if (spec.q.size() != 3)
-      throw ConfigError(ConfigIssue{"<--q>", "", "need three LQR state weights", "3 numbers", std::to_string(spec.q.size()),
+      throw ConfigError(ConfigIssue{"<--q>", "", "need three LQR state weights", "3 numbers",
+                                    std::to_string(spec.q.size()),
                                     "weights on [coordinate (theta or phi), its rate, tau_f], e.g. --q 100,1,1"});
     try {
       std::size_t used = 0;
@@ -113,7 +115,8 @@ json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& regis
   LawModel& law = *loop.laws()[pm.primary];
   const std::string law_name = pm.law_names[pm.primary];
   j["law"] = law_name;
-  j["method"] = spec.kind == DesignSpec::Kind::poles ? "pole placement (Ackermann)" : "LQR (Riccati by the matrix sign function)";
+  j["method"] =
+      spec.kind == DesignSpec::Kind::poles ? "pole placement (Ackermann)" : "LQR (Riccati by the matrix sign function)";
   OpAnalysis op = analyse_operating_point(pm, s, r_end, "design");
   if (!op.ok) {
     j["error"] = "no operating point";
@@ -129,7 +132,9 @@ json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& regis
   Eigen::RowVectorXd k;
   try {
     if (spec.kind == DesignSpec::Kind::poles) {
-      if (spec.poles.size() != 3) throw std::invalid_argument("need 3 poles (plant angle, rate, integrator), got " + std::to_string(spec.poles.size()));
+      if (spec.poles.size() != 3)
+        throw std::invalid_argument("need 3 poles (plant angle, rate, integrator), got " +
+                                    std::to_string(spec.poles.size()));
       k = place_poles(aug.a, aug.b, spec.poles);
       json want = json::array();
       for (const auto& p : spec.poles) want.push_back({{"re", p.real()}, {"im", p.imag()}});
@@ -205,7 +210,8 @@ json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& regis
     line.precision(6);
     line << base << name << "=" << v;
     out.set_lines.push_back(line.str());
-    out.patch.push_back({{"op", "replace"}, {"path", "/phases/" + pm.phase + "/laws/" + law_name + "/params/" + name}, {"value", v}});
+    out.patch.push_back(
+        {{"op", "replace"}, {"path", "/phases/" + pm.phase + "/laws/" + law_name + "/params/" + name}, {"value", v}});
   }
   j["set"] = out.set_lines;
   return j;

@@ -45,7 +45,9 @@ class CopBalance final : public LawModel {
     w_rate[0] = y.cells[static_cast<Eigen::Index>(p_.heel)] - y.cells[static_cast<Eigen::Index>(p_.toe)];  // eq. (8)
   }
   void latch(const Measurement& entry) override { theta_d_ = entry.theta[static_cast<Eigen::Index>(p_.joint)]; }
-  double gain(const std::string& n) const override { return n == "kp" ? p_.kp : n == "kd" ? p_.kd : n == "kf" ? p_.kf : 0.0; }
+  double gain(const std::string& n) const override {
+    return n == "kp" ? p_.kp : n == "kd" ? p_.kd : n == "kf" ? p_.kf : 0.0;
+  }
   void set_gain(const std::string& n, double v) override {
     if (n == "kp") p_.kp = v;
     if (n == "kd") p_.kd = v;
@@ -66,7 +68,7 @@ class WeightShift final : public LawModel {
   void output(const double* w, const double* r, const Measurement& y, Eigen::VectorXd& tau) const override {
     namespace ws = zmpctl::weight_shift;
     const ws::Vec4 th = gather(y.theta);
-    const ws::Vec4 jac = ws::jacobian(geometry_, th);  // eq. (33)–(36)
+    const ws::Vec4 jac = ws::jacobian(geometry_, th);                                     // eq. (33)–(36)
     const double tau_phi = -p_.kd * y.phi_dot + p_.kp * (phi_d_ - y.phi) + p_.kf * w[0];  // eq. (26)
     const ws::Vec4 t = p_.hip_weighted
                            ? ws::hip_weighted(jac, tau_phi, ws::hip_weights(geometry_.half_stance_m, r[0], p_.w_min))
@@ -77,7 +79,9 @@ class WeightShift final : public LawModel {
     w_rate[0] = r[0] - y.cop;  // eq. (26): τ_f' = P_d − P
   }
   void latch(const Measurement& entry) override { phi_d_ = entry.phi; }
-  double gain(const std::string& n) const override { return n == "kp" ? p_.kp : n == "kd" ? p_.kd : n == "kf" ? p_.kf : 0.0; }
+  double gain(const std::string& n) const override {
+    return n == "kp" ? p_.kp : n == "kd" ? p_.kd : n == "kf" ? p_.kf : 0.0;
+  }
   void set_gain(const std::string& n, double v) override {
     if (n == "kp") p_.kp = v;
     if (n == "kd") p_.kd = v;

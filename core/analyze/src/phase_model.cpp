@@ -33,16 +33,26 @@ bool cop_threshold(const GuardSpec& g, double& x) {
 
 std::string guard_kind(const GuardSpec& g) {
   switch (g.kind) {
-    case GuardSpec::Kind::after: return "after_s";
-    case GuardSpec::Kind::above: return "signal above";
-    case GuardSpec::Kind::below: return "signal below";
-    case GuardSpec::Kind::touchdown: return "touchdown";
-    case GuardSpec::Kind::liftoff: return "liftoff";
-    case GuardSpec::Kind::reference_done: return "reference_done";
-    case GuardSpec::Kind::entered: return "entered";
-    case GuardSpec::Kind::all: return g.children.empty() ? "all" : guard_kind(g.children.front());
-    case GuardSpec::Kind::any: return g.children.empty() ? "any" : guard_kind(g.children.front());
-    default: return "never";
+    case GuardSpec::Kind::after:
+      return "after_s";
+    case GuardSpec::Kind::above:
+      return "signal above";
+    case GuardSpec::Kind::below:
+      return "signal below";
+    case GuardSpec::Kind::touchdown:
+      return "touchdown";
+    case GuardSpec::Kind::liftoff:
+      return "liftoff";
+    case GuardSpec::Kind::reference_done:
+      return "reference_done";
+    case GuardSpec::Kind::entered:
+      return "entered";
+    case GuardSpec::Kind::all:
+      return g.children.empty() ? "all" : guard_kind(g.children.front());
+    case GuardSpec::Kind::any:
+      return g.children.empty() ? "any" : guard_kind(g.children.front());
+    default:
+      return "never";
   }
 }
 
@@ -109,7 +119,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
     } else if (plugin == "joint_pd" || plugin == "joint_position") {
       if (moving_reference(law)) {
         for (std::size_t j : joints) locked.push_back(j);
-        pm.assumptions.push_back("law \"" + law.name + "\" (" + plugin + ") tracks a moving reference: its joint is held at the entry angle");
+        pm.assumptions.push_back("law \"" + law.name + "\" (" + plugin +
+                                 ") tracks a moving reference: its joint is held at the entry angle");
       } else {
         if (plugin == "joint_pd" && law.plugin.params.contains("gravity_compensation") &&
             law.plugin.params.at("gravity_compensation").value("enabled", false))
@@ -122,7 +133,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
   }
   bool has_balance = weight_shift || stance_foot != npos;
   if (!has_balance && !locked.empty() && modelled.empty())
-    return fail("every law tracks a moving reference (position control along a trajectory): the phase has no rest point");
+    return fail(
+        "every law tracks a moving reference (position control along a trajectory): the phase has no rest point");
 
   // 2. Entry posture.
   std::size_t init_base = 0;
@@ -152,7 +164,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       }
     if (!found) {
       if (weight_shift) {
-        pm.assumptions.push_back("entry posture: the initial posture (the weight shift's equilibrium does not depend on it)");
+        pm.assumptions.push_back(
+            "entry posture: the initial posture (the weight shift's equilibrium does not depend on it)");
       } else {
         return fail((blocking.empty() ? std::string("no phase leads here") : blocking) +
                     ": the operating point is the posture the previous phase's motion ends in, known only from a run");
@@ -180,7 +193,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
   } else {
     c.base_link = model.feet()[stance_foot].link;
     pm.base_foot = model.feet()[stance_foot].name;
-    if (model.feet().size() > 1) pm.assumptions.push_back("single support on \"" + pm.base_foot + "\": the other feet are in the air");
+    if (model.feet().size() > 1)
+      pm.assumptions.push_back("single support on \"" + pm.base_foot + "\": the other feet are in the air");
   }
   pm.held_feet.push_back(pm.base_foot);
   for (std::size_t link : c.held_links) pm.held_feet.push_back(model.feet()[foot_of_link(link)].name);
@@ -192,7 +206,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       // would dangle a free link (e.g. a swing foot), which is no part of the balance loop.
       if (c.held_links.empty()) {
         locked.push_back(j);
-        pm.assumptions.push_back("joint \"" + model.joints()[j].name + "\" is driven by no law: held at its entry angle");
+        pm.assumptions.push_back("joint \"" + model.joints()[j].name +
+                                 "\" is driven by no law: held at its entry angle");
       }
     }
   c.locked_joints = locked;
@@ -203,8 +218,10 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
   EstimatorModel est;
   const nlohmann::json& ep = s.estimator.params;
   if (ep.contains("sway")) {
-    for (const auto& n : ep.at("sway").value("plus", nlohmann::json::array())) est.plus.push_back(model.joint_index(n.get<std::string>()));
-    for (const auto& n : ep.at("sway").value("minus", nlohmann::json::array())) est.minus.push_back(model.joint_index(n.get<std::string>()));
+    for (const auto& n : ep.at("sway").value("plus", nlohmann::json::array()))
+      est.plus.push_back(model.joint_index(n.get<std::string>()));
+    for (const auto& n : ep.at("sway").value("minus", nlohmann::json::array()))
+      est.minus.push_back(model.joint_index(n.get<std::string>()));
   }
   if (est.plus.empty() && est.minus.empty()) {
     for (const Foot& f : model.feet()) {
@@ -269,7 +286,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       wp.hip_weighted = str(p, "distribution") != "pseudo_inverse";
       wp.w_min = num(p, "w_min", 0.02);
       if (num(p, "null_space_blend_s", 0.0) > 0.0)
-        pm.assumptions.push_back("law \"" + law->name + "\": the null-space blend decays after entry and moves nothing: not modelled");
+        pm.assumptions.push_back("law \"" + law->name +
+                                 "\": the null-space blend decays after entry and moves nothing: not modelled");
       laws.push_back(make_weight_shift(wp));
       // Reference "cop".
       RefChannel rc;
@@ -283,7 +301,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       {
         std::array<double, kMaxJoints> th{};
         for (Eigen::Index j = 0; j < entry.size(); ++j) th[static_cast<std::size_t>(j)] = entry[j];
-        rc.start = static_cop(model, s.environment, std::span<const double>(th.data(), model.joints().size()), init_base);
+        rc.start =
+            static_cop(model, s.environment, std::span<const double>(th.data(), model.joints().size()), init_base);
       }
       if (spec && spec->value) rc.start = *spec->value;
       rc.end = rc.start;
@@ -303,7 +322,9 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       jp.kp = num(p, "kp", plugin == "joint_position" ? 500.0 : 0.0);
       jp.kd = num(p, "kd", plugin == "joint_position" ? 30.0 : 0.0);
       if (p.value("bumpless", false))
-        pm.assumptions.push_back("law \"" + law->name + "\": its bumpless bias is a constant at rest: it moves the operating point, not the dynamics");
+        pm.assumptions.push_back(
+            "law \"" + law->name +
+            "\": its bumpless bias is a constant at rest: it moves the operating point, not the dynamics");
       laws.push_back(make_joint_pd(jp));
     }
     pm.law_names.push_back(law->name);

@@ -22,19 +22,19 @@ struct RefChannel {
 struct PhaseModel {
   std::string phase;
   bool ok = false;
-  std::string reason;                      // why it cannot be linearised
+  std::string reason;  // why it cannot be linearised
   std::unique_ptr<ClosedLoop> loop;
   std::vector<std::string> law_names, law_plugins;
   std::size_t primary = static_cast<std::size_t>(-1);
-  std::vector<RefChannel> refs;            // in the loop's reference order
+  std::vector<RefChannel> refs;  // in the loop's reference order
   Eigen::VectorXd theta_entry;
   bool initial_phase = false;
   std::vector<std::string> locked, held_feet;
   std::string base_foot;
   nlohmann::json assumptions = nlohmann::json::array();
-  double half_length_m = 0.0;              // cop_balance: ℓ (toe–heel half distance)
-  std::size_t balance_joint = 0;           // cop_balance joint
-  Eigen::VectorXd w_start_eq;              // law states at the reference's start equilibrium (first phase)
+  double half_length_m = 0.0;     // cop_balance: ℓ (toe–heel half distance)
+  std::size_t balance_joint = 0;  // cop_balance joint
+  Eigen::VectorXd w_start_eq;     // law states at the reference's start equilibrium (first phase)
 };
 
 PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry);

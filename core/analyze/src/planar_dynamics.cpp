@@ -111,7 +111,8 @@ double PlanarDynamics::potential(const Eigen::VectorXd& theta) const {
   double v = 0.0;
   for (std::size_t i = 0; i < model_.links().size(); ++i)
     v -= model_.links()[i].mass_kg * dot(g, p[i].apply(model_.links()[i].com_m));
-  if (ext_link_ != RobotModel::npos) v -= dot(env_.external_force_n, p[ext_link_].apply(model_.links()[ext_link_].com_m));
+  if (ext_link_ != RobotModel::npos)
+    v -= dot(env_.external_force_n, p[ext_link_].apply(model_.links()[ext_link_].com_m));
   return v;
 }
 

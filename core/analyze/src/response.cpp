@@ -22,8 +22,11 @@ json conditions_cop_balance(double kd, double kp, double kf, double inertia, dou
   j["plant"] = {{"inertia_kgm2", inertia}, {"al_nm", al}, {"half_length_m", l}};
   j["gains"] = {{"kd", kd}, {"kp", kp}, {"kf", kf}};
   j["eq5"] = {{"holds", kp > al && al > 0.0}, {"kp", kp}, {"bound", al}, {"margin", kp - al}, {"ratio", kp / al}};
-  j["eq6"] = {{"holds", (l / inertia) * kd > kf && kf > 0.0}, {"kf", kf}, {"bound", (l / inertia) * kd},
-              {"margin", (l / inertia) * kd - kf}, {"ratio", (l / inertia) * kd / kf}};
+  j["eq6"] = {{"holds", (l / inertia) * kd > kf && kf > 0.0},
+              {"kf", kf},
+              {"bound", (l / inertia) * kd},
+              {"margin", (l / inertia) * kd - kf},
+              {"ratio", (l / inertia) * kd / kf}};
   j["eq7"] = {{"holds", lhs7 > rhs7}, {"lhs", lhs7}, {"rhs", rhs7}, {"margin", lhs7 - rhs7}, {"ratio", lhs7 / rhs7}};
   j["slow_pole_estimate"] = -kf * al / ((kp - al) * l);
   return j;
@@ -36,8 +39,11 @@ json conditions_weight_shift(double kd, double kp, double kf, double m_phi, doub
   j["plant"] = {{"m_phi_kgm2", m_phi}, {"k_g_nm", k_g}, {"force_total_n", f_all}};
   j["gains"] = {{"kd", kd}, {"kp", kp}, {"kf", kf}};
   j["kp_gt_kg"] = {{"holds", kp > k_g}, {"kp", kp}, {"bound", k_g}, {"margin", kp - k_g}, {"ratio", kp / k_g}};
-  j["kf_range"] = {{"holds", kd * f_all / m_phi > kf && kf > 0.0}, {"kf", kf}, {"bound", kd * f_all / m_phi},
-                   {"margin", kd * f_all / m_phi - kf}, {"ratio", kd * f_all / m_phi / kf}};
+  j["kf_range"] = {{"holds", kd * f_all / m_phi > kf && kf > 0.0},
+                   {"kf", kf},
+                   {"bound", kd * f_all / m_phi},
+                   {"margin", kd * f_all / m_phi - kf},
+                   {"ratio", kd * f_all / m_phi / kf}};
   j["hurwitz"] = {{"holds", lhs > rhs}, {"lhs", lhs}, {"rhs", rhs}, {"margin", lhs - rhs}, {"ratio", lhs / rhs}};
   j["hold"] = kp > k_g && kd * f_all / m_phi > kf && kf > 0.0 && lhs > rhs;
   const std::array<double, 4> poly = {m_phi * f_all, kd * f_all - m_phi * kf, (kp - k_g) * f_all, kf * k_g};
@@ -87,7 +93,8 @@ json margins_at(const LinearBlocks& b, std::size_t joint, const std::string& nam
       lo = edge(k * 1.1, k);
       break;
     }
-  j["gain_interval"] = {{"lower", std::isnan(lo) ? json(nullptr) : json(lo)}, {"upper", std::isnan(hi) ? json(nullptr) : json(hi)}};
+  j["gain_interval"] = {{"lower", std::isnan(lo) ? json(nullptr) : json(lo)},
+                        {"upper", std::isnan(hi) ? json(nullptr) : json(hi)}};
   j["gain_margin_db"] = {{"lower", std::isnan(lo) ? json(nullptr) : json(20.0 * std::log10(lo))},
                          {"upper", std::isnan(hi) ? json(nullptr) : json(20.0 * std::log10(hi))}};
   // Phase margin at the gain crossovers of L(jω) (loop broken at this actuator).
@@ -112,7 +119,9 @@ json margins_at(const LinearBlocks& b, std::size_t joint, const std::string& nam
   j["gain_crossovers"] = cross;
   j["phase_crossovers"] = phase_cross;
   j["phase_margin_deg"] = std::isfinite(pm_min) ? json(pm_min) : json(nullptr);
-  j["note"] = "loop broken at this actuator, the other loops closed; L(s) = -(controller torque)/(applied torque); continuous model";
+  j["note"] =
+      "loop broken at this actuator, the other loops closed; L(s) = -(controller torque)/(applied torque); continuous "
+      "model";
   return j;
 }
 
@@ -138,7 +147,8 @@ json root_locus(PhaseModel& pm, const Scenario& /*s*/, const Eigen::VectorXd& r,
     const auto poles = eigenvalues(continuous_closed_loop(loop.linearize()).A);
     for (const auto& p : poles) fig.locus.push_back({k, p.real(), p.imag()});
     const bool st = max_real(poles) < 0.0;
-    if (i > 0 && st != prev_stable) boundaries.push_back({{"between", {prev_k, k}}, {"becomes", st ? "stable" : "unstable"}});
+    if (i > 0 && st != prev_stable)
+      boundaries.push_back({{"between", {prev_k, k}}, {"becomes", st ? "stable" : "unstable"}});
     prev_stable = st;
     prev_k = k;
   }
@@ -162,7 +172,8 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   const double T = s.run.control_period_s;
   const ClosedLoopMatrices dm = discrete_closed_loop(b, T, driven);
   const auto d = static_cast<Eigen::Index>(loop.dof());
-  const auto nx = 2 * d, nw = static_cast<Eigen::Index>(loop.law_states()), np = static_cast<Eigen::Index>(driven.size());
+  const auto nx = 2 * d, nw = static_cast<Eigen::Index>(loop.law_states()),
+             np = static_cast<Eigen::Index>(driven.size());
   const auto n = static_cast<Eigen::Index>(s.robot.joints().size());
   const Eigen::VectorXd theta_op = loop.theta(), w_op = loop.w(), u_op = loop.torque();
   const Measurement m_op = loop.measurement();
@@ -231,9 +242,11 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * T;
     Eigen::VectorXd rd(static_cast<Eigen::Index>(pm.refs.size()));
-    for (std::size_t q = 0; q < pm.refs.size(); ++q) rd[static_cast<Eigen::Index>(q)] = pm.refs[q].sample(t) - loop.r()[static_cast<Eigen::Index>(q)];
+    for (std::size_t q = 0; q < pm.refs.size(); ++q)
+      rd[static_cast<Eigen::Index>(q)] = pm.refs[q].sample(t) - loop.r()[static_cast<Eigen::Index>(q)];
     const double y = out0 + (out_x * X.head(nx))(0) + (np > 0 ? (out_p * X.tail(np))(0) : 0.0);
-    const Eigen::VectorXd u = u_op + ux * X.head(nx) + uw * X.segment(nx, nw) + (np > 0 ? Eigen::VectorXd(up * X.tail(np)) : Eigen::VectorXd::Zero(n)) +
+    const Eigen::VectorXd u = u_op + ux * X.head(nx) + uw * X.segment(nx, nw) +
+                              (np > 0 ? Eigen::VectorXd(up * X.tail(np)) : Eigen::VectorXd::Zero(n)) +
                               (rd.size() > 0 ? Eigen::VectorXd(ur * rd) : Eigen::VectorXd::Zero(n));
     for (std::size_t jj : driven)
       if (std::abs(u[static_cast<Eigen::Index>(jj)]) > peak_tau) {
@@ -266,7 +279,8 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   };
   j["signal"] = signal;
   j["unit"] = unit;
-  j["model"] = shift ? "discrete linear closed loop about the equilibrium at reference " + std::to_string(loop.r()[0]) + ", driven by the reference profile"
+  j["model"] = shift ? "discrete linear closed loop about the equilibrium at reference " + std::to_string(loop.r()[0]) +
+                           ", driven by the reference profile"
                      : "discrete linear closed loop from the scenario's initial state";
   j["duration_s"] = duration;
   j["initial"] = y0;
@@ -285,7 +299,7 @@ json simulate_response(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd&
   j["peak_torque_nm"] = peak_tau;
   j["peak_torque_joint"] = s.robot.joints()[peak_joint].name;
   const double limit = std::min(s.actuator.torque_limit_nm[peak_joint] > 0.0 ? s.actuator.torque_limit_nm[peak_joint]
-                                                                            : std::numeric_limits<double>::infinity(),
+                                                                             : std::numeric_limits<double>::infinity(),
                                 s.robot.joints()[peak_joint].torque_limit_nm);
   j["torque_limit_nm"] = std::isfinite(limit) ? json(limit) : json(nullptr);
   j["within_torque_limit"] = !std::isfinite(limit) || peak_tau <= limit;
@@ -337,8 +351,8 @@ Augmented augmented_model(PhaseModel& pm, const OpAnalysis& op) {
   a.b[2] = (bw * b.D * dist)(0);
   a.c_pos = c_pos(0);
   a.c_vel = c_vel(1);
-  a.ok = std::abs(c_pos(1)) < 1e-9 * std::abs(c_pos(0)) + 1e-12 && std::abs(c_vel(0)) < 1e-9 * std::abs(c_vel(1)) + 1e-12 &&
-         std::abs(a.c_pos) > 0.0;
+  a.ok = std::abs(c_pos(1)) < 1e-9 * std::abs(c_pos(0)) + 1e-12 &&
+         std::abs(c_vel(0)) < 1e-9 * std::abs(c_vel(1)) + 1e-12 && std::abs(a.c_pos) > 0.0;
   if (!a.ok) a.why = "the law's coordinate is not a function of the reduced coordinate alone";
   return a;
 }

@@ -38,7 +38,8 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
   std::map<std::string, std::map<std::string, Envelope>> envelope;
   for (const RunData* r : logged) {
     if (r->realtime) {
-      c.notes.push_back(r->backend + " runs in real time (the robot): no step-size self-check; its side of the band is the floor");
+      c.notes.push_back(r->backend +
+                        " runs in real time (the robot): no step-size self-check; its side of the band is the floor");
       continue;
     }
     if (!r->half_log) {
@@ -55,9 +56,10 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
     if (r->summary.is_object() && r->half_summary.is_object() &&
         (r->summary.value("exit_code", -1) != r->half_summary.value("exit_code", -1) ||
          r->summary.value("fell", false) != r->half_summary.value("fell", false)))
-      c.notes.push_back(r->backend + ": the outcome depends on the physics step — at h: " + outcome(r->summary) +
-                        "; at h/2: " + outcome(r->half_summary) +
-                        ". The self-check covers only the time both ran; its envelope stays at its last value after that");
+      c.notes.push_back(
+          r->backend + ": the outcome depends on the physics step — at h: " + outcome(r->summary) +
+          "; at h/2: " + outcome(r->half_summary) +
+          ". The self-check covers only the time both ran; its envelope stays at its last value after that");
     for (const auto& s : c.signals) {
       const Difference d = difference(series(*r->log, s), series(*r->half_log, s));
       if (d.t_s.empty()) continue;
@@ -118,7 +120,8 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
   for (const RunData* r : logged) engines.push_back(r->backend);
   if (engines.size() >= 3)
     for (const auto& s : c.signals)
-      if (Triangulation t = triangulate(s, engines, c.pairs); !t.verdict.empty()) c.triangulations.push_back(std::move(t));
+      if (Triangulation t = triangulate(s, engines, c.pairs); !t.verdict.empty())
+        c.triangulations.push_back(std::move(t));
 
   std::vector<std::vector<Event>> phases, supports;
   // The self-checks too: a switch that moves with the step size (or a fall at h/2 only) is

@@ -39,8 +39,8 @@ std::map<std::string, std::string> model_md_names(const RobotModel& robot) {
   return m;
 }
 
-const char* const kModelMdNames[] = {"P",     "phi",   "thRA",  "thRH",  "thLH", "thLA", "tauRA", "tauRH",
-                                     "tauLH", "tauLA", "FRO",   "FRI",   "FLI",  "FLO"};
+const char* const kModelMdNames[] = {"P",     "phi",   "thRA",  "thRH", "thLH", "thLA", "tauRA",
+                                     "tauRH", "tauLH", "tauLA", "FRO",  "FRI",  "FLI",  "FLO"};
 
 }  // namespace
 
@@ -48,9 +48,12 @@ std::vector<ReferenceColumn> map_reference(const std::vector<std::string>& heade
                                            const RobotModel& robot, const std::string& file) {
   IssueList issues;
   const std::vector<std::string> signals = compared_signals(robot);
-  const auto is_signal = [&](const std::string& s) { return std::find(signals.begin(), signals.end(), s) != signals.end(); };
-  const std::string fix_hint = "map it with --reference-map COLUMN=SIGNAL (or COLUMN=- to ignore it); signals of robot \"" +
-                               robot.name() + "\": " + join(signals);
+  const auto is_signal = [&](const std::string& s) {
+    return std::find(signals.begin(), signals.end(), s) != signals.end();
+  };
+  const std::string fix_hint =
+      "map it with --reference-map COLUMN=SIGNAL (or COLUMN=- to ignore it); signals of robot \"" + robot.name() +
+      "\": " + join(signals);
 
   std::map<std::string, std::string> given;  // column → signal ("" ignore)
   std::size_t start = 0;
@@ -113,8 +116,9 @@ std::vector<ReferenceColumn> map_reference(const std::vector<std::string>& heade
   for (std::size_t i = 0; i < out.size(); ++i)
     for (std::size_t j = 0; j < i; ++j)
       if (!out[i].signal.empty() && out[i].signal == out[j].signal)
-        issues.add({file, "column " + out[i].column, "maps to " + out[i].signal + ", as column " + out[j].column + " does",
-                    "one column per signal", "", "ignore one with --reference-map " + out[i].column + "=-"});
+        issues.add({file, "column " + out[i].column,
+                    "maps to " + out[i].signal + ", as column " + out[j].column + " does", "one column per signal", "",
+                    "ignore one with --reference-map " + out[i].column + "=-"});
   issues.throw_if_any();
   return out;
 }

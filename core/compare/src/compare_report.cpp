@@ -17,9 +17,7 @@ std::string num(double v, const char* f = "%.4g") {
   return buf;
 }
 
-std::string with_unit(double v, const std::string& unit) {
-  return std::isfinite(v) ? num(v) + " " + unit : "—";
-}
+std::string with_unit(double v, const std::string& unit) { return std::isfinite(v) ? num(v) + " " + unit : "—"; }
 
 double jnum(const nlohmann::json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
@@ -38,9 +36,14 @@ const nlohmann::json& backend_block(const nlohmann::json& s) {
 }
 
 nlohmann::json stats_json(const Stats& s, const std::string& signal) {
-  return {{"unit", signal_unit(signal)}, {"compared", s.compared}, {"skipped_nan", s.skipped_nan},
-          {"rms", s.rms},   {"max_abs", s.max_abs}, {"t_max_s", s.t_max_s},
-          {"scale", s.scale}, {"nrms", s.nrms}};
+  return {{"unit", signal_unit(signal)},
+          {"compared", s.compared},
+          {"skipped_nan", s.skipped_nan},
+          {"rms", s.rms},
+          {"max_abs", s.max_abs},
+          {"t_max_s", s.t_max_s},
+          {"scale", s.scale},
+          {"nrms", s.nrms}};
 }
 
 nlohmann::json events_json(const std::vector<std::string>& sources, const std::vector<EventRow>& rows) {
@@ -112,10 +115,13 @@ nlohmann::json to_json(const Comparison& c, const std::vector<RunData>& runs, co
   j["reference"] = ctx.reference_file.empty() ? nlohmann::json(nullptr) : nlohmann::json(ctx.reference_file);
   j["sources"] = c.sources;
   j["signals"] = c.signals;
-  j["rules"] = {{"band", kBandRule}, {"band_factor", c.band_factor}, {"floors", kFloors},
+  j["rules"] = {{"band", kBandRule},
+                {"band_factor", c.band_factor},
+                {"floors", kFloors},
                 {"normalised_rms", kNrmsRule},
-                {"alignment", "the sparser source's time stamps within the overlap; the other source interpolated "
-                              "linearly where its stamps differ; samples where either is NaN skipped and counted"},
+                {"alignment",
+                 "the sparser source's time stamps within the overlap; the other source interpolated "
+                 "linearly where its stamps differ; samples where either is NaN skipped and counted"},
                 {"model_tolerance", 1e-9}};
   nlohmann::json backends = nlohmann::json::array();
   for (const auto& r : runs) {
@@ -172,9 +178,12 @@ nlohmann::json to_json(const Comparison& c, const std::vector<RunData>& runs, co
   j["pairs"] = pairs;
   nlohmann::json tri = nlohmann::json::array();
   for (const auto& t : c.triangulations)
-    tri.push_back({{"signal", t.signal}, {"engines", t.engines}, {"verdict", t.verdict},
+    tri.push_back({{"signal", t.signal},
+                   {"engines", t.engines},
+                   {"verdict", t.verdict},
                    {"outlier", t.outlier.empty() ? nlohmann::json(nullptr) : nlohmann::json(t.outlier)},
-                   {"from_t_s", t.from_t_s}, {"detail", t.detail}});
+                   {"from_t_s", t.from_t_s},
+                   {"detail", t.detail}});
   j["triangulation"] = tri;
   nlohmann::json self = nlohmann::json::array();
   for (const auto& s : c.self) {
@@ -221,7 +230,8 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
   if (pairs.empty()) {
     o << "Nothing to compare (fewer than two sources with a log).\n\n";
   } else {
-    o << "`agree`: |A − B| stays within the tolerance band over the compared time; `disagree @ t`: first left it at t.\n\n"
+    o << "`agree`: |A − B| stays within the tolerance band over the compared time; `disagree @ t`: first left it at "
+         "t.\n\n"
       << "| signal |";
     for (const auto& [a, b] : pairs) o << ' ' << a << " vs " << b << " |";
     o << "\n|---|";
@@ -231,12 +241,9 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
       o << "| " << s << " |";
       for (const auto& [a, b] : pairs) {
         const PairResult* p = find_pair(c, a, b, s);
-        if (!p)
-          o << " — |";
-        else if (p->band.agree())
-          o << " agree |";
-        else
-          o << " **disagree** @ " << num(p->band.first_exit_t_s, "%.3f") << " s |";
+        if (!p) o << " — |";
+        else if (p->band.agree()) o << " agree |";
+        else o << " **disagree** @ " << num(p->band.first_exit_t_s, "%.3f") << " s |";
       }
       o << '\n';
     }
@@ -278,7 +285,8 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
     if (any)
       o << "Compared over " << num(any->t_begin_s, "%.4f") << "–" << num(any->t_end_s, "%.4f") << " s"
         << (any->interpolated ? " (time stamps differ: interpolated linearly)" : " (common time stamps)") << ".\n\n";
-    o << "| signal | RMS | max (at t) | normalised RMS | band at end | first out of band | samples out | NaN skipped | verdict |\n"
+    o << "| signal | RMS | max (at t) | normalised RMS | band at end | first out of band | samples out | NaN skipped | "
+         "verdict |\n"
          "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : c.signals) {
       const PairResult* p = find_pair(c, a, b, s);
@@ -318,14 +326,16 @@ std::string report_markdown(const Comparison& c, const std::vector<RunData>& run
     bool first = true;
     for (const auto& r : runs) {
       if (!r.half_log) continue;
-      o << (first ? "" : "; ") << r.backend << " h = " << num(jnum(r.summary, "physics_step_s")) << " s vs h/2 = "
-        << num(jnum(r.half_summary, "physics_step_s")) << " s (`" << r.half_dir.filename().string() << "/`)";
+      o << (first ? "" : "; ") << r.backend << " h = " << num(jnum(r.summary, "physics_step_s"))
+        << " s vs h/2 = " << num(jnum(r.half_summary, "physics_step_s")) << " s (`" << r.half_dir.filename().string()
+        << "/`)";
       first = false;
     }
     o << ".\n\n";
   }
 
-  o << "## Phases (entered, from summary.json)\n\nColumns `<backend>@half` are the self-checks at half the physics step; "
+  o << "## Phases (entered, from summary.json)\n\nColumns `<backend>@half` are the self-checks at half the physics "
+       "step; "
        "spread = latest − earliest time of the switch over all columns.\n\n";
   event_table(o, c.phase_sources, c.phases);
   o << "## Supports (from log.csv: the first sample and every change)\n\n";

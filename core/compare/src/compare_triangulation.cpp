@@ -44,11 +44,11 @@ Triangulation triangulate(const std::string& signal, const std::vector<std::stri
   std::vector<const PairResult*> split;
   for (const PairResult* p : mine)
     if (!p->band.agree()) split.push_back(p);
-  std::sort(split.begin(), split.end(), [](const PairResult* x, const PairResult* y) {
-    return x->band.first_exit_t_s < y->band.first_exit_t_s;
-  });
+  std::sort(split.begin(), split.end(),
+            [](const PairResult* x, const PairResult* y) { return x->band.first_exit_t_s < y->band.first_exit_t_s; });
   std::vector<std::string> history;
-  for (const PairResult* p : split) history.push_back(p->a + " vs " + p->b + " from " + seconds(p->band.first_exit_t_s));
+  for (const PairResult* p : split)
+    history.push_back(p->a + " vs " + p->b + " from " + seconds(p->band.first_exit_t_s));
   if (split.empty()) {
     t.verdict = "agree";
     t.detail = "every pair of " + join_and(t.engines) + " stays within its band";

@@ -44,9 +44,9 @@ struct BuiltCell {
 };
 
 struct BackendInfo {
-  std::string name;            ///< plugin name, e.g. "ode"
-  std::string engine;          ///< e.g. "ODE"
-  std::string engine_version;  ///< e.g. "0.16.2"
+  std::string name;                       ///< plugin name, e.g. "ode"
+  std::string engine;                     ///< e.g. "ODE"
+  std::string engine_version;             ///< e.g. "0.16.2"
   std::vector<std::string> capabilities;  ///< e.g. "unilateral", "welded", "ground_truth"
   std::vector<std::string> honoured;      ///< environment keys it honours, e.g. "slope_rad"
   std::vector<BuiltLink> links;           ///< as built, after reset
@@ -54,7 +54,7 @@ struct BackendInfo {
   double total_mass_kg = 0.0;             ///< sum of the built link masses
   Vec2 com_m;                             ///< whole-robot CoM at the initial posture
   double physics_step_s = 0.0;
-  std::vector<std::string> warnings;      ///< engine warnings so far (e.g. solver trouble), summarised
+  std::vector<std::string> warnings;  ///< engine warnings so far (e.g. solver trouble), summarised
   /// Event counters so far (e.g. the robot's dropped/stale/corrupt frames), written to
   /// summary.json as backend.counters {name: count}.
   std::vector<std::pair<std::string, std::uint64_t>> counters;

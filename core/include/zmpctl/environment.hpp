@@ -13,11 +13,11 @@ enum class ContactMode {
 };
 
 struct Environment {
-  double slope_rad = 0.0;       ///< ground slope α; positive slopes down toward −x
-  double gravity_mps2 = 9.81;   ///< magnitude g
-  Vec2 external_force_n;        ///< constant force at the body CoM, ground frame (eq. (50)–(51) form)
+  double slope_rad = 0.0;                    ///< ground slope α; positive slopes down toward −x
+  double gravity_mps2 = 9.81;                ///< magnitude g
+  Vec2 external_force_n;                     ///< constant force at the body CoM, ground frame (eq. (50)–(51) form)
   std::string external_force_link = "body";  ///< link the external force acts on
-  double friction = 1.0;        ///< Coulomb coefficient μ
+  double friction = 1.0;                     ///< Coulomb coefficient μ
   ContactMode contact = ContactMode::unilateral;
 
   /// g_vec = g·(−sin α, −cos α) in the slope (ground) frame, docs/model.md §0.

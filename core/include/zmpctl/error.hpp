@@ -40,9 +40,7 @@ class PluginError : public std::runtime_error {
 class IssueList {
  public:
   void add(ConfigIssue issue) { issues_.push_back(std::move(issue)); }
-  void add_all(const std::vector<ConfigIssue>& more) {
-    issues_.insert(issues_.end(), more.begin(), more.end());
-  }
+  void add_all(const std::vector<ConfigIssue>& more) { issues_.insert(issues_.end(), more.begin(), more.end()); }
   bool empty() const noexcept { return issues_.empty(); }
   const std::vector<ConfigIssue>& issues() const noexcept { return issues_; }
   std::vector<ConfigIssue>& mutable_issues() noexcept { return issues_; }

@@ -27,8 +27,8 @@ struct SubtreeInertia {
   Vec2 com_m;
   double inertia_about_point_kgm2 = 0.0;
 };
-SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool child_side,
-                               const LinkPoses& poses, Vec2 point) noexcept;
+SubtreeInertia subtree_inertia(const RobotModel& model, std::size_t joint, bool child_side, const LinkPoses& poses,
+                               Vec2 point) noexcept;
 
 /// True if @p link lies on the child side of @p joint (reached from the joint's child without
 /// crossing the joint).

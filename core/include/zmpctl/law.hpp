@@ -22,10 +22,10 @@ namespace zmpctl {
 
 /// What a law declares about itself, checked by ControlLaw::configure.
 struct LawTraits {
-  const char* name = "";                    ///< plugin name, for messages
-  std::size_t joint_count = 1;              ///< exactly this many joints
-  const char* joints_expected = "";         ///< e.g. "one model joint (the stance ankle)"
-  const char* joints_hint = "";             ///< how to fix a wrong joint list
+  const char* name = "";                           ///< plugin name, for messages
+  std::size_t joint_count = 1;                     ///< exactly this many joints
+  const char* joints_expected = "";                ///< e.g. "one model joint (the stance ankle)"
+  const char* joints_hint = "";                    ///< how to fix a wrong joint list
   std::span<const std::string_view> references{};  ///< reference channels (static storage)
 };
 

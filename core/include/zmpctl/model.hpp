@@ -31,10 +31,10 @@ struct Link {
 
 struct Joint {
   std::string name;
-  std::size_t parent = 0;  ///< index into links
-  std::size_t child = 0;   ///< index into links
-  Vec2 anchor_m;           ///< hinge position in the reference pose
-  double angle_sign = 1.0;        ///< θ = angle_sign·q + angle_offset_rad  (±1)
+  std::size_t parent = 0;   ///< index into links
+  std::size_t child = 0;    ///< index into links
+  Vec2 anchor_m;            ///< hinge position in the reference pose
+  double angle_sign = 1.0;  ///< θ = angle_sign·q + angle_offset_rad  (±1)
   double angle_offset_rad = 0.0;
   double torque_limit_nm = std::numeric_limits<double>::infinity();
   double angle_min_rad = -std::numeric_limits<double>::infinity();  ///< on θ
@@ -57,10 +57,10 @@ enum class Side { left, right, center };
 
 struct Foot {
   std::string name;
-  std::size_t link = 0;        ///< index into links
-  std::size_t inner_cell = 0;  ///< index into load_cells (toward the other foot / toe T)
-  std::size_t outer_cell = 0;  ///< index into load_cells (heel H)
-  std::size_t ankle_joint = 0; ///< index into joints: the joint attaching this foot
+  std::size_t link = 0;         ///< index into links
+  std::size_t inner_cell = 0;   ///< index into load_cells (toward the other foot / toe T)
+  std::size_t outer_cell = 0;   ///< index into load_cells (heel H)
+  std::size_t ankle_joint = 0;  ///< index into joints: the joint attaching this foot
   Side side = Side::center;
 };
 

@@ -53,12 +53,12 @@ struct zmpctl_plugin_type_size {
 
 /// What must match between host and plugin (filled by zmpctl::plugin_abi_info()).
 struct zmpctl_plugin_abi_info {
-  std::uint32_t info_size;       ///< sizeof(zmpctl_plugin_abi_info) as compiled
-  std::uint32_t sdk_major;       ///< zmpctl::kSdkVersionMajor: must equal the host's
-  std::uint32_t sdk_minor;       ///< zmpctl::kSdkVersionMinor: must not exceed the host's
-  const char* interface_hash;    ///< zmpctl::kSdkInterfaceHash: must equal the host's
-  const char* abi_tag;           ///< compiler and C++ library ABI: must equal the host's
-  std::uint32_t type_count;      ///< entries in @c types
+  std::uint32_t info_size;               ///< sizeof(zmpctl_plugin_abi_info) as compiled
+  std::uint32_t sdk_major;               ///< zmpctl::kSdkVersionMajor: must equal the host's
+  std::uint32_t sdk_minor;               ///< zmpctl::kSdkVersionMinor: must not exceed the host's
+  const char* interface_hash;            ///< zmpctl::kSdkInterfaceHash: must equal the host's
+  const char* abi_tag;                   ///< compiler and C++ library ABI: must equal the host's
+  std::uint32_t type_count;              ///< entries in @c types
   const zmpctl_plugin_type_size* types;  ///< every crossing type, same order in host and plugin
 };
 
@@ -89,27 +89,28 @@ inline constexpr const char* kPluginAbiTag =
     "unknown C++ library"
 #endif
 #if defined(__GXX_ABI_VERSION)
-    " itanium " ZMPCTL_DETAIL_STR(__GXX_ABI_VERSION)
+        " itanium " ZMPCTL_DETAIL_STR(__GXX_ABI_VERSION)
 #endif
 #if defined(_GLIBCXX_DEBUG)
-    " debug-containers"
+            " debug-containers"
 #endif
 #if defined(__x86_64__)
-    " x86_64"
+            " x86_64"
 #elif defined(__aarch64__)
-    " aarch64"
+        " aarch64"
 #endif
     ;
 
-#define ZMPCTL_DETAIL_TYPE(T) zmpctl_plugin_type_size{#T, sizeof(T), alignof(T)}
+#define ZMPCTL_DETAIL_TYPE(T) \
+  zmpctl_plugin_type_size { #T, sizeof(T), alignof(T) }
 /// Every type that crosses the boundary by value or by reference, in a fixed order.
 inline constexpr zmpctl_plugin_type_size kPluginCrossingTypes[] = {
-    ZMPCTL_DETAIL_TYPE(RobotModel),   ZMPCTL_DETAIL_TYPE(Environment),   ZMPCTL_DETAIL_TYPE(SetupContext),
-    ZMPCTL_DETAIL_TYPE(SensorFrame),  ZMPCTL_DETAIL_TYPE(State),         ZMPCTL_DETAIL_TYPE(RefSample),
-    ZMPCTL_DETAIL_TYPE(JointTorques), ZMPCTL_DETAIL_TYPE(ActuatorCommand), ZMPCTL_DETAIL_TYPE(ContactRequest),
-    ZMPCTL_DETAIL_TYPE(InitialState), ZMPCTL_DETAIL_TYPE(LinkPoses),     ZMPCTL_DETAIL_TYPE(BackendInfo),
-    ZMPCTL_DETAIL_TYPE(Status),       ZMPCTL_DETAIL_TYPE(ConfigIssue),   ZMPCTL_DETAIL_TYPE(ControlLaw),
-    ZMPCTL_DETAIL_TYPE(StateEstimator), ZMPCTL_DETAIL_TYPE(Interpolator), ZMPCTL_DETAIL_TYPE(Backend),
+    ZMPCTL_DETAIL_TYPE(RobotModel),     ZMPCTL_DETAIL_TYPE(Environment),     ZMPCTL_DETAIL_TYPE(SetupContext),
+    ZMPCTL_DETAIL_TYPE(SensorFrame),    ZMPCTL_DETAIL_TYPE(State),           ZMPCTL_DETAIL_TYPE(RefSample),
+    ZMPCTL_DETAIL_TYPE(JointTorques),   ZMPCTL_DETAIL_TYPE(ActuatorCommand), ZMPCTL_DETAIL_TYPE(ContactRequest),
+    ZMPCTL_DETAIL_TYPE(InitialState),   ZMPCTL_DETAIL_TYPE(LinkPoses),       ZMPCTL_DETAIL_TYPE(BackendInfo),
+    ZMPCTL_DETAIL_TYPE(Status),         ZMPCTL_DETAIL_TYPE(ConfigIssue),     ZMPCTL_DETAIL_TYPE(ControlLaw),
+    ZMPCTL_DETAIL_TYPE(StateEstimator), ZMPCTL_DETAIL_TYPE(Interpolator),    ZMPCTL_DETAIL_TYPE(Backend),
 };
 #undef ZMPCTL_DETAIL_TYPE
 
@@ -148,39 +149,34 @@ constexpr bool kind_matches_build() {
 
 /// Define the five ABI symbols for @p Type implementing @p Interface, with the ABI info
 /// @p abi_expr (tests use this to build deliberately mismatched plugins).
-#define ZMPCTL_PLUGIN_WITH_ABI(Interface, Type, descriptor_expr, abi_expr)                   \
-  static_assert(::zmpctl::detail::kind_matches_build<Interface>(),                            \
-                "zmpctl_add_plugin(... KIND ...) names another kind than the interface "      \
-                "ZMPCTL_PLUGIN implements");                                                  \
-  ZMPCTL_PLUGIN_EXPORT std::uint32_t zmpctl_plugin_abi_version(void) {                         \
-    return ::zmpctl::kPluginAbiVersion;                                                        \
-  }                                                                                            \
-  ZMPCTL_PLUGIN_EXPORT const zmpctl_plugin_abi_info* zmpctl_plugin_abi(void) {                \
-    static const zmpctl_plugin_abi_info info = abi_expr;                                       \
-    return &info;                                                                              \
-  }                                                                                            \
-  ZMPCTL_PLUGIN_EXPORT const zmpctl_plugin_descriptor* zmpctl_plugin_describe(void) {          \
-    static const zmpctl_plugin_descriptor d = descriptor_expr;                                 \
-    return &d;                                                                                 \
-  }                                                                                            \
-  ZMPCTL_PLUGIN_EXPORT void* zmpctl_plugin_create(const char* params_json, char* error,       \
-                                                  std::size_t error_size) {                    \
-    try {                                                                                      \
-      Interface* object = new Type(nlohmann::json::parse(params_json));                        \
-      return static_cast<void*>(object);                                                       \
-    } catch (const std::exception& e) {                                                        \
-      if (error && error_size > 0) {                                                           \
-        std::strncpy(error, e.what(), error_size - 1);                                         \
-        error[error_size - 1] = '\0';                                                          \
-      }                                                                                        \
-    } catch (...) {                                                                            \
-      if (error && error_size > 0) std::strncpy(error, "unknown exception", error_size - 1);   \
-    }                                                                                          \
-    return nullptr;                                                                            \
-  }                                                                                            \
-  ZMPCTL_PLUGIN_EXPORT void zmpctl_plugin_destroy(void* object) {                              \
-    delete static_cast<Interface*>(object);                                                    \
-  }
+#define ZMPCTL_PLUGIN_WITH_ABI(Interface, Type, descriptor_expr, abi_expr)                                        \
+  static_assert(::zmpctl::detail::kind_matches_build<Interface>(),                                                \
+                "zmpctl_add_plugin(... KIND ...) names another kind than the interface "                          \
+                "ZMPCTL_PLUGIN implements");                                                                      \
+  ZMPCTL_PLUGIN_EXPORT std::uint32_t zmpctl_plugin_abi_version(void) { return ::zmpctl::kPluginAbiVersion; }      \
+  ZMPCTL_PLUGIN_EXPORT const zmpctl_plugin_abi_info* zmpctl_plugin_abi(void) {                                    \
+    static const zmpctl_plugin_abi_info info = abi_expr;                                                          \
+    return &info;                                                                                                 \
+  }                                                                                                               \
+  ZMPCTL_PLUGIN_EXPORT const zmpctl_plugin_descriptor* zmpctl_plugin_describe(void) {                             \
+    static const zmpctl_plugin_descriptor d = descriptor_expr;                                                    \
+    return &d;                                                                                                    \
+  }                                                                                                               \
+  ZMPCTL_PLUGIN_EXPORT void* zmpctl_plugin_create(const char* params_json, char* error, std::size_t error_size) { \
+    try {                                                                                                         \
+      Interface* object = new Type(nlohmann::json::parse(params_json));                                           \
+      return static_cast<void*>(object);                                                                          \
+    } catch (const std::exception& e) {                                                                           \
+      if (error && error_size > 0) {                                                                              \
+        std::strncpy(error, e.what(), error_size - 1);                                                            \
+        error[error_size - 1] = '\0';                                                                             \
+      }                                                                                                           \
+    } catch (...) {                                                                                               \
+      if (error && error_size > 0) std::strncpy(error, "unknown exception", error_size - 1);                      \
+    }                                                                                                             \
+    return nullptr;                                                                                               \
+  }                                                                                                               \
+  ZMPCTL_PLUGIN_EXPORT void zmpctl_plugin_destroy(void* object) { delete static_cast<Interface*>(object); }
 
 /// Define the five ABI symbols for @p Type implementing @p Interface.
 #define ZMPCTL_PLUGIN(Interface, Type, descriptor_expr) \

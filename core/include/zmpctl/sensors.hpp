@@ -10,12 +10,12 @@
 namespace zmpctl {
 
 struct SensorFrame {
-  double t_s = 0.0;                               ///< backend time of the measurement
-  std::uint64_t sequence = 0;                     ///< frame counter (robot: wire sequence)
-  std::array<double, kMaxJoints> theta_rad{};     ///< θ_i, index = model joint index
+  double t_s = 0.0;                            ///< backend time of the measurement
+  std::uint64_t sequence = 0;                  ///< frame counter (robot: wire sequence)
+  std::array<double, kMaxJoints> theta_rad{};  ///< θ_i, index = model joint index
   std::array<double, kMaxJoints> theta_dot_radps{};
-  std::array<double, kMaxCells> cell_force_n{};   ///< normal (y) force, index = model cell index
-  std::uint32_t status = 0;                       ///< bit set of SensorFlag
+  std::array<double, kMaxCells> cell_force_n{};  ///< normal (y) force, index = model cell index
+  std::uint32_t status = 0;                      ///< bit set of SensorFlag
 };
 
 enum SensorFlag : std::uint32_t {

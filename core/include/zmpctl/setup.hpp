@@ -27,9 +27,12 @@ enum class Stage : std::uint8_t { created, configured, started };
 /// Name of a stage, for messages (static storage).
 constexpr const char* to_string(Stage s) noexcept {
   switch (s) {
-    case Stage::created: return "created";
-    case Stage::configured: return "configured";
-    case Stage::started: return "started";
+    case Stage::created:
+      return "created";
+    case Stage::configured:
+      return "configured";
+    case Stage::started:
+      return "started";
   }
   return "?";
 }

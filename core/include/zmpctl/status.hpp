@@ -6,18 +6,16 @@
 
 namespace zmpctl {
 
-enum class [[nodiscard]] Status : std::uint8_t {
-  ok = 0,
-  not_finite,      ///< a NaN or infinity reached a signal
-  runaway,         ///< a signal left its plausible range (simulation blow-up)
-  engine_error,    ///< the physics engine reported an error
-  sensor_fault,    ///< a sensor is missing or implausible
-  no_contact,      ///< no load on any cell: CoP undefined this tick
-  limit_clamped,   ///< a command was clamped to its limit (informational)
-  timeout,         ///< a deadline or watchdog expired
-  not_configured,  ///< called out of lifecycle order
-  kCount
-};
+enum class [[nodiscard]] Status : std::uint8_t{ok = 0,
+                                               not_finite,  ///< a NaN or infinity reached a signal
+                                               runaway,     ///< a signal left its plausible range (simulation blow-up)
+                                               engine_error,    ///< the physics engine reported an error
+                                               sensor_fault,    ///< a sensor is missing or implausible
+                                               no_contact,      ///< no load on any cell: CoP undefined this tick
+                                               limit_clamped,   ///< a command was clamped to its limit (informational)
+                                               timeout,         ///< a deadline or watchdog expired
+                                               not_configured,  ///< called out of lifecycle order
+                                               kCount};
 
 /// Short stable name of a status, for reports (static storage, no allocation).
 const char* to_string(Status s) noexcept;

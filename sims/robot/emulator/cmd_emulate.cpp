@@ -38,17 +38,19 @@ int cmd_emulate(const EmulateOptions& o) {
     if (eo.listen.empty()) {
       // Default: the address the scenario's robot backend talks to.
       const auto& r = scenario->resolved;
-      eo.listen = r.contains("backends") && r["backends"].contains("robot") && r["backends"]["robot"].contains("address")
-                      ? r["backends"]["robot"]["address"].get<std::string>()
-                      : "127.0.0.1:47001";
+      eo.listen =
+          r.contains("backends") && r["backends"].contains("robot") && r["backends"]["robot"].contains("address")
+              ? r["backends"]["robot"]["address"].get<std::string>()
+              : "127.0.0.1:47001";
     }
     registry = std::make_unique<PluginRegistry>();
     emulator = std::make_unique<Emulator>(*scenario, *registry, eo);
     std::cout << "zmpctl emulate: robot \"" << scenario->robot.name() << "\" on " << scenario->backend.plugin
-              << ", listening on " << wire::to_string(wire::parse_endpoint(eo.listen).address).substr(
-                     0, wire::to_string(wire::parse_endpoint(eo.listen).address).rfind(':'))
-              << ":" << emulator->port() << ", a sensor frame every " << scenario->run.control_period_s * 1e3
-              << " ms" << std::endl;
+              << ", listening on "
+              << wire::to_string(wire::parse_endpoint(eo.listen).address)
+                     .substr(0, wire::to_string(wire::parse_endpoint(eo.listen).address).rfind(':'))
+              << ":" << emulator->port() << ", a sensor frame every " << scenario->run.control_period_s * 1e3 << " ms"
+              << std::endl;
   } catch (const std::exception& e) {
     return report_setup_error(e);
   }
@@ -57,15 +59,15 @@ int cmd_emulate(const EmulateOptions& o) {
   emulator->run(&Runner::stop_flag());
   if (locked) ::munlockall();
   const EmulatorStats s = emulator->stats();
-  std::cout << "zmpctl emulate: " << (s.t_died_s >= 0 ? "died (--die-after-s) at robot time " : "stopped at robot time ")
-            << s.t_s << " s; " << s.periods << " periods, " << s.frames_sent << " frames sent (" << s.frames_dropped
-            << " dropped, " << s.frames_corrupted << " corrupted, " << s.frames_duplicated << " duplicated, "
-            << s.frames_delayed << " delayed), " << s.commands_received << " commands received ("
-            << s.commands_by_mode[1] << " torque, " << s.commands_by_mode[2] << " safe), " << s.commands_rejected
-            << " rejected, " << s.late_wakeups << " late wake-ups (longest " << s.max_wake_latency_s * 1e3 << " ms"
+  std::cout << "zmpctl emulate: "
+            << (s.t_died_s >= 0 ? "died (--die-after-s) at robot time " : "stopped at robot time ") << s.t_s << " s; "
+            << s.periods << " periods, " << s.frames_sent << " frames sent (" << s.frames_dropped << " dropped, "
+            << s.frames_corrupted << " corrupted, " << s.frames_duplicated << " duplicated, " << s.frames_delayed
+            << " delayed), " << s.commands_received << " commands received (" << s.commands_by_mode[1] << " torque, "
+            << s.commands_by_mode[2] << " safe), " << s.commands_rejected << " rejected, " << s.late_wakeups
+            << " late wake-ups (longest " << s.max_wake_latency_s * 1e3 << " ms"
             << (s.realtime ? ", SCHED_FIFO" : ", normal scheduling") << (locked ? ", memory locked)" : ")")
-            << (s.sim_fault ? "; the simulator faulted" : "")
-            << std::endl;
+            << (s.sim_fault ? "; the simulator faulted" : "") << std::endl;
   return kExitOk;
 }
 
@@ -81,7 +83,8 @@ Subcommand add_emulate(CLI::App& app) {
   command_timeout_ms = emu->emulator.command_timeout_s * 1e3;
   auto* cli = app.add_subcommand("emulate", "play the robot's I/O computer over UDP, backed by a simulator");
   cli->add_option("config", emu->config, "scenario file")->required();
-  cli->add_option("--listen", emu->emulator.listen, "HOST:PORT to listen on (default: backends.robot.address; port 0: any)");
+  cli->add_option("--listen", emu->emulator.listen,
+                  "HOST:PORT to listen on (default: backends.robot.address; port 0: any)");
   cli->add_option("--backend", emu->backend, "the simulator (default: the scenario's backend, e.g. ode)");
   cli->add_option("--set", emu->set, "override a value: KEY=VALUE")->take_all();
   cli->add_option("--drop", emu->emulator.drop, "probability that a sensor frame is lost, e.g. 0.05");
@@ -91,19 +94,22 @@ Subcommand add_emulate(CLI::App& app) {
   cli->add_option("--duplicate", emu->emulator.duplicate, "probability that a sensor frame is sent twice");
   cli->add_option("--die-after-s", emu->emulator.die_after_s, "the I/O computer dies at this robot time in s");
   cli->add_option("--seed", emu->emulator.seed, "seed of the fault draws (same seed: same frames hit)");
-  cli->add_option("--encoder-counts", emu->emulator.encoder_counts_per_rev, "encoder counts per revolution (0: no quantisation)");
+  cli->add_option("--encoder-counts", emu->emulator.encoder_counts_per_rev,
+                  "encoder counts per revolution (0: no quantisation)");
   cli->add_option("--cell-noise-n", emu->emulator.cell_noise_n, "load-cell noise sigma in N");
   cli->add_option("--dead-cell", emu->emulator.dead_cells, "a load cell that reads raw 0 (repeatable)");
   cli->add_option("--command-timeout-ms", command_timeout_ms, "no valid command this long: zero torque");
-  cli->add_option("--rt-priority", emu->emulator.realtime_priority, "SCHED_FIFO priority when permitted (0: normal scheduling)");
+  cli->add_option("--rt-priority", emu->emulator.realtime_priority,
+                  "SCHED_FIFO priority when permitted (0: normal scheduling)");
   return Subcommand{cli, [emu, delays, cli] {
-    emu->emulator.delay_s = (*delays)[0] * 1e-3;
-    emu->emulator.jitter_s = (*delays)[1] * 1e-3;
-    emu->emulator.command_timeout_s = (*delays)[2] * 1e-3;
-    // Given but not > 0: let the option check report it (negative means "never" only by default).
-    if (cli->count("--die-after-s") > 0 && !(emu->emulator.die_after_s > 0.0)) emu->emulator.die_after_s = 0.0;
-    return cmd_emulate(*emu);
-  }};
+                      emu->emulator.delay_s = (*delays)[0] * 1e-3;
+                      emu->emulator.jitter_s = (*delays)[1] * 1e-3;
+                      emu->emulator.command_timeout_s = (*delays)[2] * 1e-3;
+                      // Given but not > 0: let the option check report it (negative means "never" only by default).
+                      if (cli->count("--die-after-s") > 0 && !(emu->emulator.die_after_s > 0.0))
+                        emu->emulator.die_after_s = 0.0;
+                      return cmd_emulate(*emu);
+                    }};
 }
 
 }  // namespace zmpctl::app

@@ -69,7 +69,8 @@ void validate_emulator_options(const EmulatorOptions& o, const RobotModel& model
   if (!(o.command_timeout_s > 0.0))
     issues.add(option_issue("--command-timeout-ms", "out of range", "a time > 0", std::to_string(o.command_timeout_s)));
   if (o.die_after_s == 0.0 || !std::isfinite(o.die_after_s))
-    issues.add(option_issue("--die-after-s", "out of range", "a time > 0 in s (robot time)", std::to_string(o.die_after_s)));
+    issues.add(
+        option_issue("--die-after-s", "out of range", "a time > 0 in s (robot time)", std::to_string(o.die_after_s)));
   for (const auto& c : o.dead_cells)
     if (model.cell_index(c) == RobotModel::npos) {
       const std::string near = did_you_mean(c, model.cell_names());
@@ -136,7 +137,8 @@ struct Emulator::Impl {
       if (n <= 0) return;
       wire::CommandMessage c;
       if (static_cast<std::size_t>(n) > rx.size() ||
-          wire::decode(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(n)), c) != wire::DecodeError::ok ||
+          wire::decode(std::span<const std::uint8_t>(rx.data(), static_cast<std::size_t>(n)), c) !=
+              wire::DecodeError::ok ||
           c.joints != nj) {
         ++st.commands_rejected;
         continue;
@@ -144,7 +146,8 @@ struct Emulator::Impl {
       ++st.commands_received;
       ++st.commands_by_mode[static_cast<std::size_t>(c.mode)];
       if (c.mode == wire::CommandMode::torque) {
-        for (std::size_t j = 0; j < nj; ++j) st.max_abs_torque_nm[j] = std::max(st.max_abs_torque_nm[j], std::abs(c.torque_nm[j]));
+        for (std::size_t j = 0; j < nj; ++j)
+          st.max_abs_torque_nm[j] = std::max(st.max_abs_torque_nm[j], std::abs(c.torque_nm[j]));
         if (!enabled) st.t_enabled_s = st.t_s;
         enabled = true;
       }
@@ -211,7 +214,8 @@ struct Emulator::Impl {
       m.velocity_radps[j] = direction[j] * frame.theta_dot_radps[j];
     }
     for (std::size_t k = 0; k < nc; ++k) {
-      const double noise = options.cell_noise_n > 0.0 ? options.cell_noise_n * gaussian(options.seed, m.sequence, 10 + 2 * k) : 0.0;
+      const double noise =
+          options.cell_noise_n > 0.0 ? options.cell_noise_n * gaussian(options.seed, m.sequence, 10 + 2 * k) : 0.0;
       m.cell_raw[k] = dead[k] ? 0.0 : (frame.cell_force_n[k] + noise) / scale[k] + cell_zero[k];
     }
     return wire::encode(m, tx);
@@ -343,7 +347,8 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
   m.nj = model.joints().size();
   m.nc = model.load_cells().size();
 
-  m.sim = registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, sc.file, sc.backend.pointer, sc.backend.pointer);
+  m.sim = registry.create_at<Backend>(sc.backend.plugin, sc.backend.params, sc.file, sc.backend.pointer,
+                                      sc.backend.pointer);
   if (m.sim->realtime())
     throw ConfigError(option_issue("--backend", "the emulator needs a simulator backend", "a simulator such as ode",
                                    "\"" + sc.backend.plugin + "\" (a real-time backend)",
@@ -354,8 +359,9 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
   m.period_s = sc.run.control_period_s;
   m.substeps = physics_substeps(m.period_s, m.physics_s);
   if (m.substeps == 0)
-    throw ConfigError(ConfigIssue{sc.file, "/run/control_period_s", "control period is not an integer multiple of the physics step",
-                                  "a multiple of " + std::to_string(m.physics_s) + " s", std::to_string(m.period_s), ""});
+    throw ConfigError(
+        ConfigIssue{sc.file, "/run/control_period_s", "control period is not an integer multiple of the physics step",
+                    "a multiple of " + std::to_string(m.physics_s) + " s", std::to_string(m.period_s), ""});
 
   // The initial posture, as the runner computes it (as written, or balanced from the environment).
   IssueList posture_issues;

@@ -18,15 +18,24 @@ namespace zmpctl::wire {
 
 const char* to_string(DecodeError e) noexcept {
   switch (e) {
-    case DecodeError::ok: return "ok";
-    case DecodeError::too_short: return "too_short";
-    case DecodeError::bad_magic: return "bad_magic";
-    case DecodeError::bad_version: return "bad_version";
-    case DecodeError::bad_counts: return "bad_counts";
-    case DecodeError::bad_length: return "bad_length";
-    case DecodeError::bad_crc: return "bad_crc";
-    case DecodeError::bad_mode: return "bad_mode";
-    case DecodeError::kCount: break;
+    case DecodeError::ok:
+      return "ok";
+    case DecodeError::too_short:
+      return "too_short";
+    case DecodeError::bad_magic:
+      return "bad_magic";
+    case DecodeError::bad_version:
+      return "bad_version";
+    case DecodeError::bad_counts:
+      return "bad_counts";
+    case DecodeError::bad_length:
+      return "bad_length";
+    case DecodeError::bad_crc:
+      return "bad_crc";
+    case DecodeError::bad_mode:
+      return "bad_mode";
+    case DecodeError::kCount:
+      break;
   }
   return "unknown";
 }
@@ -48,9 +57,7 @@ void put_u64(std::uint8_t* p, std::uint64_t v) noexcept {
   for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 void put_f64(std::uint8_t* p, double v) noexcept { put_u64(p, std::bit_cast<std::uint64_t>(v)); }
-std::uint16_t get_u16(const std::uint8_t* p) noexcept {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+std::uint16_t get_u16(const std::uint8_t* p) noexcept { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 std::uint32_t get_u32(const std::uint8_t* p) noexcept {
   std::uint32_t v = 0;
   for (int i = 3; i >= 0; --i) v = (v << 8) | p[i];
@@ -241,8 +248,8 @@ long UdpSocket::receive(std::span<std::uint8_t> buffer, sockaddr_in& from) noexc
   if (fd_ < 0) return -1;
   socklen_t n = sizeof from;
   for (;;) {
-    const ssize_t r = ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&from), &n);
+    const ssize_t r =
+        ::recvfrom(fd_, buffer.data(), buffer.size(), MSG_DONTWAIT | MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &n);
     if (r >= 0) return static_cast<long>(r);
     if (errno == EINTR) continue;
     // ECONNREFUSED: an ICMP "port unreachable" for an earlier send (peer not up yet).

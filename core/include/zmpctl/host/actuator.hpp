@@ -13,8 +13,8 @@ namespace zmpctl {
 enum class SafeMode { zero_torque, damping };
 
 struct ActuatorLimits {
-  std::array<double, kMaxJoints> torque_limit_nm{};      ///< |τ| ≤ limit (from model, may be lowered)
-  std::array<double, kMaxJoints> rate_limit_nmps{};      ///< |dτ/dt| ≤ limit (inf = none)
+  std::array<double, kMaxJoints> torque_limit_nm{};  ///< |τ| ≤ limit (from model, may be lowered)
+  std::array<double, kMaxJoints> rate_limit_nmps{};  ///< |dτ/dt| ≤ limit (inf = none)
   SafeMode safe_mode = SafeMode::damping;
   double safe_damping_nms = 0.5;  ///< τ = −d·θ' in safe mode with damping
 };

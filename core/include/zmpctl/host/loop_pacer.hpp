@@ -46,9 +46,9 @@ class LoopPacer {
   LoopStats stats_;
   Recorder log_;  // loop.csv
   RealtimeSetup realtime_{};
-  std::int64_t wake_ns_ = 0;       // this tick's wake-up (paced) or start (not paced)
+  std::int64_t wake_ns_ = 0;  // this tick's wake-up (paced) or start (not paced)
   std::int64_t prev_wake_ns_ = 0;
-  std::int64_t deadline_ns_ = 0;   // the next absolute deadline (paced)
+  std::int64_t deadline_ns_ = 0;  // the next absolute deadline (paced)
 };
 
 }  // namespace zmpctl

@@ -42,8 +42,7 @@ class PhaseMachine {
   void start(const State& state) noexcept;
   /// Evaluate exits (the first true guard wins), then run the current phase's laws.
   /// @p previous: the torques applied last tick (for bumpless entry). No allocation.
-  Status step(const State& state, const JointTorques& previous, JointTorques& out,
-              ContactRequest& contacts) noexcept;
+  Status step(const State& state, const JointTorques& previous, JointTorques& out, ContactRequest& contacts) noexcept;
 
   bool ended() const noexcept { return current_ == kEnd; }
   std::uint32_t current() const noexcept { return current_; }

@@ -40,7 +40,8 @@ template <class T>
 using PluginPtr = std::unique_ptr<T, PluginDeleter>;
 
 /// Kind string that each interface is created as.
-template <class T> struct PluginKind;
+template <class T>
+struct PluginKind;
 
 class Backend;
 /// What the host checks of an object right after creating it (throws PluginError): a backend's
@@ -70,14 +71,14 @@ class PluginRegistry {
 
   /// The plugin of @p kind named @p name; throws ConfigError (with did-you-mean) naming
   /// @p file / @p pointer if there is none.
-  const PluginInfo& find(const std::string& kind, const std::string& name,
-                         const std::string& file, const std::string& pointer) const;
+  const PluginInfo& find(const std::string& kind, const std::string& name, const std::string& file,
+                         const std::string& pointer) const;
 
   /// Validate @p params against the plugin's schema (all issues, with JSON pointers under
   /// @p pointer) and return them with the schema's defaults filled in (fill_defaults). The
   /// schema is the only place a parameter's default is written: plugins read every key.
-  static nlohmann::json validate_params(const PluginInfo& info, const nlohmann::json& params,
-                                        const std::string& file, const std::string& pointer);
+  static nlohmann::json validate_params(const PluginInfo& info, const nlohmann::json& params, const std::string& file,
+                                        const std::string& pointer);
   /// Same, with the issues under @p params_pointer itself (where the parameter object is
   /// written, e.g. "/backends/ode": a backend's block is its parameters, no "params" key).
   static nlohmann::json validate_params_at(const PluginInfo& info, const nlohmann::json& params,
@@ -90,8 +91,8 @@ class PluginRegistry {
   /// Validate and create. Throws ConfigError for invalid parameters and PluginError when
   /// the plugin's constructor fails (its message is included).
   template <class T>
-  PluginPtr<T> create(const std::string& name, const nlohmann::json& params,
-                      const std::string& file, const std::string& pointer) const {
+  PluginPtr<T> create(const std::string& name, const nlohmann::json& params, const std::string& file,
+                      const std::string& pointer) const {
     const PluginInfo& info = find(PluginKind<T>::value, name, file, pointer);
     PluginDeleter deleter;
     void* raw = create_raw(info, params, file, pointer, deleter);
@@ -112,13 +113,11 @@ class PluginRegistry {
   }
 
   /// Create from an explicit file (used by tests and by --plugin FILE).
-  static void* create_raw(const PluginInfo& info, const nlohmann::json& params,
-                          const std::string& file, const std::string& pointer,
-                          PluginDeleter& deleter);
+  static void* create_raw(const PluginInfo& info, const nlohmann::json& params, const std::string& file,
+                          const std::string& pointer, PluginDeleter& deleter);
   /// Same, parameters at @p params_pointer (see create_at).
-  static void* create_raw_at(const PluginInfo& info, const nlohmann::json& params,
-                             const std::string& file, const std::string& params_pointer,
-                             PluginDeleter& deleter);
+  static void* create_raw_at(const PluginInfo& info, const nlohmann::json& params, const std::string& file,
+                             const std::string& params_pointer, PluginDeleter& deleter);
 
  private:
   std::vector<std::filesystem::path> dirs_;
@@ -129,9 +128,21 @@ class PluginRegistry {
 class StateEstimator;
 class ControlLaw;
 class Interpolator;
-template <> struct PluginKind<Backend> { static constexpr const char* value = "backend"; };
-template <> struct PluginKind<StateEstimator> { static constexpr const char* value = "estimator"; };
-template <> struct PluginKind<ControlLaw> { static constexpr const char* value = "law"; };
-template <> struct PluginKind<Interpolator> { static constexpr const char* value = "interpolator"; };
+template <>
+struct PluginKind<Backend> {
+  static constexpr const char* value = "backend";
+};
+template <>
+struct PluginKind<StateEstimator> {
+  static constexpr const char* value = "estimator";
+};
+template <>
+struct PluginKind<ControlLaw> {
+  static constexpr const char* value = "law";
+};
+template <>
+struct PluginKind<Interpolator> {
+  static constexpr const char* value = "interpolator";
+};
 
 }  // namespace zmpctl

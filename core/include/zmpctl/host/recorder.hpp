@@ -88,8 +88,8 @@ class Recorder {
   int fd_ = -1;
   std::string path_;
   double flush_period_s_ = 0.01;
-  std::vector<char> buffer_;      // the writer's batch of whole lines
-  std::string error_;             // first write error (writer thread; read after join)
+  std::vector<char> buffer_;  // the writer's batch of whole lines
+  std::string error_;         // first write error (writer thread; read after join)
 };
 
 }  // namespace zmpctl

@@ -21,8 +21,8 @@ namespace zmpctl {
 /// The columns of log.csv: t, phase, support, cop, cop_ref, phi, com_x, force_total, then
 /// q.<joint>, qd.<joint>, tau.<joint> for every joint and f.<cell> for every load cell.
 struct LogSchema {
-  static constexpr std::size_t kT = 0, kPhase = 1, kSupport = 2, kCop = 3, kCopRef = 4, kPhi = 5, kComX = 6,
-                               kForce = 7, kFirstJoint = 8;
+  static constexpr std::size_t kT = 0, kPhase = 1, kSupport = 2, kCop = 3, kCopRef = 4, kPhi = 5, kComX = 6, kForce = 7,
+                               kFirstJoint = 8;
   std::size_t joints = 0, cells = 0;
 
   explicit LogSchema(const RobotModel& model) : joints(model.joints().size()), cells(model.load_cells().size()) {}
@@ -51,11 +51,11 @@ InitialState initial_posture(const Scenario& scenario, IssueList& issues);
 
 /// The plugins of a run, created through the registry and configured.
 struct RunPlugins {
-  PluginPtr<Backend> backend;       ///< loaded (configured), not activated
+  PluginPtr<Backend> backend;  ///< loaded (configured), not activated
   PluginPtr<StateEstimator> estimator;
   std::unique_ptr<PhaseMachine> phases;
-  std::vector<PluginInfo> used;     ///< for summary.json
-  std::size_t substeps = 1;         ///< physics steps per control period (simulators)
+  std::vector<PluginInfo> used;  ///< for summary.json
+  std::size_t substeps = 1;      ///< physics steps per control period (simulators)
   double physics_step_s = 0.0;
 };
 

@@ -46,10 +46,21 @@ struct LawSpec {
 
 /// Guard expression on the state; evaluated by the phase machine every tick.
 struct GuardSpec {
-  enum class Kind { after, above, below, touchdown, liftoff, reference_done, entered, all, any, never } kind = Kind::never;
-  double value = 0.0;           ///< seconds (after), threshold (above/below), count (entered)
-  double min_height_m = 0.0;    ///< touchdown: armed only once the foot rose above this
-  std::string signal;           ///< above/below: signal; touchdown/liftoff: foot; reference_done: "law.channel"; entered: phase
+  enum class Kind {
+    after,
+    above,
+    below,
+    touchdown,
+    liftoff,
+    reference_done,
+    entered,
+    all,
+    any,
+    never
+  } kind = Kind::never;
+  double value = 0.0;         ///< seconds (after), threshold (above/below), count (entered)
+  double min_height_m = 0.0;  ///< touchdown: armed only once the foot rose above this
+  std::string signal;  ///< above/below: signal; touchdown/liftoff: foot; reference_done: "law.channel"; entered: phase
   std::vector<GuardSpec> children;  ///< all/any
   std::string pointer;
 };
@@ -71,7 +82,7 @@ struct PhaseSpec {
 };
 
 struct InitialSpec {
-  std::string base_link;                         ///< link resting at its reference placement
+  std::string base_link;                           ///< link resting at its reference placement
   std::map<std::string, double> joint_angles_rad;  ///< θ per joint (missing: 0); the guess if balanced
   /// Solve the posture from the environment: every foot flat at its reference placement,
   /// at rest, static CoP at cop_m (docs/model.md §3.3: φ = α, P = 0 on any slope).
@@ -81,8 +92,8 @@ struct InitialSpec {
 };
 
 struct FallSpec {
-  double max_abs_phi_rad = 1.2;   ///< |φ| beyond this is a fall
-  double max_unloaded_s = 0.25;   ///< no load on any cell for longer than this is a fall
+  double max_abs_phi_rad = 1.2;          ///< |φ| beyond this is a fall
+  double max_unloaded_s = 0.25;          ///< no load on any cell for longer than this is a fall
   double max_joint_speed_radps = 200.0;  ///< beyond this the simulation is a runaway
 };
 
@@ -105,8 +116,8 @@ struct RunSpec {
 };
 
 struct Scenario {
-  std::string file;                 ///< the scenario file ("" for inline JSON)
-  nlohmann::json resolved;          ///< after --set, with the robot inlined: config.resolved.json
+  std::string file;                    ///< the scenario file ("" for inline JSON)
+  nlohmann::json resolved;             ///< after --set, with the robot inlined: config.resolved.json
   std::vector<std::string> overrides;  ///< the --set K=V arguments applied
   RobotModel robot;
   Environment environment;

@@ -39,18 +39,18 @@ struct AnalyzeOptions {
 /// Data behind a phase's figures.
 struct PhaseFigures {
   std::string phase;
-  std::string gain_name;                      ///< swept gain, e.g. "kp"
+  std::string gain_name;  ///< swept gain, e.g. "kp"
   double gain_nominal = 0.0;
-  std::vector<std::array<double, 3>> locus;   ///< gain, Re, Im
+  std::vector<std::array<double, 3>> locus;  ///< gain, Re, Im
   std::vector<std::array<double, 2>> nominal_poles;
-  std::string signal, signal_unit;            ///< response signal, e.g. "theta.ankle" [rad]
+  std::string signal, signal_unit;              ///< response signal, e.g. "theta.ankle" [rad]
   std::vector<std::array<double, 3>> response;  ///< t, signal, reference (NaN if none)
 };
 
 struct AnalyzeResult {
-  nlohmann::json json;                 ///< analysis.json
+  nlohmann::json json;  ///< analysis.json
   std::vector<PhaseFigures> figures;
-  std::vector<std::string> set_lines;  ///< designed gains as --set lines
+  std::vector<std::string> set_lines;              ///< designed gains as --set lines
   nlohmann::json patch = nlohmann::json::array();  ///< RFC 6902 patch of the scenario
   bool design_ok = true;
 };

@@ -87,7 +87,8 @@ Eigen::MatrixXd continuous_closed_loop_scaled(const LinearBlocks& b, std::size_t
 /// [x; w; u_prev(driven)], the load cells read at tick k from the previous tick's torques.
 ClosedLoopMatrices discrete_closed_loop(const LinearBlocks& b, double period_s, const std::vector<std::size_t>& driven);
 /// ZOH discretisation of (A, B): Φ = e^{AT}, Γ = ∫ e^{As} ds B.
-void zoh(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double period_s, Eigen::MatrixXd& phi, Eigen::MatrixXd& gamma);
+void zoh(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double period_s, Eigen::MatrixXd& phi,
+         Eigen::MatrixXd& gamma);
 
 /// Loop broken at joint @p joint's actuator: L(s) = −(c (sI − A)⁻¹ b + d) (negative feedback).
 struct OpenLoop {

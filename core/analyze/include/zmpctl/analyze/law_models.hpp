@@ -27,7 +27,7 @@ struct EstimatorModel {
   std::vector<double> cell_x;
   std::vector<std::size_t> cell_foot;  ///< foot of each cell (npos: none)
   std::size_t feet = 0;
-  double velocity_filter_hz = 0.0;     ///< not modelled when > 0 (reported)
+  double velocity_filter_hz = 0.0;  ///< not modelled when > 0 (reported)
   void derive(Measurement& m) const;
 };
 

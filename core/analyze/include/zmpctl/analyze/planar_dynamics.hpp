@@ -23,16 +23,16 @@
 namespace zmpctl::analyze {
 
 struct Contacts {
-  std::size_t base_link = 0;              ///< held foot link that the kinematics start from
-  std::vector<std::size_t> held_links;    ///< further held foot links
-  std::vector<std::size_t> locked_joints; ///< joints held at their angle in theta_lock
-  Eigen::VectorXd theta_lock;             ///< angles of the locked joints (index = joint)
+  std::size_t base_link = 0;               ///< held foot link that the kinematics start from
+  std::vector<std::size_t> held_links;     ///< further held foot links
+  std::vector<std::size_t> locked_joints;  ///< joints held at their angle in theta_lock
+  Eigen::VectorXd theta_lock;              ///< angles of the locked joints (index = joint)
 };
 
 /// Result of one evaluation of the constrained dynamics at rest.
 struct Accel {
-  Eigen::VectorXd theta_ddot;                  ///< θ''
-  std::vector<double> cell_force_n;            ///< vertical load per cell (0 off the ground)
+  Eigen::VectorXd theta_ddot;        ///< θ''
+  std::vector<double> cell_force_n;  ///< vertical load per cell (0 off the ground)
   bool ok = true;
 };
 

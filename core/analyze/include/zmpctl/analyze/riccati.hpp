@@ -10,11 +10,11 @@
 namespace zmpctl::analyze {
 
 struct CareResult {
-  Eigen::MatrixXd x;       ///< the stabilising solution (symmetric)
-  Eigen::MatrixXd k;       ///< K = R⁻¹BᵀX: u = −K x
-  double residual = 0.0;   ///< ‖AᵀX + XA − XBR⁻¹BᵀX + Q‖_F / max(1, ‖Q‖_F)
+  Eigen::MatrixXd x;      ///< the stabilising solution (symmetric)
+  Eigen::MatrixXd k;      ///< K = R⁻¹BᵀX: u = −K x
+  double residual = 0.0;  ///< ‖AᵀX + XA − XBR⁻¹BᵀX + Q‖_F / max(1, ‖Q‖_F)
   int iterations = 0;
-  bool ok = false;         ///< converged, residual small and A − BK Hurwitz
+  bool ok = false;  ///< converged, residual small and A − BK Hurwitz
 };
 
 CareResult solve_care(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const Eigen::MatrixXd& q,

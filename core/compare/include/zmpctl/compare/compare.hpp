@@ -57,13 +57,13 @@ struct Difference {
 Difference difference(const Series& a, const Series& b);
 
 struct Stats {
-  std::size_t compared = 0;     ///< samples with both values finite
+  std::size_t compared = 0;  ///< samples with both values finite
   std::size_t skipped_nan = 0;
-  double rms = NAN;             ///< sqrt(mean((A − B)²)) over the compared samples
-  double max_abs = NAN;         ///< max |A − B|
-  double t_max_s = NAN;         ///< where the max is (first occurrence)
-  double scale = NAN;           ///< max(ptp(A), ptp(B), floor) over the compared samples
-  double nrms = NAN;            ///< rms / scale
+  double rms = NAN;      ///< sqrt(mean((A − B)²)) over the compared samples
+  double max_abs = NAN;  ///< max |A − B|
+  double t_max_s = NAN;  ///< where the max is (first occurrence)
+  double scale = NAN;    ///< max(ptp(A), ptp(B), floor) over the compared samples
+  double nrms = NAN;     ///< rms / scale
 };
 Stats statistics(const Difference& d, double floor);
 
@@ -134,8 +134,8 @@ std::vector<EventRow> align_events(const std::vector<std::vector<Event>>& per_so
 struct ModelDifference {
   std::string quantity;  ///< e.g. "links[body].mass_kg", "contact_points[toe].position_m.x"
   double a = NAN, b = NAN;
-  double diff = NAN;     ///< b − a (NaN if the quantity is missing on one side)
-  std::string note;      ///< e.g. "missing in B"
+  double diff = NAN;  ///< b − a (NaN if the quantity is missing on one side)
+  std::string note;   ///< e.g. "missing in B"
 };
 /// Differences beyond @p tolerance (absolute, SI) between two summary.json backend.model
 /// objects: total mass, CoM, each link's mass, inertia and CoM, each contact point's position;
@@ -179,20 +179,20 @@ struct Reference {
 /// What `compare` knows about one backend after its runs.
 struct RunData {
   std::string backend;
-  std::filesystem::path dir;           ///< DIR/<backend>
-  std::optional<LogTable> log;         ///< absent: the run produced no log
-  nlohmann::json summary;              ///< summary.json (null if absent)
-  std::string failure;                 ///< why there is no log (names run.log)
-  bool realtime = false;               ///< the robot: no self-check
-  std::filesystem::path half_dir;      ///< DIR/<backend>@half ("" if none)
-  std::optional<LogTable> half_log;    ///< the run at half the physics step
+  std::filesystem::path dir;         ///< DIR/<backend>
+  std::optional<LogTable> log;       ///< absent: the run produced no log
+  nlohmann::json summary;            ///< summary.json (null if absent)
+  std::string failure;               ///< why there is no log (names run.log)
+  bool realtime = false;             ///< the robot: no self-check
+  std::filesystem::path half_dir;    ///< DIR/<backend>@half ("" if none)
+  std::optional<LogTable> half_log;  ///< the run at half the physics step
   nlohmann::json half_summary;
   std::string half_failure;
 };
 
 struct Options {
-  double band_factor = 4.0;           ///< k of the band rule
-  std::optional<double> fail_above;   ///< --fail-above X on the normalised RMS
+  double band_factor = 4.0;          ///< k of the band rule
+  std::optional<double> fail_above;  ///< --fail-above X on the normalised RMS
 };
 
 struct PairResult {
@@ -231,16 +231,16 @@ struct SelfResult {
 
 struct Comparison {
   std::vector<std::string> signals;
-  std::vector<std::string> sources;    ///< backends (in --backends order) then "reference" if given
-  std::vector<PairResult> pairs;       ///< per signal, per pair of sources that both have it
+  std::vector<std::string> sources;           ///< backends (in --backends order) then "reference" if given
+  std::vector<PairResult> pairs;              ///< per signal, per pair of sources that both have it
   std::vector<Triangulation> triangulations;  ///< per signal, when three or more engines have a log
-  std::vector<SelfResult> self;        ///< per backend with a self-check, per signal
-  std::vector<std::string> phase_sources;  ///< runs with a log (backends and <backend>@half), for phases/supports
+  std::vector<SelfResult> self;               ///< per backend with a self-check, per signal
+  std::vector<std::string> phase_sources;     ///< runs with a log (backends and <backend>@half), for phases/supports
   std::vector<EventRow> phases, supports;
   double band_factor = 4.0;
   std::optional<double> fail_above;
-  std::vector<std::string> above;      ///< "a vs b: signal (nrms …)" exceeding fail_above
-  std::vector<std::string> notes;      ///< e.g. a backend without self-check
+  std::vector<std::string> above;  ///< "a vs b: signal (nrms …)" exceeding fail_above
+  std::vector<std::string> notes;  ///< e.g. a backend without self-check
 };
 
 Comparison analyse(const std::vector<RunData>& runs, const Reference* reference, const Options& options);
@@ -254,9 +254,9 @@ struct ReportContext {
   std::string scenario;
   std::vector<std::string> overrides;
   std::string reference_file;
-  std::size_t jobs = 1;             ///< child processes at a time (wall times include contention)
+  std::size_t jobs = 1;  ///< child processes at a time (wall times include contention)
   std::vector<Figure> figures;
-  std::string figures_note;         ///< e.g. "gnuplot not found: no figures"
+  std::string figures_note;  ///< e.g. "gnuplot not found: no figures"
 };
 
 nlohmann::json to_json(const Comparison& c, const std::vector<RunData>& runs, const ReportContext& ctx);

@@ -13,9 +13,9 @@
 namespace zmpctl::cop_balance {
 
 struct Gains {
-  double kd = 30.0;  ///< K_d, N·m·s/rad
-  double kp = 500.0; ///< K_p, N·m/rad
-  double kf = 1.0;   ///< K_f, N·m per N·s
+  double kd = 30.0;   ///< K_d, N·m·s/rad
+  double kp = 500.0;  ///< K_p, N·m/rad
+  double kf = 1.0;    ///< K_f, N·m per N·s
 };
 
 struct Plant {
@@ -41,9 +41,9 @@ struct Conditions {
 inline Conditions stability_conditions(const Gains& g, const Plant& p) noexcept {
   const double i = p.inertia_kgm2, l = p.half_length_m, al = p.al_nm;
   Conditions c;
-  c.eq5 = g.kp > al && al > 0.0;                            // eq. (5)
-  c.eq6 = i > 0.0 && (l / i) * g.kd > g.kf && g.kf > 0.0;   // eq. (6)
-  c.eq7 = (g.kd * l - g.kf * i) * g.kp > g.kd * l * al;     // eq. (7)
+  c.eq5 = g.kp > al && al > 0.0;                           // eq. (5)
+  c.eq6 = i > 0.0 && (l / i) * g.kd > g.kf && g.kf > 0.0;  // eq. (6)
+  c.eq7 = (g.kd * l - g.kf * i) * g.kp > g.kd * l * al;    // eq. (7)
   return c;
 }
 

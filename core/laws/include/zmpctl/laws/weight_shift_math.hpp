@@ -37,15 +37,13 @@ inline double sway_angle(const Vec4& theta) noexcept { return 0.5 * (theta[kRA] 
 /// J(θ) of eq. (33)–(36): θ' = J φ'. Depends only on the hip angles (docs/model.md §2.4).
 /// Singular when J1 + J3 = 0 (both hips at 0 or π); the result is then not finite.
 inline Vec4 jacobian(const Geometry& g, double theta_rh, double theta_lh) noexcept {
-  const double j1 = 2.0 * g.half_body_m * std::sin(theta_lh);   // eq. (34)
-  const double j2 = g.leg_m * std::sin(theta_lh + theta_rh);    // eq. (35)
-  const double j3 = 2.0 * g.half_body_m * std::sin(theta_rh);   // eq. (36)
-  const double k = 2.0 / (j1 + j3);                             // eq. (33)
+  const double j1 = 2.0 * g.half_body_m * std::sin(theta_lh);  // eq. (34)
+  const double j2 = g.leg_m * std::sin(theta_lh + theta_rh);   // eq. (35)
+  const double j3 = 2.0 * g.half_body_m * std::sin(theta_rh);  // eq. (36)
+  const double k = 2.0 / (j1 + j3);                            // eq. (33)
   return {k * j1, k * (j1 - j2), k * (j2 - j3), -k * j3};
 }
-inline Vec4 jacobian(const Geometry& g, const Vec4& theta) noexcept {
-  return jacobian(g, theta[kRH], theta[kLH]);
-}
+inline Vec4 jacobian(const Geometry& g, const Vec4& theta) noexcept { return jacobian(g, theta[kRH], theta[kLH]); }
 
 inline double dot(const Vec4& a, const Vec4& b) noexcept {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];

@@ -134,8 +134,8 @@ inline constexpr const char* kParamsSchema = R"json({
 })json";
 
 namespace detail {
-[[noreturn]] inline void bad_param(const std::string& pointer, const std::string& message,
-                                   const std::string& expected, const std::string& found) {
+[[noreturn]] inline void bad_param(const std::string& pointer, const std::string& message, const std::string& expected,
+                                   const std::string& found) {
   throw ConfigError(ConfigIssue{"", pointer, message, expected, found, ""});
 }
 inline double positive_number(const nlohmann::json& j, const char* key, const std::string& at) {
@@ -151,8 +151,7 @@ inline double positive_number(const nlohmann::json& j, const char* key, const st
 /// malformed input.
 inline Params parse_params(const nlohmann::json& params) {
   Params p;
-  if (!params.is_object())
-    detail::bad_param("", "profile parameters must be an object", "object", params.dump());
+  if (!params.is_object()) detail::bad_param("", "profile parameters must be an object", "object", params.dump());
   {
     const auto& segs = params::required(params, "segments");
     if (!segs.is_array() || segs.size() > kMaxSegments)
@@ -171,8 +170,7 @@ inline Params parse_params(const nlohmann::json& params) {
         const char* key = s.contains("to") ? "to" : "delta";
         seg.kind = s.contains("to") ? Segment::Kind::to : Segment::Kind::delta;
         if (!s.at(key).is_number() || !std::isfinite(s.at(key).get<double>()))
-          detail::bad_param(at + "/" + key, "segment value is not a number", "a finite number",
-                            s.at(key).dump());
+          detail::bad_param(at + "/" + key, "segment value is not a number", "a finite number", s.at(key).dump());
         seg.value = s.at(key).get<double>();
         seg.duration_s = detail::positive_number(s, "duration_s", at);
       } else {
@@ -205,9 +203,7 @@ inline Params parse_params(const nlohmann::json& params) {
 class Profile {
  public:
   Profile() = default;
-  Profile(const Params& params, ShapeFn shape) noexcept : params_(params), shape_(shape) {
-    start(0.0, 0.0);
-  }
+  Profile(const Params& params, ShapeFn shape) noexcept : params_(params), shape_(shape) { start(0.0, 0.0); }
 
   /// Anchor at (t0, y0): precompute each segment's start time and start/end values.
   void start(double t0_s, double y0) noexcept {
@@ -219,9 +215,14 @@ class Profile {
       t_begin_[i] = t;
       y_begin_[i] = y;
       switch (s.kind) {
-        case Segment::Kind::to: y = s.value; break;
-        case Segment::Kind::delta: y += s.value; break;
-        case Segment::Kind::hold: break;
+        case Segment::Kind::to:
+          y = s.value;
+          break;
+        case Segment::Kind::delta:
+          y += s.value;
+          break;
+        case Segment::Kind::hold:
+          break;
       }
       y_end_[i] = y;
       t += s.duration_s;

@@ -18,8 +18,7 @@ struct CellPair {
 /// Returns F_a, F_b with F_a + F_b = N = force_n.y and F_a (x_a − x_o) + F_b (x_b − x_o) = M_o,
 /// the ground moment about the cells' midpoint o, where the horizontal force has no arm.
 /// Tensile (negative) values are returned as they are.
-inline CellPair split_vertical_load(Vec2 force_n, double torque_nm, Vec2 point, Vec2 cell_a,
-                                    Vec2 cell_b) noexcept {
+inline CellPair split_vertical_load(Vec2 force_n, double torque_nm, Vec2 point, Vec2 cell_a, Vec2 cell_b) noexcept {
   const Vec2 o = 0.5 * (cell_a + cell_b);
   const double moment_o = torque_nm + cross(point - o, force_n);
   // Moment of the horizontal force acting at the midpoint height is zero, so only the

@@ -28,12 +28,12 @@ namespace zmpctl {
 
 struct EmulatorOptions {
   std::string listen = "127.0.0.1:47001";  ///< HOST:PORT to receive commands on (port 0: any)
-  double drop = 0.0;        ///< probability that a sensor frame is not sent
-  double corrupt = 0.0;     ///< probability that one bit of a sent frame is flipped (after the CRC)
-  double duplicate = 0.0;   ///< probability that a frame is sent twice
-  double delay_s = 0.0;     ///< every frame sent this much later
-  double jitter_s = 0.0;    ///< plus a uniform delay in [−jitter, +jitter] (frames may reorder)
-  double die_after_s = -1.0;  ///< robot time at which the I/O computer dies (< 0: never)
+  double drop = 0.0;                       ///< probability that a sensor frame is not sent
+  double corrupt = 0.0;                    ///< probability that one bit of a sent frame is flipped (after the CRC)
+  double duplicate = 0.0;                  ///< probability that a frame is sent twice
+  double delay_s = 0.0;                    ///< every frame sent this much later
+  double jitter_s = 0.0;                   ///< plus a uniform delay in [−jitter, +jitter] (frames may reorder)
+  double die_after_s = -1.0;               ///< robot time at which the I/O computer dies (< 0: never)
   std::uint64_t seed = 1;
   std::uint32_t encoder_counts_per_rev = 65536;  ///< angle quantisation (0: none)
   double cell_noise_n = 0.01;                    ///< load-cell noise σ in N (a live cell is never constant)
@@ -48,27 +48,27 @@ struct EmulatorOptions {
 };
 
 struct EmulatorStats {
-  std::uint64_t periods = 0;          ///< control periods simulated
-  std::uint64_t late_wakeups = 0;     ///< wake-ups that had to simulate more than one period
-  double max_wake_latency_s = 0.0;    ///< longest delay of a wake-up past its deadline
-  std::uint64_t frames_sent = 0;      ///< datagrams handed to the kernel (duplicates included)
+  std::uint64_t periods = 0;             ///< control periods simulated
+  std::uint64_t late_wakeups = 0;        ///< wake-ups that had to simulate more than one period
+  double max_wake_latency_s = 0.0;       ///< longest delay of a wake-up past its deadline
+  std::uint64_t frames_sent = 0;         ///< datagrams handed to the kernel (duplicates included)
   std::uint64_t frames_unaddressed = 0;  ///< frames not sent: no host has commanded yet
   std::uint64_t frames_dropped = 0;
   std::uint64_t frames_corrupted = 0;
   std::uint64_t frames_duplicated = 0;
   std::uint64_t frames_delayed = 0;
-  std::uint64_t commands_received = 0;  ///< valid command frames
-  std::uint64_t commands_rejected = 0;  ///< datagrams that failed to decode
-  std::array<std::uint64_t, 3> commands_by_mode{};  ///< disabled, torque, safe
+  std::uint64_t commands_received = 0;                 ///< valid command frames
+  std::uint64_t commands_rejected = 0;                 ///< datagrams that failed to decode
+  std::array<std::uint64_t, 3> commands_by_mode{};     ///< disabled, torque, safe
   std::array<double, kMaxJoints> max_abs_torque_nm{};  ///< over all torque-mode commands received (raw)
-  double t_s = 0.0;                 ///< robot time now
-  double t_enabled_s = -1.0;        ///< robot time of the first torque command
-  double t_died_s = -1.0;           ///< robot time of death
-  std::int64_t died_ns = 0;         ///< CLOCK_MONOTONIC at death
+  double t_s = 0.0;                                    ///< robot time now
+  double t_enabled_s = -1.0;                           ///< robot time of the first torque command
+  double t_died_s = -1.0;                              ///< robot time of death
+  std::int64_t died_ns = 0;                            ///< CLOCK_MONOTONIC at death
   std::int64_t first_safe_after_death_ns = 0;  ///< CLOCK_MONOTONIC when a safe command first arrived after death
   std::uint64_t safe_after_death = 0;
-  bool sim_fault = false;           ///< the simulator reported a fault (frames carry the power fault bit)
-  bool realtime = false;            ///< the loop ran under SCHED_FIFO
+  bool sim_fault = false;  ///< the simulator reported a fault (frames carry the power fault bit)
+  bool realtime = false;   ///< the loop ran under SCHED_FIFO
 };
 
 /// Parse "HOST:PORT" and check every option; throws ConfigError naming the option and the fix.

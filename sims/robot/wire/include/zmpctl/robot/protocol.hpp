@@ -44,10 +44,10 @@ inline constexpr std::size_t kMaxDatagramBytes = 512;
 
 /// Status bits of a sensor frame (informational state of the I/O computer).
 enum SensorStatusBit : std::uint32_t {
-  kStatusDrivesEnabled = 1u << 0,  ///< motor drives powered and applying torque
-  kStatusSafeMode = 1u << 1,       ///< the robot is in its safe behaviour
-  kStatusCommandTimeout = 1u << 2, ///< the robot's own watchdog: no valid command lately
-  kStatusEstop = 1u << 3,          ///< emergency stop pressed
+  kStatusDrivesEnabled = 1u << 0,   ///< motor drives powered and applying torque
+  kStatusSafeMode = 1u << 1,        ///< the robot is in its safe behaviour
+  kStatusCommandTimeout = 1u << 2,  ///< the robot's own watchdog: no valid command lately
+  kStatusEstop = 1u << 3,           ///< emergency stop pressed
 };
 /// Fault bits of a sensor frame: bit j = encoder of joint j, bit 8 + k = load cell k,
 /// bit 16 = a drive, bit 17 = power. Any set bit is a fault the host must act on.
@@ -58,25 +58,25 @@ inline constexpr std::uint32_t kFaultPower = 1u << 17;
 
 /// A sensor frame as on the wire (raw, uncalibrated readings).
 struct SensorMessage {
-  std::uint32_t sequence = 0;       ///< +1 per frame sent, wraps
-  std::uint64_t timestamp_us = 0;   ///< robot clock at the measurement, µs
-  std::uint8_t joints = 0;          ///< number of encoders (≤ kMaxJoints)
-  std::uint8_t cells = 0;           ///< number of load cells (≤ kMaxCells)
-  std::uint32_t status = 0;         ///< SensorStatusBit set
-  std::uint32_t faults = 0;         ///< fault bits (see kFault*)
-  std::array<double, kMaxJoints> angle_rad{};      ///< encoder angle, raw (before offset / direction)
-  std::array<double, kMaxJoints> velocity_radps{}; ///< encoder velocity, raw direction
-  std::array<double, kMaxCells> cell_raw{};        ///< load-cell reading, raw units
+  std::uint32_t sequence = 0;                       ///< +1 per frame sent, wraps
+  std::uint64_t timestamp_us = 0;                   ///< robot clock at the measurement, µs
+  std::uint8_t joints = 0;                          ///< number of encoders (≤ kMaxJoints)
+  std::uint8_t cells = 0;                           ///< number of load cells (≤ kMaxCells)
+  std::uint32_t status = 0;                         ///< SensorStatusBit set
+  std::uint32_t faults = 0;                         ///< fault bits (see kFault*)
+  std::array<double, kMaxJoints> angle_rad{};       ///< encoder angle, raw (before offset / direction)
+  std::array<double, kMaxJoints> velocity_radps{};  ///< encoder velocity, raw direction
+  std::array<double, kMaxCells> cell_raw{};         ///< load-cell reading, raw units
 };
 
 enum class CommandMode : std::uint8_t { disabled = 0, torque = 1, safe = 2 };
 
 /// A command frame as on the wire.
 struct CommandMessage {
-  std::uint32_t sequence = 0;       ///< +1 per frame sent, wraps
-  std::uint32_t ack_sequence = 0;   ///< sequence of the newest sensor frame the host had used
+  std::uint32_t sequence = 0;      ///< +1 per frame sent, wraps
+  std::uint32_t ack_sequence = 0;  ///< sequence of the newest sensor frame the host had used
   CommandMode mode = CommandMode::disabled;
-  std::uint8_t joints = 0;          ///< number of torques (≤ kMaxJoints)
+  std::uint8_t joints = 0;                     ///< number of torques (≤ kMaxJoints)
   std::array<double, kMaxJoints> torque_nm{};  ///< joint torques in the robot's (raw) direction
 };
 
