@@ -27,10 +27,13 @@ add_subdirectory(analyze)
 # The comparison library (signals, alignment, verdicts, report) behind `zmpctl compare`.
 add_subdirectory(compare)
 
+# Robot logs played back through the controller and the simulators, behind `zmpctl replay`.
+add_subdirectory(replay)
+
 # The command line, one file per subcommand.
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
-target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_emulator zmpctl::analyze CLI11::CLI11)
+target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_replay zmpctl_emulator zmpctl::analyze CLI11::CLI11)
 # (sims/robot/CMakeLists.txt adds the emulate subcommand's source.)
 set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
 
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
+  const zmpctl::app::Subcommand replay = zmpctl::app::add_replay(app);
 
   // An unknown command is named (CLI11 would only say that an argument was not expected).
   if (argc > 1 && argv[1][0] != '-') {
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
     if (*compare) return zmpctl::app::cmd_compare(cmp);
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
+    if (*replay.cli) return replay.run();
     if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
     return zmpctl::kExitBadInput;
   };

@@ -237,9 +237,10 @@ TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run
   MESSAGE("safe command " << latency_ms << " ms after the emulator died");
   CHECK(latency_ms >= 15.0);  // not before the watchdog time (the last frame came 1 ms before death)
   CHECK(latency_ms <= 20.0 + 1.0 + 1.0 + 8.0);
-  // The log is complete up to the last frame the robot sent before it died.
+  // The log is complete up to the last frame the robot sent before it died (robot time:
+  // t_robot; the log's t starts at 0 at the first tick).
   REQUIRE(!r.log.rows.empty());
-  const double t_last = r.log.rows.back()[r.log.col("t")];
+  const double t_last = r.log.rows.back()[r.log.col("t_robot")];
   CHECK(t_last <= r.emu.t_died_s + 1e-9);
   CHECK(t_last >= r.emu.t_died_s - 0.005);
   CHECK(r.log.rows.size() == r.summary["log_rows"].get<std::size_t>());

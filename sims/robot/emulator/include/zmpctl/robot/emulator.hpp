@@ -61,6 +61,8 @@ struct EmulatorStats {
   std::uint64_t commands_rejected = 0;  ///< datagrams that failed to decode
   std::array<std::uint64_t, 3> commands_by_mode{};  ///< disabled, torque, safe
   std::array<double, kMaxJoints> max_abs_torque_nm{};  ///< over all torque-mode commands received (raw)
+  std::uint64_t damped_periods = 0;  ///< periods in safe mode with a damping gain > 0 (τ = −d·θ')
+  double last_safe_damping_nms = 0.0;  ///< gain of the newest safe command received
   double t_s = 0.0;                 ///< robot time now
   double t_enabled_s = -1.0;        ///< robot time of the first torque command
   double t_died_s = -1.0;           ///< robot time of death
