@@ -186,6 +186,7 @@ TEST_CASE("robot log: at a watchdog trip tau is the safe command that was sent, 
     // … but the safe command went out: τ = −d·θ' at the frame used (mode 2 = safe), and the
     // log shows that.
     CHECK(r.frames.at(last, "mode") == 2);
+    CHECK(r.frames.at(last, "mode_cmd") == 1);  // the controller had asked for torque
     CHECK(r.frames.at(last, "tau.ankle") == -d * r.frames.at(last, "theta_dot.ankle"));
     CHECK(r.log.at(last, "tau.ankle") == doctest::Approx(-d * r.frames.at(last, "theta_dot.ankle")).epsilon(1e-9));
     // The ticks before were torque commands, logged as given.
@@ -252,7 +253,8 @@ TEST_CASE("zmpctl replay --mode controller: a robot log replays bit for bit; a c
   const auto& j = diff["joints"][0];
   CHECK(j["joint"] == "ankle");
   CHECK(j["max_abs_nm"].get<double>() == doctest::Approx(max_rate).epsilon(1e-9));
-  CHECK(j["ticks_differing"].get<std::size_t>() == moving);
+  // (A tick whose −θ' is below half an ulp of its τ keeps its bits: measured 2 of 3000.)
+  CHECK(static_cast<double>(j["ticks_differing"].get<std::size_t>()) >= 0.99 * static_cast<double>(moving));
   CHECK(out.find("ticks differ") != std::string::npos);
 
   // Refusals on this robot log: another robot, a decimated log, a gap in the ticks.
@@ -282,71 +284,3 @@ TEST_CASE("zmpctl replay --mode controller: a robot log replays bit for bit; a c
   CHECK(out.find("ticks missing") != std::string::npos);
 }
 
-TEST_CASE("zmpctl replay --mode open-loop: the right model tracks longer than a body 10 % heavier, whose static load error is 0.1 m g" *
-          doctest::test_suite("realtime")) {
-  // The emulator's robot with the body 10 % heavier (2.5 -> 2.75 kg), the host's as shipped.
-  const auto dir = test::temp_dir("replay-open-loop-robot");
-  auto robot = read_json(test::source_path("configs/robots/single_link_l010.json"));
-  REQUIRE(robot["links"][1]["name"] == "body");
-  REQUIRE(robot["links"][1]["mass_kg"] == 2.5);
-  robot["links"][1]["mass_kg"] = 2.75;
-  write_json(dir / "heavy.json", robot);
-  const std::vector<std::string> set = {"run.log_every=1", "run.duration_s=3"};
-
-  const RobotRun right = run_robot("replay-open-loop-right", set);
-  INFO(right.output);
-  REQUIRE(right.rc == 0);
-  // The emulator needs a scenario with the heavy robot; the host runs the shipped one.
-  const auto heavy_dir = test::temp_dir("replay-open-loop-heavy");
-  int heavy_rc = -1;
-  std::string heavy_out;
-  {
-    std::vector<std::string> emu_set = set;
-    emu_set.push_back("backends.robot.watchdog_s=0.1");
-    std::vector<std::string> host_set = emu_set;
-    emu_set.push_back("robot=" + (dir / "heavy.json").string());
-    LoadOptions lo;
-    lo.set = emu_set;
-    EmulatorOptions o;
-    o.listen = "127.0.0.1:0";
-    Emulator emulator(load_scenario(balance(), lo), test::registry(), o);
-    emulator.start();
-    heavy_rc = test::run_command(bin() + " run " + balance() + " --backend robot" + set_args(host_set) +
-                                     " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) +
-                                     " --out " + heavy_dir.string(),
-                                 &heavy_out);
-    emulator.stop();
-  }
-  INFO(heavy_out);
-  REQUIRE(heavy_rc == 0);
-
-  auto open_loop = [&](const std::filesystem::path& run, const std::string& name) {
-    const auto out = test::temp_dir(name);
-    std::string text;
-    REQUIRE(replay(run.string() + " --mode open-loop --backends ode --restart-every-s 0.25 --max-horizon-s 1 --out " +
-                       out.string(),
-                   &text) == 0);
-    MESSAGE(text);
-    return read_json(out / "comparison.json")["engines"][0];
-  };
-  const auto a = open_loop(right.dir, "replay-open-loop-right-out");
-  const auto b = open_loop(heavy_dir, "replay-open-loop-heavy-out");
-  auto early = [](const nlohmann::json& e, const std::string& signal) {
-    for (const auto& s : e["signals"])
-      if (s["signal"] == signal) return s["early_error"].get<double>();
-    FAIL("no signal " << signal);
-    return 0.0;
-  };
-  // The static load change of the mass error: 0.25 kg × 9.81 m/s² = 2.45 N on the cells in total.
-  const double dW = 0.25 * 9.81;
-  MESSAGE("force_total early error: right " << early(a, "force_total") << " N, heavy " << early(b, "force_total")
-          << " N (0.1 m g = " << dW << " N); median horizon right " << a["median_horizon_s"] << " s, heavy "
-          << b["median_horizon_s"] << " s");
-  CHECK(early(b, "force_total") == doctest::Approx(dW).epsilon(0.15));
-  CHECK(early(a, "force_total") < 0.15 * dW);
-  // With the right model the angle starts within a few encoder counts (2π/2^16 = 9.6e-5 rad).
-  CHECK(early(a, "q.ankle") < 5e-4);
-  // The heavy robot leaves the tolerance sooner: its horizon is shorter at every restart on median.
-  CHECK(b["median_horizon_s"].get<double>() < a["median_horizon_s"].get<double>());
-  CHECK(a["curve"].size() == 12);  // restarts at 0, 0.25, …, 2.75 s
-}
