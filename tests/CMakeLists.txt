@@ -14,6 +14,10 @@ if(ZMPCTL_SANITIZE)
   # Inherited by the zmpctl processes the e2e tests spawn. Any finding fails the test.
   list(APPEND ZMPCTL_TEST_ENV
     "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1"
+    # Plugins stay mapped after use, so that LeakSanitizer still sees their globals (plugin_loader.cpp).
+    "ZMPCTL_KEEP_PLUGINS_MAPPED=1"
+    # Known leaks of the engines themselves, on paths they do not clean up (tests/lsan.supp says each).
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0"
     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
 endif()
 

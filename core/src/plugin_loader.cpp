@@ -122,7 +122,14 @@ std::shared_ptr<Library> open_library(const fs::path& file) {
   auto library = std::make_shared<Library>();
   boost::dll::fs::error_code load_ec;
   ::dlerror();  // clear a stale message
-  library->load(key, boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now, load_ec);
+  // ZMPCTL_KEEP_PLUGINS_MAPPED=1 (set for the sanitizer test runs) keeps each library mapped after its
+  // last object is gone (RTLD_NODELETE): LeakSanitizer scans only the globals of mapped libraries, so an
+  // engine's process-wide allocations (ODE's, released only by dCloseODE) would be reported as leaks
+  // once the plugin is unmapped. Without it, libraries unload as soon as nothing of theirs is alive.
+  auto mode = boost::dll::load_mode::rtld_local | boost::dll::load_mode::rtld_now;
+  if (const char* keep = std::getenv("ZMPCTL_KEEP_PLUGINS_MAPPED"); keep && std::strcmp(keep, "1") == 0)
+    mode = mode | static_cast<boost::dll::load_mode::type>(RTLD_NODELETE);
+  library->load(key, mode, load_ec);
   if (load_ec || !library->is_loaded()) {
     // Boost.DLL reports only an errno-style code; the useful text is dlerror()'s, which
     // nothing has reset since the failed dlopen.

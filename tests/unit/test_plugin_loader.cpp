@@ -629,6 +629,17 @@ TEST_SUITE("plugin_loader") {
   }
 
   TEST_CASE("an object keeps its library loaded after the registry is gone, and only that long") {
+    // The sanitizer runs keep every library mapped (ZMPCTL_KEEP_PLUGINS_MAPPED, plugin_loader.cpp):
+    // this case is about unloading, so it loads without that setting.
+    const char* keep = std::getenv("ZMPCTL_KEEP_PLUGINS_MAPPED");
+    const std::string kept = keep ? keep : "";
+    ::unsetenv("ZMPCTL_KEEP_PLUGINS_MAPPED");
+    struct Restore {
+      std::string value;
+      ~Restore() {
+        if (!value.empty()) ::setenv("ZMPCTL_KEEP_PLUGINS_MAPPED", value.c_str(), 1);
+      }
+    } restore{kept};
     const fs::path lib = fs::canonical(broken("test_ok"));
     REQUIRE_MESSAGE(!is_mapped(lib), "another test still holds test_ok");
 
