@@ -17,6 +17,7 @@
 #include "mujoco_mjcf.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/sim/environment_checks.hpp"
+#include "zmpctl/sim/lockstep.hpp"
 #include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
@@ -27,10 +28,6 @@ namespace zmpctl::mujoco {
 
 namespace {
 
-// Plausibility bounds of the state (as the other backends); beyond them the run has blown up.
-constexpr double kMaxSpeed_mps = 1e3;
-constexpr double kMaxAngularSpeed_radps = 1e5;
-constexpr double kMaxDistance_m = 1e4;
 constexpr const char* kVfsFile = "zmpctl_robot.xml";
 
 int find(const mjModel* m, int type, const std::string& name) {
@@ -297,9 +294,7 @@ void MujocoBackend::update_cell_forces() noexcept {
 
 void MujocoBackend::latch(Status s, const char* message) noexcept {
   fault_ = s;
-  const std::size_t n = std::min(std::strlen(message), fault_message_.size() - 1);
-  std::memcpy(fault_message_.data(), message, n);
-  fault_message_[n] = '\0';
+  set_fault_message(fault_message_, message);
 }
 
 Status MujocoBackend::step_once(double t_before_s) noexcept {
@@ -346,9 +341,7 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
     const bool slide = i == root_dof_ || i == root_dof_ + 1;
     if (std::abs(d_->qvel[i]) > (slide ? kMaxSpeed_mps : kMaxAngularSpeed_radps) ||
         (slide && std::abs(d_->qpos[root_qpos_ + (i - root_dof_)]) > kMaxDistance_m))
-      return latch(Status::runaway,
-                   "mujoco: the state left its plausible range (|v| > 1e3 m/s, |w| > 1e5 rad/s or |x| > 1e4 m)"),
-             fault_;
+      return latch(Status::runaway, "mujoco: " ZMPCTL_RUNAWAY_MESSAGE), fault_;
   }
   for (std::size_t c = 0; c < m.load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c]))
@@ -357,20 +350,14 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
 }
 
 Status MujocoBackend::advance(double dt_s) noexcept {
-  if (!ready_) return Status::not_configured;
-  if (fault_ != Status::ok) return fault_;
-  if (!(dt_s >= 0.0) || !std::isfinite(dt_s)) return Status::not_configured;
+  if (const Status pre = lockstep_precheck(ready_, fault_, dt_s); pre != Status::ok) return pre;
   if (dt_s == 0.0) return Status::ok;
-  const double h = params_.physics_step_s;
-  // Normally dt == h (the runner calls once per physics step); a longer dt is split into equal
-  // steps no longer than h.
-  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(dt_s / h - 1e-9)));
-  const double sub = n == 1 ? dt_s : dt_s / static_cast<double>(n);
-  m_->opt.timestep = sub;
-  for (std::uint64_t i = 0; i < n; ++i) {
+  const LockstepSplit split = lockstep_split(dt_s, params_.physics_step_s);
+  m_->opt.timestep = split.step_s;
+  for (std::uint64_t i = 0; i < split.n; ++i) {
     const Status s = step_once(t_s_);
     if (s != Status::ok) return s;
-    t_s_ += sub;
+    t_s_ += split.step_s;
   }
   return Status::ok;
 }
