@@ -17,12 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json num(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return std::strtod(buf, nullptr);
-}
+json num(double v) { return page_number(v, 6); }
 
 std::optional<LogTable> try_log(const fs::path& file) {
   std::error_code ec;

@@ -1,6 +1,9 @@
 #include "view_io.hpp"
 
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -23,6 +26,13 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
     throw ConfigError(ConfigIssue{file.string(), "", "not valid JSON", what, e.what(),
                                   "the file was cut short or edited; write it again with zmpctl"});
   }
+}
+
+nlohmann::json page_number(double v, int digits) {
+  if (!std::isfinite(v)) return nullptr;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return std::strtod(buf, nullptr);
 }
 
 }  // namespace zmpctl::view

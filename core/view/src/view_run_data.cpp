@@ -20,12 +20,7 @@ using nlohmann::json;
 
 /// A value for the page: 7 significant digits (well below a pixel for positions, see the README),
 /// NaN as null.
-json number(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.7g", v);
-  return std::strtod(buf, nullptr);
-}
+json number(double v) { return page_number(v, 7); }
 
 json vec(const Vec2& v) { return json::array({v.x, v.y}); }
 
