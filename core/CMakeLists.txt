@@ -36,12 +36,14 @@ zmpctl_warnings(zmpctl_app_support)
 
 # Sweeps and Monte Carlo behind `zmpctl sweep` and zmpctl-sweep-mpi (core/sweep).
 add_subdirectory(sweep)
+# Robot logs played back through the controller and the simulators, behind `zmpctl replay`.
+add_subdirectory(replay)
 
 # The command line, one file per subcommand.
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 list(REMOVE_ITEM ZMPCTL_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/child_process.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/gnuplot.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
-target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_view zmpctl_emulator zmpctl::analyze zmpctl_sweep zmpctl_app_support CLI11::CLI11)
+target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_view zmpctl_replay zmpctl_emulator zmpctl::analyze zmpctl_sweep zmpctl_app_support CLI11::CLI11)
 # (sims/robot/CMakeLists.txt adds the emulate subcommand's source.)
 set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib"
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

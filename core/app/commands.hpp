@@ -63,6 +63,8 @@ struct Subcommand {
 /// `zmpctl emulate CONFIG --listen HOST:PORT [faults]`: plays the robot's I/O computer until
 /// SIGINT/SIGTERM or --die-after-s; exit 0, 2 on bad input (sims/robot/emulator/cmd_emulate.cpp).
 Subcommand add_emulate(CLI::App& app);
+/// `zmpctl replay RUN_DIR --mode M`: a recorded run back through the controller or the simulators (cmd_replay.cpp).
+Subcommand add_replay(CLI::App& app);
 
 int cmd_validate(const RunOptions& options);
 

@@ -108,6 +108,7 @@ int main(int argc, char** argv) {
 
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
+  const zmpctl::app::Subcommand replay = zmpctl::app::add_replay(app);
 
   // An unknown command is named (CLI11 would only say that an argument was not expected).
   if (argc > 1 && argv[1][0] != '-') {
@@ -140,6 +141,7 @@ int main(int argc, char** argv) {
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
     if (*view) return zmpctl::app::cmd_view(view_opts);
+    if (*replay.cli) return replay.run();
     if (*plot) return zmpctl::app::cmd_plot(plot_runs, plot_out, plot_title);
     return zmpctl::kExitBadInput;
   };

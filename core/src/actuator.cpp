@@ -18,6 +18,7 @@ Status ActuatorOutput::apply(double t_s, const JointTorques& in, ActuatorCommand
   Status status = Status::ok;
   out.t_s = t_s;
   out.mode = ActuatorMode::torque;
+  out.safe_damping_nms = safe_damping();
   for (std::size_t j = 0; j < kMaxJoints; ++j) {
     if (j >= n_) {
       out.tau_nm[j] = 0.0;
@@ -42,6 +43,7 @@ Status ActuatorOutput::apply(double t_s, const JointTorques& in, ActuatorCommand
 void ActuatorOutput::safe(double t_s, const State& state, ActuatorCommand& out) noexcept {
   out.t_s = t_s;
   out.mode = ActuatorMode::safe;
+  out.safe_damping_nms = safe_damping();
   for (std::size_t j = 0; j < kMaxJoints; ++j) {
     double tau = 0.0;
     if (j < n_ && limits_.safe_mode == SafeMode::damping && std::isfinite(state.theta_dot_radps[j]))

@@ -92,4 +92,25 @@ bool in_child_subtree(const RobotModel& model, std::size_t joint, std::size_t li
   return false;
 }
 
+void link_rates(const RobotModel& model, std::size_t base_link, const Pose2& base_pose, std::span<const double> theta,
+                std::span<const double> theta_dot, LinkRates& out) noexcept {
+  constexpr double h = 1e-7;
+  std::array<double, kMaxJoints> plus{}, minus{};
+  const std::size_t n = model.joints().size();
+  for (std::size_t j = 0; j < n; ++j) {
+    plus[j] = theta[j] + h * theta_dot[j];
+    minus[j] = theta[j] - h * theta_dot[j];
+  }
+  LinkPoses a{}, b{};
+  forward_kinematics(model, base_link, base_pose, std::span<const double>(plus.data(), n), a);
+  forward_kinematics(model, base_link, base_pose, std::span<const double>(minus.data(), n), b);
+  const auto& links = model.links();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const double inv = 1.0 / (2.0 * h);
+    out[i].origin_mps = inv * (a[i].position - b[i].position);
+    out[i].com_mps = inv * (a[i].apply(links[i].com_m) - b[i].apply(links[i].com_m));
+    out[i].omega_radps = (a[i].angle_rad - b[i].angle_rad) * inv;
+  }
+}
+
 }  // namespace zmpctl

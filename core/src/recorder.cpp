@@ -15,7 +15,7 @@
 namespace zmpctl {
 
 namespace {
-constexpr std::size_t kNumberBytes = 24;  // "%.10g" of a double, with the comma: at most 18
+constexpr std::size_t kNumberBytes = 26;  // "%.17g" of a double, with the comma: at most 25
 constexpr std::size_t kBatchBytes = 1u << 20;
 
 // Write all of [p, p + n) or set @p error.
@@ -92,7 +92,7 @@ char* Recorder::format_row(std::size_t r, char* out) const noexcept {
       std::memcpy(out, "nan", 3);
       out += 3;
     } else {
-      out += std::snprintf(out, kNumberBytes, "%.10g", v);
+      out += std::snprintf(out, kNumberBytes, digits_ == 17 ? "%.17g" : "%.10g", v);
     }
   }
   *out++ = '\n';

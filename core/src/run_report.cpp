@@ -105,7 +105,11 @@ nlohmann::json run_summary(const Runner& runner) {
   s["ran_to_end"] = result.exit_code == kExitOk || result.exit_code == kExitUnmet;
   s["complete"] = true;  // written at the end of the run (an interrupted run has "complete": false)
   s["stopped"] = result.exit_code == kExitStopped;  // SIGINT/SIGTERM, not a fall
-  s["t_end_s"] = runner.state().t_s;
+  s["t_end_s"] = runner.state().t_s - runner.t_offset_s();
+  // log.csv's t = the backend's clock − t_offset_s (0 on the simulators; the robot's clock at
+  // the first tick on the robot, whose own clock is the column t_robot).
+  s["t_offset_s"] = runner.t_offset_s();
+  s["log_every"] = sc.run.log_every;
   s["ticks"] = runner.ticks();
   s["control_period_s"] = sc.run.control_period_s;
   s["physics_step_s"] = runner.physics_step_s();
@@ -132,7 +136,7 @@ nlohmann::json run_summary(const Runner& runner) {
   nlohmann::json history = nlohmann::json::array();
   for (std::size_t i = 0; i < phases.history_size(); ++i) {
     const auto& e = phases.history(i);
-    history.push_back({{"phase", phases.phase_name(e.phase)}, {"t_s", e.t_s}});
+    history.push_back({{"phase", phases.phase_name(e.phase)}, {"t_s", e.t_s - runner.t_offset_s()}});
   }
   s["phases"] = history;
   s["phase_history_dropped"] = phases.history_dropped();

@@ -18,6 +18,18 @@ std::vector<std::string> LogSchema::names(const RobotModel& model) {
   return cols;
 }
 
+std::vector<std::string> LogSchema::frame_names(const RobotModel& model) {
+  std::vector<std::string> cols = {"tick", "t_frame", "sequence", "flags"};
+  for (const auto& j : model.joints()) cols.push_back("theta." + j.name);
+  for (const auto& j : model.joints()) cols.push_back("theta_dot." + j.name);
+  for (const auto& c : model.load_cells()) cols.push_back("f." + c.name);
+  cols.push_back("mode_cmd");
+  for (const auto& j : model.joints()) cols.push_back("tau_cmd." + j.name);
+  cols.push_back("mode");
+  for (const auto& j : model.joints()) cols.push_back("tau." + j.name);
+  return cols;
+}
+
 std::vector<std::string> LogSchema::support_labels() { return {"none", "double", "left", "right", "single"}; }
 
 namespace {
@@ -115,11 +127,22 @@ void build_backend(const Scenario& sc, const PluginRegistry& registry, RunPlugin
 
 }  // namespace
 
-RunPlugins build_plugins(const Scenario& sc, const PluginRegistry& registry, IssueList& issues) {
+RunPlugins build_plugins(const Scenario& sc, const PluginRegistry& registry, IssueList& issues,
+                         PluginPtr<Backend> backend) {
   RunPlugins run;
   const std::string& file = sc.file;
   const SetupContext ctx{sc.robot, sc.environment, sc.run.control_period_s, file, ""};
-  build_backend(sc, registry, run, issues);
+  if (backend) {
+    try {
+      backend->load(sc.robot, sc.environment);
+      run.physics_step_s = backend->physics_step_s();
+    } catch (const std::exception& e) {
+      issues.add({file, sc.backend.pointer, std::string("backend failed to load: ") + e.what(), "", "", ""});
+    }
+    run.backend = std::move(backend);
+  } else {
+    build_backend(sc, registry, run, issues);
+  }
 
   try {
     run.estimator =

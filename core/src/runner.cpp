@@ -31,9 +31,12 @@ std::atomic<bool>& Runner::stop_flag() noexcept {
 }
 
 Runner::Runner(Scenario scenario, const PluginRegistry& registry)
+    : Runner(std::move(scenario), registry, PluginPtr<Backend>{}) {}
+
+Runner::Runner(Scenario scenario, const PluginRegistry& registry, PluginPtr<Backend> backend)
     : scenario_(std::move(scenario)), schema_(scenario_.robot), falls_(scenario_.fall, schema_) {
   IssueList issues;
-  RunPlugins plugins = build_plugins(scenario_, registry, issues);
+  RunPlugins plugins = build_plugins(scenario_, registry, issues, std::move(backend));
   initial_ = initial_posture(scenario_, issues);
   {
     std::vector<std::string> phase_names;  // the phase machine's indices: the scenario's order
@@ -55,11 +58,22 @@ Runner::Runner(Scenario scenario, const PluginRegistry& registry)
   // Log tables, sized for the whole run so that recording never allocates.
   max_ticks_ = static_cast<std::uint64_t>(std::llround(run.duration_s / run.control_period_s));
   const std::size_t rows = max_ticks_ / run.log_every + 2;
-  recorder_ = std::make_unique<Recorder>(LogSchema::names(scenario_.robot), rows);
+  // A backend with a clock of its own (the robot: realtime) also logs that clock, the sensor
+  // sequence number and the frame's flags, after the model's columns (LogSchema).
+  std::vector<std::string> columns = LogSchema::names(scenario_.robot);
+  if (backend_->physics_step_s() == 0.0) {
+    robot_columns_ = columns.size();
+    for (const char* c : LogSchema::robot_columns()) columns.emplace_back(c);
+  }
+  recorder_ = std::make_unique<Recorder>(std::move(columns), rows);
   auto phase_labels = phases_->phase_names();
   phase_labels.push_back("end");
   recorder_->set_labels(LogSchema::kPhase, std::move(phase_labels));
   recorder_->set_labels(LogSchema::kSupport, LogSchema::support_labels());
+  if (robot_columns_ != 0) {
+    frames_ = std::make_unique<Recorder>(LogSchema::frame_names(scenario_.robot), rows);
+    frames_->set_digits(17);
+  }
   pacer_ = std::make_unique<LoopPacer>(run.control_period_s, backend_->realtime(), run.log_every, rows);
 }
 
@@ -71,12 +85,18 @@ void Runner::start() {
     activated_ = true;
   }
   recorder_->allocate();
+  if (frames_) frames_->allocate();
   pacer_->allocate();
   backend_->reset(initial_);
   info_ = backend_->describe();
   tick_ = 0;
   over_ = false;
   first_tick_ = true;
+  t0_s_ = 0.0;
+  row_ = nullptr;
+  frame_row_ = nullptr;
+  row_kept_ = false;
+  row_written_ = false;
   result_ = RunResult{};
   cause_ = StopCause{};
   falls_.reset();
@@ -110,6 +130,7 @@ void Runner::read_and_estimate() noexcept {
     first_tick_ = false;
     estimator_->reset(frame_);
     (void)estimator_->update(frame_, state_);
+    t0_s_ = state_.t_s;  // the log's t is 0 here, whatever the backend's clock reads
     phases_->start(state_);
     return;
   }
@@ -129,11 +150,24 @@ void Runner::control() noexcept {
   if (s != Status::ok) faults_.count(s);
 }
 
+// Every tick fills the pending row; every log_every-th keeps it. The last filled row is kept
+// when the run stops (keep_last_row), so a decimated log still ends at the stop.
 void Runner::record() noexcept {
-  if (tick_ % scenario_.run.log_every != 0) return;
-  double* row = recorder_->next_row();
-  if (!row) return;
-  row[LogSchema::kT] = state_.t_s;
+  const bool keep = tick_ % scenario_.run.log_every == 0;
+  double* row = recorder_->pending_row();
+  row_ = row;
+  row_kept_ = false;
+  row_written_ = false;
+  frame_row_ = frames_ ? frames_->pending_row() : nullptr;
+  if (frame_row_) record_frame(frame_row_);
+  if (!row) {
+    if (keep) {
+      recorder_->commit_row();  // full: counted as dropped
+      if (frames_) frames_->commit_row();
+    }
+    return;
+  }
+  row[LogSchema::kT] = state_.t_s - t0_s_;
   row[LogSchema::kPhase] =
       phases_->ended() ? static_cast<double>(phases_->phase_names().size()) : static_cast<double>(phases_->current());
   row[LogSchema::kSupport] = static_cast<double>(static_cast<int>(state_.support));
@@ -148,6 +182,54 @@ void Runner::record() noexcept {
     row[schema_.tau(j)] = command_.tau_nm[j];
   }
   for (std::size_t k = 0; k < schema_.cells; ++k) row[schema_.force(k)] = state_.cell_force_n[k];
+  if (robot_columns_ != 0) {
+    row[robot_columns_ + LogSchema::kTRobot] = frame_.t_s;
+    row[robot_columns_ + LogSchema::kSequence] = static_cast<double>(frame_.sequence);
+    row[robot_columns_ + LogSchema::kFlags] = static_cast<double>(frame_.status);
+  }
+  if (keep) {
+    recorder_->commit_row();
+    if (frames_) frames_->commit_row();
+    row_kept_ = true;
+  }
+}
+
+void Runner::record_frame(double* f) noexcept {
+  const LogSchema::FrameColumns c = schema_.frame_columns();
+  f[c.kTick] = static_cast<double>(tick_);
+  f[c.kT] = frame_.t_s;
+  f[c.kSequence] = static_cast<double>(frame_.sequence);
+  f[c.kFlags] = static_cast<double>(frame_.status);
+  for (std::size_t j = 0; j < schema_.joints; ++j) {
+    f[c.theta(j)] = frame_.theta_rad[j];
+    f[c.theta_dot(j)] = frame_.theta_dot_radps[j];
+    f[c.tau_cmd(j)] = command_.tau_nm[j];
+    f[c.tau(j)] = command_.tau_nm[j];
+  }
+  for (std::size_t k = 0; k < schema_.cells; ++k) f[c.force(k)] = frame_.cell_force_n[k];
+  f[c.mode_cmd()] = f[c.mode()] = static_cast<double>(static_cast<int>(command_.mode));
+}
+
+void Runner::log_applied(ActuatorCommand& command) noexcept {
+  // The backend may have sent something else than it was given (the robot's safe command on a
+  // fault bit or the watchdog): the log shows what was applied.
+  row_written_ = true;
+  if (!backend_->applied_command(command)) return;
+  if (row_)
+    for (std::size_t j = 0; j < schema_.joints; ++j) row_[schema_.tau(j)] = command.tau_nm[j];
+  if (frame_row_) {
+    const LogSchema::FrameColumns c = schema_.frame_columns();
+    for (std::size_t j = 0; j < schema_.joints; ++j) frame_row_[c.tau(j)] = command.tau_nm[j];
+    frame_row_[c.mode()] = static_cast<double>(static_cast<int>(command.mode));
+  }
+}
+
+void Runner::keep_last_row() noexcept {
+  if (row_ && !row_kept_) {
+    recorder_->commit_row();
+    if (frames_) frames_->commit_row();
+    row_kept_ = true;
+  }
 }
 
 /// In order: a fault, a fall, the end of the phase graph, the duration, a stop request.
@@ -175,6 +257,7 @@ void Runner::write_and_advance() noexcept {
   for (std::size_t j = 0; j < schema_.joints; ++j) previous_.tau_nm[j] = command_.tau_nm[j];
   Status s = backend_->write(command_, contacts_);
   if (s != Status::ok) faults_.count(s);
+  log_applied(command_);
   const std::int64_t written_ns = monotonic_ns();
   for (std::size_t k = 0; k < substeps_; ++k) {
     // A stop request takes effect within ~1000 physics steps even inside one long tick.
@@ -228,6 +311,7 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
                "the run started and did not finish: it was interrupted (killed, or it crashed); "
                "log.csv and loop.csv hold the ticks up to shortly before"}});
   recorder_->stream_to(out_dir / "log.csv");
+  if (frames_) frames_->stream_to(out_dir / "frames.csv");
   pacer_->stream_to(out_dir / "loop.csv");
   while (tick()) {
   }
@@ -237,11 +321,16 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
     ActuatorCommand safe{};
     actuator_.safe(state_.t_s, state_, safe);
     (void)backend_->write(safe, contacts_);
+    // The stop tick's command was never sent: on a backend that says what it applied, the
+    // safe one was, in its place.
+    if (!row_written_) log_applied(safe);
   }
+  keep_last_row();
   pacer_->stop();
   result_.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   finish_result();
   recorder_->close();
+  if (frames_) frames_->close();
   pacer_->close();
   write_json(out_dir / "summary.json", summary());
   return result_;

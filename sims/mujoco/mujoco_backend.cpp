@@ -140,6 +140,16 @@ void MujocoBackend::place(const InitialState& initial) {
   d_->qpos[root_qpos_ + 2] = poses[root].angle_rad;
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     d_->qpos[qpos_adr_[j]] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+  // Velocities (mj_makeData left qvel = 0): the root's slides move its CoM, q' = sign θ'.
+  LinkRates rates{};
+  link_rates(m, initial.base_link, initial.base_pose,
+             std::span<const double>(initial.theta_rad.data(), m.joints().size()),
+             std::span<const double>(initial.theta_dot_radps.data(), m.joints().size()), rates);
+  d_->qvel[root_dof_ + 0] = rates[root].com_mps.x;
+  d_->qvel[root_dof_ + 1] = rates[root].com_mps.y;
+  d_->qvel[root_dof_ + 2] = rates[root].omega_radps;
+  for (std::size_t j = 0; j < m.joints().size(); ++j)
+    d_->qvel[dof_adr_[j]] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
   // Contacts of every cell on, every weld off (a previous run may have left them switched).
   for (std::size_t c = 0; c < m.load_cells().size(); ++c) m_->geom_conaffinity[cell_geom_[c]] = 1;
   for (std::size_t f = 0; f < m.feet().size(); ++f) m_->eq_active[weld_eq_[f]] = 0;

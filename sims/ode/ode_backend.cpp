@@ -188,14 +188,18 @@ void OdeBackend::place(const InitialState& initial) {
   LinkPoses poses{};
   forward_kinematics(m, initial.base_link, initial.base_pose,
                      std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses);
+  LinkRates rates{};
+  link_rates(m, initial.base_link, initial.base_pose,
+             std::span<const double>(initial.theta_rad.data(), m.joints().size()),
+             std::span<const double>(initial.theta_dot_radps.data(), m.joints().size()), rates);
   const auto& links = m.links();
   for (std::size_t i = 0; i < links.size(); ++i) {
     const Vec2 c = poses[i].apply(links[i].com_m);
     initial_com_m_[i] = c;
     dBodySetPosition(bodies_[i], c.x, c.y, 0.0);
     set_planar_rotation(bodies_[i], poses[i].angle_rad);
-    dBodySetLinearVel(bodies_[i], 0.0, 0.0, 0.0);
-    dBodySetAngularVel(bodies_[i], 0.0, 0.0, 0.0);
+    dBodySetLinearVel(bodies_[i], rates[i].com_mps.x, rates[i].com_mps.y, 0.0);
+    dBodySetAngularVel(bodies_[i], 0.0, 0.0, rates[i].omega_radps);
   }
   // The hinge anchors were fixed in each body in the reference pose; if the posture is
   // consistent both bodies now put the anchor at the same point.

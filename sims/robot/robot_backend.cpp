@@ -188,7 +188,9 @@ bool RobotBackend::drain(std::int64_t t_ns) noexcept {
 void RobotBackend::send_command(wire::CommandMode mode, const std::array<double, kMaxJoints>& tau_raw) noexcept {
   wire::CommandMessage c;
   c.sequence = ++tx_sequence_;
-  c.ack_sequence = last_sequence_;
+  c.ack_sequence = have_frame_ ? last_sequence_ : 0u;
+  c.flags = have_frame_ ? wire::kCommandAckValid : 0u;
+  c.safe_damping_nms = safe_damping_nms_;
   c.mode = mode;
   c.joints = static_cast<std::uint8_t>(nj_);
   c.torque_nm = tau_raw;
@@ -202,6 +204,25 @@ void RobotBackend::send_command(wire::CommandMode mode, const std::array<double,
 void RobotBackend::send_safe() noexcept {
   const std::array<double, kMaxJoints> zero{};
   for (int i = 0; i < params_.safe_repeats; ++i) send_command(wire::CommandMode::safe, zero);
+  note_safe();
+}
+
+void RobotBackend::note_safe() noexcept {
+  // What the robot does in safe mode (docs/robot_protocol.md): τ = −d·θ', within its limits.
+  applied_.mode = ActuatorMode::safe;
+  applied_.safe_damping_nms = safe_damping_nms_;
+  applied_.tau_nm.fill(0.0);
+  for (std::size_t j = 0; j < nj_; ++j) {
+    const double v = latest_.theta_dot_radps[j];
+    if (std::isfinite(v)) applied_.tau_nm[j] = std::clamp(-safe_damping_nms_ * v, -tau_limit_[j], tau_limit_[j]);
+  }
+}
+
+bool RobotBackend::applied_command(ActuatorCommand& command) const noexcept {
+  command.mode = applied_.mode;
+  command.tau_nm = applied_.tau_nm;
+  command.safe_damping_nms = applied_.safe_damping_nms;
+  return true;
 }
 
 void RobotBackend::trip(Fault f, Status s) noexcept {
@@ -232,6 +253,7 @@ void RobotBackend::reset(const InitialState& initial) {
   fault_kind_ = Fault::none;
   have_frame_ = false;
   enabled_once_ = false;
+  applied_ = ActuatorCommand{};
   stats_ = RobotStats{};
   ready_ = false;
 
@@ -346,6 +368,9 @@ Status RobotBackend::read(SensorFrame& frame) noexcept {
 Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
   (void)contacts;  // a real robot's feet are never welded
   if (!ready_) return Status::not_configured;
+  applied_.t_s = command.t_s;
+  if (std::isfinite(command.safe_damping_nms) && command.safe_damping_nms >= 0.0)
+    safe_damping_nms_ = command.safe_damping_nms;
   // Angle limits on the newest measurement: outside, the robot goes to its safe mode.
   for (std::size_t j = 0; j < nj_ && fault_ == Status::ok; ++j) {
     const double th = latest_.theta_rad[j];
@@ -358,6 +383,7 @@ Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest&
   if (fault_ != Status::ok || command.mode == ActuatorMode::safe) {
     const std::array<double, kMaxJoints> zero{};
     send_command(wire::CommandMode::safe, zero);
+    note_safe();
     return fault_;
   }
   std::array<double, kMaxJoints> raw{};
@@ -382,6 +408,9 @@ Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest&
   }
   enabled_once_ = enabled_once_ || torque;
   send_command(torque ? wire::CommandMode::torque : wire::CommandMode::disabled, raw);
+  applied_.mode = torque ? ActuatorMode::torque : ActuatorMode::disabled;
+  applied_.safe_damping_nms = safe_damping_nms_;
+  for (std::size_t j = 0; j < kMaxJoints; ++j) applied_.tau_nm[j] = j < nj_ ? enc_[j].direction * raw[j] : 0.0;
   return s;
 }
 

@@ -57,6 +57,10 @@ class RobotBackend final : public Backend {
   Status read(SensorFrame& frame) noexcept override;
   Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
   /// Never sleeps (the runner paces): checks the watchdog and returns the latched fault.
+  /// The command last sent, in the host's convention: the clamped torques, or in safe mode the
+  /// damping torque −d·θ' the robot applies at the newest measured velocity (what the host can
+  /// know of it), mode safe.
+  bool applied_command(ActuatorCommand& command) const noexcept override;
   Status advance(double dt_s) noexcept override;
   /// Hardware has no physics step; the runner's control period is the loop period.
   double physics_step_s() const noexcept override { return 0.0; }
@@ -74,6 +78,7 @@ class RobotBackend final : public Backend {
   void calibrate(const wire::SensorMessage& m, SensorFrame& out) const noexcept;
   void send_command(wire::CommandMode mode, const std::array<double, kMaxJoints>& tau_raw) noexcept;
   void send_safe() noexcept;
+  void note_safe() noexcept;  // applied_ = the safe command at the newest measurement
   void trip(Fault f, Status s) noexcept;
   bool watchdog_expired(std::int64_t now_ns) noexcept;
 
@@ -101,6 +106,8 @@ class RobotBackend final : public Backend {
   std::uint64_t sequence64_ = 0;  // unwrapped wire sequence
   std::int64_t last_rx_ns_ = 0;   // steady clock at the newest accepted frame
   std::uint32_t tx_sequence_ = 0;
+  double safe_damping_nms_ = 0.0;  // gain of the last command written (actuator.safe_mode)
+  ActuatorCommand applied_{};      // the last command sent, host convention
   bool ready_ = false;
   bool enabled_once_ = false;  // a torque command was sent
   RobotStats stats_{};

@@ -47,10 +47,19 @@ void SimbodyBackend::build_and_place(const InitialState& initial) {
   LinkPoses poses{};
   forward_kinematics(m, initial.base_link, initial.base_pose,
                      std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses);
-  std::array<double, kMaxJoints> q{};
-  for (std::size_t j = 0; j < m.joints().size(); ++j) q[j] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+  std::array<double, kMaxJoints> q{}, u{};
+  for (std::size_t j = 0; j < m.joints().size(); ++j) {
+    q[j] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+    u[j] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
+  }
+  LinkRates rates{};
+  link_rates(m, initial.base_link, initial.base_pose,
+             std::span<const double>(initial.theta_rad.data(), m.joints().size()),
+             std::span<const double>(initial.theta_dot_radps.data(), m.joints().size()), rates);
   // Welded mode: every foot starts welded where it stands (as the ODE backend).
-  engine_->place(poses, q, environment_.contact == ContactMode::welded);
+  const std::size_t root = m.root_link();
+  const std::array<double, 3> root_u = {rates[root].omega_radps, rates[root].origin_mps.x, rates[root].origin_mps.y};
+  engine_->place(poses, q, root_u, u, environment_.contact == ContactMode::welded);
 }
 
 void SimbodyBackend::reset(const InitialState& initial) {

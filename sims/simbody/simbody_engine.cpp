@@ -116,7 +116,8 @@ Engine::Engine(const RobotModel& model, const Environment& environment, const Si
 
 Engine::~Engine() = default;
 
-void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q, bool weld_feet) {
+void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q,
+                   const std::array<double, 3>& root_u, const std::array<double, kMaxJoints>& u, bool weld_feet) {
   using namespace SimTK;
   const RobotModel& m = model_;
   Impl& e = *impl_;
@@ -131,6 +132,14 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
     root.setOneQ(s, 2, poses[i].position.y);
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j) e.mobod(m.joints()[j].child).setOneQ(s, 0, q[j]);
+  // Speeds (the default state's are 0): the root's planar mobilizer has u = q' (rotation,
+  // then the origin's translation in the ground frame), every pin u = q'.
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (m.parent_joint_of(i) != RobotModel::npos) continue;
+    const MobilizedBody& root = e.mobod(i);
+    for (int k = 0; k < 3; ++k) root.setOneU(s, k, root_u[static_cast<std::size_t>(k)]);
+  }
+  for (std::size_t j = 0; j < m.joints().size(); ++j) e.mobod(m.joints()[j].child).setOneU(s, 0, u[j]);
   e.system.realize(s, Stage::Position);
   // The tree reproduces the given poses if the model and the angles are consistent.
   for (std::size_t i = 0; i < links.size(); ++i) {

@@ -34,7 +34,8 @@ class Engine {
   /// Place the links at @p poses (link frames in Ground) with engine hinge angles @p q, at rest;
   /// weld every foot where it stands if @p weld_feet; start the integrator. Throws if the tree
   /// does not reproduce the poses (inconsistent forward kinematics).
-  void place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q, bool weld_feet);
+  void place(const std::array<Pose2, kMaxLinks>& poses, const std::array<double, kMaxJoints>& q,
+             const std::array<double, 3>& root_u, const std::array<double, kMaxJoints>& u, bool weld_feet);
 
   /// Hinge torques u (child +u, parent −u), held until the next call. No allocation.
   void set_hinge_torques(const std::array<double, kMaxJoints>& u) noexcept;

@@ -71,7 +71,7 @@ struct RobotRun {
   int rc = -1;
   std::string output;
   nlohmann::json summary;
-  Log log;
+  Log log, frames;  // log.csv, frames.csv
   EmulatorStats emu;
 };
 
@@ -94,6 +94,7 @@ RobotRun run_robot(const std::string& name, std::vector<std::string> set, Emulat
   r.emu = emulator.stats();
   if (std::filesystem::exists(out / "summary.json")) r.summary = read_json(out / "summary.json");
   if (std::filesystem::exists(out / "log.csv")) r.log = read_log(out / "log.csv");
+  if (std::filesystem::exists(out / "frames.csv")) r.frames = read_log(out / "frames.csv");
   return r;
 }
 
@@ -238,9 +239,10 @@ TEST_CASE("robot backend + emulator: an emulator that dies mid-run stops the run
   MESSAGE("safe command " << latency_ms << " ms after the emulator died");
   CHECK(latency_ms >= 15.0);  // not before the watchdog time (the last frame came 1 ms before death)
   CHECK(latency_ms <= 20.0 + 1.0 + 1.0 + 8.0);
-  // The log is complete up to the last frame the robot sent before it died.
+  // The log is complete up to the last frame the robot sent before it died (robot time:
+  // t_robot; the log's t starts at 0 at the first tick).
   REQUIRE(!r.log.rows.empty());
-  const double t_last = r.log.rows.back()[r.log.col("t")];
+  const double t_last = r.log.rows.back()[r.log.col("t_robot")];
   CHECK(t_last <= r.emu.t_died_s + 1e-9);
   CHECK(t_last >= r.emu.t_died_s - 0.005);
   CHECK(r.log.rows.size() == r.summary["log_rows"].get<std::size_t>());
@@ -264,10 +266,13 @@ TEST_CASE("robot backend + emulator: commands never exceed the limits, even when
   CHECK(r.emu.max_abs_torque_nm[0] <= 0.2);
   CHECK(r.emu.max_abs_torque_nm[0] > 0.19);  // the limit was reached
   CHECK(r.emu.commands_by_mode[2] >= 1);
-  // What the law asked for: far more.
-  double max_law = 0.0;
-  for (const auto& row : r.log.rows) max_law = std::max(max_law, std::abs(row[r.log.col("tau.ankle")]));
+  // What the law asked for (frames.csv tau_cmd): far more; what the log shows as applied
+  // (log.csv tau, frames.csv tau): the clamped torque.
+  double max_law = 0.0, max_logged = 0.0;
+  for (const auto& row : r.frames.rows) max_law = std::max(max_law, std::abs(row[r.frames.col("tau_cmd.ankle")]));
+  for (const auto& row : r.log.rows) max_logged = std::max(max_logged, std::abs(row[r.log.col("tau.ankle")]));
   CHECK(max_law > 1.0);
+  CHECK(max_logged <= 0.2);
   CHECK(counter(r, "torque_clamps") > 100);
 }
 

@@ -35,6 +35,8 @@ CommandMessage sample_command(std::uint8_t nj = 5) {
   CommandMessage c;
   c.sequence = 77;
   c.ack_sequence = 0xFFFFFFFEu;
+  c.flags = kCommandAckValid;
+  c.safe_damping_nms = 0.75;
   c.mode = CommandMode::torque;
   c.joints = nj;
   for (std::size_t j = 0; j < nj; ++j) c.torque_nm[j] = -19.99 + 7.0 * static_cast<double>(j);
@@ -65,7 +67,7 @@ TEST_CASE("sensor frame layout is little-endian, byte by byte, as documented") {
   REQUIRE(n == sensor_frame_bytes(1, 1));
   const std::uint8_t expected[] = {
       'Z',  'M',  'P',  'S',                           // magic
-      0x01, 0x00,                                      // version 1
+      0x02, 0x00,                                      // version 2
       0x01, 0x01,                                      // 1 joint, 1 cell
       0x01, 0x02, 0x03, 0x04,                          // sequence
       0x11, 0x12, 0x13, 0x14, 0x15, 0x16, 0x17, 0x18,  // timestamp µs
@@ -92,17 +94,29 @@ TEST_CASE("command frame layout is little-endian, byte by byte, as documented") 
   c.sequence = 0x0A0B0C0Du;
   c.ack_sequence = 0x01020304u;
   c.mode = CommandMode::safe;
+  c.flags = kCommandAckValid;
+  c.safe_damping_nms = 0.5;
   c.joints = 1;
   c.torque_nm[0] = -2.0;
   std::array<std::uint8_t, kMaxDatagramBytes> buf{};
   REQUIRE(encode(c, buf) == command_frame_bytes(1));
-  const std::uint8_t expected[] = {'Z',  'M',  'P',  'C',  0x01, 0x00, 0x02, 0x01, 0x0D, 0x0C, 0x0B, 0x0A,
-                                   0x04, 0x03, 0x02, 0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0};
+  REQUIRE(encode(c, buf) == 28 + 8 + 4);
+  const std::uint8_t expected[] = {
+      'Z',  'M',  'P',  'C',                           // magic
+      0x02, 0x00,                                      // version 2
+      0x02, 0x01,                                      // mode safe, 1 joint
+      0x0D, 0x0C, 0x0B, 0x0A,                          // sequence
+      0x04, 0x03, 0x02, 0x01,                          // ack
+      0x01, 0x00, 0x00, 0x00,                          // flags: ack valid
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xE0, 0x3F,  // safe damping 0.5
+      0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xC0,  // torque -2.0
+  };
+  static_assert(sizeof expected == 36);
   for (std::size_t i = 0; i < sizeof expected; ++i) {
     CAPTURE(i);
     CHECK(buf[i] == expected[i]);
   }
-  CHECK(get_u32(buf.data() + 24) == crc32(std::span<const std::uint8_t>(expected, sizeof expected)));
+  CHECK(get_u32(buf.data() + 36) == crc32(std::span<const std::uint8_t>(expected, sizeof expected)));
 }
 
 TEST_CASE("every field survives a round trip, for every joint and cell count") {
@@ -138,6 +152,8 @@ TEST_CASE("every field survives a round trip, for every joint and cell count") {
       REQUIRE(decode(std::span<const std::uint8_t>(buf.data(), n), d) == DecodeError::ok);
       CHECK(d.sequence == c.sequence);
       CHECK(d.ack_sequence == c.ack_sequence);
+      CHECK(d.flags == c.flags);
+      CHECK(d.safe_damping_nms == c.safe_damping_nms);
       CHECK(d.mode == mode);
       CHECK(d.joints == nj);
       CHECK(d.torque_nm == c.torque_nm);
@@ -179,7 +195,7 @@ TEST_CASE("wrong magic, version, counts, length, CRC and mode are rejected with 
   }
   {
     auto b = base;
-    put_u16(b.data() + 4, 2);
+    put_u16(b.data() + 4, 1);  // version 1: an older layout
     reseal(b);
     CHECK(decode_copy(b) == DecodeError::bad_version);
   }

@@ -25,6 +25,7 @@ namespace zmpctl {
 /// (usually the stance foot resting on the ground in its reference placement).
 struct InitialState {
   std::array<double, kMaxJoints> theta_rad{};
+  std::array<double, kMaxJoints> theta_dot_radps{};  ///< joint rates, base link at rest (0: a run starts at rest)
   std::size_t base_link = 0;
   Pose2 base_pose{};
 };
@@ -90,6 +91,14 @@ class Backend {
   virtual Status read(SensorFrame& frame) noexcept = 0;
   /// Torques to hold until the next write; weld requests (welded contact mode only).
   virtual Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept = 0;
+  /// What the last write() really applied, when a backend may replace the command it was given
+  /// (the robot: its safe command on a fault bit, the watchdog or a joint limit; its torque
+  /// clamps): overwrite @p command with it and return true. Default: false, @p command as
+  /// given was applied. The runner logs this in tau.<joint>. No allocation, no throw.
+  virtual bool applied_command(ActuatorCommand& command) const noexcept {
+    (void)command;
+    return false;
+  }
   /// Advance the engine by @p dt_s (one physics step for simulators).
   virtual Status advance(double dt_s) noexcept = 0;
   /// Fixed physics step of a simulator (the control period must be an integer multiple).

@@ -23,6 +23,10 @@ struct ActuatorCommand {
   double t_s = 0.0;
   ActuatorMode mode = ActuatorMode::disabled;
   std::array<double, kMaxJoints> tau_nm{};
+  /// The safe behaviour's damping gain d (N·m·s/rad; 0 = zero torque, actuator.safe_mode),
+  /// in every command: a backend that must fall back to its safe mode by itself (the robot's
+  /// watchdog, a fault bit) applies τ = −d·θ' with the gain of the last command it was given.
+  double safe_damping_nms = 0.0;
 };
 
 /// Weld requests from a phase to a backend: which feet are fixed to the ground this tick

@@ -17,6 +17,21 @@ using LinkPoses = std::array<Pose2, kMaxLinks>;
 void forward_kinematics(const RobotModel& model, std::size_t base_link, const Pose2& base_pose,
                         std::span<const double> theta, LinkPoses& out) noexcept;
 
+/// Velocities of one link: of its frame origin, of its centre of mass, and its angular rate.
+struct LinkRate {
+  Vec2 origin_mps;
+  Vec2 com_mps;
+  double omega_radps = 0.0;
+};
+using LinkRates = std::array<LinkRate, kMaxLinks>;
+
+/// The link velocities produced by the joint rates @p theta_dot with @p base_link at rest in the
+/// given posture (what a backend needs to start a run moving: `InitialState::theta_dot_radps`).
+/// Poses are differentiated centrally along θ̇ (step 1e-7 s: truncation O(1e-14 |θ̇|³ L),
+/// rounding ~1e-9 m/s or rad/s; link angles are linear in θ, so ω has no truncation error).
+void link_rates(const RobotModel& model, std::size_t base_link, const Pose2& base_pose, std::span<const double> theta,
+                std::span<const double> theta_dot, LinkRates& out) noexcept;
+
 /// Centre of mass of the links selected by @p mask (all links when mask is empty), given poses.
 Vec2 center_of_mass(const RobotModel& model, const LinkPoses& poses) noexcept;
 

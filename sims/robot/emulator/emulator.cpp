@@ -151,6 +151,7 @@ struct Emulator::Impl {
         if (!enabled) st.t_enabled_s = st.t_s;
         enabled = true;
       }
+      if (c.mode == wire::CommandMode::safe) st.last_safe_damping_nms = c.safe_damping_nms;
       if (dead_now) {
         if (c.mode == wire::CommandMode::safe) {
           if (st.first_safe_after_death_ns == 0) st.first_safe_after_death_ns = t_ns;
@@ -183,6 +184,11 @@ struct Emulator::Impl {
     if (fresh && command.mode == wire::CommandMode::torque) {
       applied.mode = ActuatorMode::torque;
       for (std::size_t j = 0; j < nj; ++j) applied.tau_nm[j] = direction[j] * command.torque_nm[j];
+    } else if (fresh && command.mode == wire::CommandMode::safe && command.safe_damping_nms > 0.0) {
+      // Safe mode with damping: τ_raw = −d·θ'_raw per joint, i.e. τ = −d·θ' (direction² = 1).
+      applied.mode = ActuatorMode::torque;
+      for (std::size_t j = 0; j < nj; ++j) applied.tau_nm[j] = -command.safe_damping_nms * frame.theta_dot_radps[j];
+      ++st.damped_periods;
     } else {
       applied.mode = ActuatorMode::disabled;
     }

@@ -123,6 +123,8 @@ std::size_t encode(const CommandMessage& m, std::span<std::uint8_t> out) noexcep
   p[7] = m.joints;
   put_u32(p + 8, m.sequence);
   put_u32(p + 12, m.ack_sequence);
+  put_u32(p + 16, m.flags);
+  put_f64(p + 20, m.safe_damping_nms);
   std::size_t o = kCommandHeaderBytes;
   for (std::size_t j = 0; j < m.joints; ++j, o += 8) put_f64(p + o, m.torque_nm[j]);
   seal(p, o);
@@ -163,6 +165,8 @@ DecodeError decode(std::span<const std::uint8_t> in, CommandMessage& out) noexce
   out.joints = nj;
   out.sequence = get_u32(p + 8);
   out.ack_sequence = get_u32(p + 12);
+  out.flags = get_u32(p + 16);
+  out.safe_damping_nms = get_f64(p + 20);
   std::size_t o = kCommandHeaderBytes;
   for (std::size_t j = 0; j < nj; ++j, o += 8) out.torque_nm[j] = get_f64(p + o);
   for (std::size_t j = nj; j < kMaxJoints; ++j) out.torque_nm[j] = 0.0;

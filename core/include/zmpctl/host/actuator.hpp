@@ -30,6 +30,10 @@ class ActuatorOutput {
   /// Safe command (zero torque or damping), used on faults and at shutdown.
   void safe(double t_s, const State& state, ActuatorCommand& out) noexcept;
   void reset() noexcept { last_ = {}; }
+  /// The safe mode's damping gain: safe_damping_nms with damping, 0 with zero_torque.
+  double safe_damping() const noexcept {
+    return limits_.safe_mode == SafeMode::damping ? limits_.safe_damping_nms : 0.0;
+  }
 
  private:
   std::size_t n_ = 0;

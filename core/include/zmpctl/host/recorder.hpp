@@ -46,6 +46,25 @@ class Recorder {
   }
   const double* row(std::size_t i) const noexcept { return data_.data() + i * names_.size(); }
 
+  /// The slot of the next row, to fill before deciding whether to keep it: commit_row() keeps
+  /// it, the next pending_row() (or next_row()) call reuses it otherwise — so that a decimated
+  /// log can still keep the last tick before a stop. Publishes rows [0, rows()) like next_row().
+  /// nullptr when the table is full.
+  double* pending_row() noexcept {
+    published_.store(rows_, std::memory_order_release);
+    return rows_ >= capacity_ ? nullptr : data_.data() + rows_ * names_.size();
+  }
+  /// Keep the row pending_row() handed out (it becomes rows() - 1); counted as dropped when
+  /// the table was full.
+  void commit_row() noexcept {
+    if (rows_ >= capacity_) ++dropped_;
+    else ++rows_;
+  }
+
+  /// Significant digits of the numbers written: 10 (the default, log.csv) or 17 (every double
+  /// read back bit for bit, frames.csv). Before stream_to().
+  void set_digits(int digits) noexcept { digits_ = digits < 17 ? 10 : 17; }
+
   /// Declare that column @p col holds indices into @p labels (written as text).
   void set_labels(std::size_t col, std::vector<std::string> labels);
 
@@ -77,6 +96,7 @@ class Recorder {
   std::size_t capacity_ = 0;
   std::size_t rows_ = 0;
   std::uint64_t dropped_ = 0;
+  int digits_ = 10;
 
   // Streaming.
   std::atomic<std::size_t> published_{0};

@@ -32,6 +32,30 @@ struct LogSchema {
   std::size_t force(std::size_t k) const noexcept { return kFirstJoint + 3 * joints + k; }
   /// Column names, in order.
   static std::vector<std::string> names(const RobotModel& model);
+  /// Columns a backend with its own clock (realtime(): the robot) adds after names(), at these
+  /// offsets: t_robot (the frame's own timestamp, s), sequence (its unwrapped sequence number),
+  /// flags (SensorFrame::status: 1 stale, 2 fault, 4 simulated).
+  static constexpr std::size_t kTRobot = 0, kSequence = 1, kFlags = 2;
+  static std::vector<const char*> robot_columns() { return {"t_robot", "sequence", "flags"}; }
+  /// frames.csv (backends without a physics step: the robot), every logged tick at full
+  /// precision — the controller's input and output, what `zmpctl replay --mode controller`
+  /// needs: tick, t_frame (the frame's own time), sequence, flags, theta.<joint>,
+  /// theta_dot.<joint>, f.<cell> (the calibrated frame as read, before the estimator),
+  /// mode_cmd and tau_cmd.<joint> (the controller's command after the actuator limits; mode as
+  /// ActuatorMode: 0 disabled, 1 torque, 2 safe), mode and tau.<joint> (what the backend applied).
+  static std::vector<std::string> frame_names(const RobotModel& model);
+  struct FrameColumns {
+    std::size_t joints = 0, cells = 0;
+    static constexpr std::size_t kTick = 0, kT = 1, kSequence = 2, kFlags = 3, kFirstTheta = 4;
+    std::size_t theta(std::size_t j) const noexcept { return kFirstTheta + j; }
+    std::size_t theta_dot(std::size_t j) const noexcept { return kFirstTheta + joints + j; }
+    std::size_t force(std::size_t k) const noexcept { return kFirstTheta + 2 * joints + k; }
+    std::size_t mode_cmd() const noexcept { return kFirstTheta + 2 * joints + cells; }
+    std::size_t tau_cmd(std::size_t j) const noexcept { return mode_cmd() + 1 + j; }
+    std::size_t mode() const noexcept { return mode_cmd() + 1 + joints; }
+    std::size_t tau(std::size_t j) const noexcept { return mode() + 1 + j; }
+  };
+  FrameColumns frame_columns() const noexcept { return {joints, cells}; }
   /// Labels of the support column (Support's values in order).
   static std::vector<std::string> support_labels();
 };
@@ -61,6 +85,9 @@ struct RunPlugins {
 
 /// Create and configure every plugin of @p scenario; issues (parameters, configure errors,
 /// honoured keys, the control period against the physics step) are collected in @p issues.
-RunPlugins build_plugins(const Scenario& scenario, const PluginRegistry& registry, IssueList& issues);
+/// A non-null @p backend is used (and loaded) instead of the scenario's: it has no physics step
+/// (one step per tick) and honours whatever environment it is given.
+RunPlugins build_plugins(const Scenario& scenario, const PluginRegistry& registry, IssueList& issues,
+                         PluginPtr<Backend> backend = {});
 
 }  // namespace zmpctl

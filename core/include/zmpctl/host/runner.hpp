@@ -6,6 +6,8 @@
 /// order it happens:
 ///   read → estimate → fault / fall checks → phase (exits) → laws → actuator limits →
 ///   record → stop conditions → write → advance → pace (host/loop_pacer.hpp)
+/// The log's t is 0 at the first tick on every backend; tau.<joint> is what the backend applied
+/// (Backend::applied_command); the last tick before any stop is logged whatever run.log_every.
 /// and writes log.csv, loop.csv, summary.json (host/run_report.hpp) and config.resolved.json.
 #include <atomic>
 #include <filesystem>
@@ -53,6 +55,9 @@ class Runner {
   /// Build everything (configure only: no socket is bound, no hardware touched); throws
   /// ConfigError (all issues) or PluginError. The runner keeps its own @p scenario.
   Runner(Scenario scenario, const PluginRegistry& registry);
+  /// The same, with @p backend (loaded here) instead of the scenario's: `zmpctl replay` plays
+  /// recorded frames through the controller this way. Null: the scenario's backend.
+  Runner(Scenario scenario, const PluginRegistry& registry, PluginPtr<Backend> backend);
   ~Runner();
   Runner(const Runner&) = delete;
   Runner& operator=(const Runner&) = delete;
@@ -71,6 +76,8 @@ class Runner {
   const State& state() const noexcept { return state_; }
   const ActuatorCommand& command() const noexcept { return command_; }
   const Recorder& recorder() const noexcept { return *recorder_; }
+  /// frames.csv's table (LogSchema::frame_names) for a backend without a physics step, else null.
+  const Recorder* frames() const noexcept { return frames_.get(); }
   const PhaseMachine& phases() const noexcept { return *phases_; }
   const LoopStats& loop_stats() const noexcept { return pacer_->stats(); }
   const LoopPacer& pacer() const noexcept { return *pacer_; }
@@ -84,6 +91,10 @@ class Runner {
   const StopCause& stop_cause() const noexcept { return cause_; }
   double physics_step_s() const noexcept { return physics_dt_; }
   std::uint64_t ticks() const noexcept { return tick_; }
+  /// The backend's clock at the first tick; the log's t (and summary.json's times) = backend time − this.
+  double t_offset_s() const noexcept { return t0_s_; }
+  /// Physics steps per control tick (1 for a backend without a physics step).
+  std::size_t substeps() const noexcept { return substeps_; }
   const RunResult& result() const noexcept { return result_; }
   nlohmann::json summary() const;
 
@@ -97,6 +108,9 @@ class Runner {
   void record() noexcept;
   bool stop_condition() noexcept;
   void write_and_advance() noexcept;
+  void record_frame(double* row) noexcept;              // frames.csv: the frame read, the command
+  void log_applied(ActuatorCommand& command) noexcept;  // tau.* of the current row = what the backend applied
+  void keep_last_row() noexcept;                        // the last tick is in the log, whatever log_every
   void finish_result();
 
   Scenario scenario_;
@@ -106,6 +120,7 @@ class Runner {
   std::unique_ptr<PhaseMachine> phases_;
   ActuatorOutput actuator_;
   std::unique_ptr<Recorder> recorder_;
+  std::unique_ptr<Recorder> frames_;  // frames.csv, backends without a physics step only
   std::unique_ptr<LoopPacer> pacer_;
   FallDetector falls_;
   SuccessChecks success_;
@@ -127,6 +142,12 @@ class Runner {
   FaultCounter faults_;
   std::uint32_t cop_ref_channel_ = 0;
   bool over_ = false;
+  double t0_s_ = 0.0;              // backend time of the first tick: the log's t = state t − t0
+  std::size_t robot_columns_ = 0;  // first of t_robot, sequence, flags; 0 = not logged
+  double* row_ = nullptr;          // the row of the last recorded tick (until the next tick's)
+  double* frame_row_ = nullptr;    // ... and its frames.csv row
+  bool row_kept_ = false;          // ... committed to the log
+  bool row_written_ = false;       // ... its command went to the backend
   RunResult result_;
   StopCause cause_;  // formatted only after the loop stops
 };

@@ -61,10 +61,12 @@ struct EmulatorStats {
   std::uint64_t commands_rejected = 0;                 ///< datagrams that failed to decode
   std::array<std::uint64_t, 3> commands_by_mode{};     ///< disabled, torque, safe
   std::array<double, kMaxJoints> max_abs_torque_nm{};  ///< over all torque-mode commands received (raw)
-  double t_s = 0.0;                                    ///< robot time now
-  double t_enabled_s = -1.0;                           ///< robot time of the first torque command
-  double t_died_s = -1.0;                              ///< robot time of death
-  std::int64_t died_ns = 0;                            ///< CLOCK_MONOTONIC at death
+  std::uint64_t damped_periods = 0;            ///< periods in safe mode with a damping gain > 0 (τ = −d·θ')
+  double last_safe_damping_nms = 0.0;          ///< gain of the newest safe command received
+  double t_s = 0.0;                            ///< robot time now
+  double t_enabled_s = -1.0;                   ///< robot time of the first torque command
+  double t_died_s = -1.0;                      ///< robot time of death
+  std::int64_t died_ns = 0;                    ///< CLOCK_MONOTONIC at death
   std::int64_t first_safe_after_death_ns = 0;  ///< CLOCK_MONOTONIC when a safe command first arrived after death
   std::uint64_t safe_after_death = 0;
   bool sim_fault = false;  ///< the simulator reported a fault (frames carry the power fault bit)

@@ -23,10 +23,10 @@ namespace zmpctl::wire {
 inline constexpr std::uint32_t kSensorMagic = 0x53504D5Au;
 inline constexpr std::uint32_t kCommandMagic = 0x43504D5Au;
 /// Bumped on any change of layout or meaning; a decoder accepts only its own version.
-inline constexpr std::uint16_t kProtocolVersion = 1;
+inline constexpr std::uint16_t kProtocolVersion = 2;  // 2: command flags and safe damping gain
 
 inline constexpr std::size_t kSensorHeaderBytes = 28;
-inline constexpr std::size_t kCommandHeaderBytes = 16;
+inline constexpr std::size_t kCommandHeaderBytes = 28;
 inline constexpr std::size_t kCrcBytes = 4;
 
 /// Datagram size of a sensor frame with @p joints encoders and @p cells load cells.
@@ -71,10 +71,21 @@ struct SensorMessage {
 
 enum class CommandMode : std::uint8_t { disabled = 0, torque = 1, safe = 2 };
 
+/// Flag bits of a command frame.
+enum CommandFlagBit : std::uint32_t {
+  /// ack_sequence is meaningful: the host has accepted at least one sensor frame. Without it
+  /// (the first commands of the dry read) ack_sequence is 0 and acknowledges nothing.
+  kCommandAckValid = 1u << 0,
+};
+
 /// A command frame as on the wire.
 struct CommandMessage {
   std::uint32_t sequence = 0;      ///< +1 per frame sent, wraps
   std::uint32_t ack_sequence = 0;  ///< sequence of the newest sensor frame the host had used
+  std::uint32_t flags = 0;         ///< CommandFlagBit set
+  /// Safe mode's damping gain d ≥ 0, N·m·s/rad: in `safe` the robot applies τ_raw = −d·θ'_raw
+  /// per joint (0: zero torque). Carried in every frame; meaningful in `safe`.
+  double safe_damping_nms = 0.0;
   CommandMode mode = CommandMode::disabled;
   std::uint8_t joints = 0;                     ///< number of torques (≤ kMaxJoints)
   std::array<double, kMaxJoints> torque_nm{};  ///< joint torques in the robot's (raw) direction

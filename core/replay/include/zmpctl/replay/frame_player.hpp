@@ -1,0 +1,42 @@
+#pragma once
+/// @file FramePlayer: a Backend that plays recorded sensor frames back, one per tick, and
+/// keeps the commands it is given. With it the Runner runs the controller (estimator, phase
+/// machine, laws, actuator limits) on real data without any simulator: `zmpctl replay --mode
+/// controller`. It has no physics step (so the run logs t_robot/sequence/flags and
+/// frames.csv like the robot) and is not paced. After the last frame read() reports
+/// engine_error ("the recorded frames end here"), which ends the run.
+#include <string>
+#include <vector>
+
+#include "zmpctl/backend.hpp"
+#include "zmpctl/host/plugin_loader.hpp"
+
+namespace zmpctl::replay {
+
+class FramePlayer final : public Backend {
+ public:
+  FramePlayer(std::vector<SensorFrame> frames, std::string source);
+  void load(const RobotModel& model, const Environment& environment) override;
+  void reset(const InitialState& initial) override;
+  Status read(SensorFrame& frame) noexcept override;
+  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  Status advance(double dt_s) noexcept override;
+  double physics_step_s() const noexcept override { return 0.0; }
+  BackendInfo describe() const override;
+  const char* fault_message() const noexcept override;
+
+  std::size_t frames_played() const noexcept { return next_; }
+
+ private:
+  std::vector<SensorFrame> frames_;
+  std::string source_;
+  std::vector<BuiltLink> links_;
+  std::vector<BuiltCell> cells_;
+  std::size_t next_ = 0;
+  bool ended_ = false;
+};
+
+/// A FramePlayer as the Runner takes it (PluginPtr with a deleter that deletes it).
+PluginPtr<Backend> make_frame_player(std::vector<SensorFrame> frames, std::string source);
+
+}  // namespace zmpctl::replay
