@@ -151,7 +151,9 @@ std::string closed_loop_report(const replay::RecordedRun& run, const std::vector
   md +=
       "The recorded scenario and controller on each simulator, from the recorded initial posture (at rest), "
       "against the recorded run (one more column). Tolerance: " +
-      fmt("%g", o.tolerance_factor) + " × the signal's floor.\n\n";
+      fmt("%g", o.tolerance_factor) +
+      " × the larger of the signal's floor and 4σ of the recording's own noise; forces from " +
+      fmt("%g", o.contact_settle_s * 1e3) + " ms on (the simulator's contacts settle after its reset).\n\n";
   md += "| signal |";
   for (const auto& e : engines) md += " " + e.backend + " RMS | max | first out of tolerance, s |";
   md += "\n|---|";
@@ -278,7 +280,7 @@ int cmd_replay(const ReplayOptions& o) {
   const std::vector<std::string> backends = o.backends.empty() ? std::vector<std::string>{"ode"} : o.backends;
   try {
     for (const auto& b : backends)
-      engines.push_back(replay::replay_closed_loop(*run, b, registry, o.tolerance_factor, out));
+      engines.push_back(replay::replay_closed_loop(*run, b, registry, o.tolerance_factor, o.contact_settle_s, out));
   } catch (const ConfigError& e) {
     return report_setup_error(e);
   } catch (const PluginError& e) {
@@ -329,9 +331,9 @@ Subcommand add_replay(CLI::App& app) {
   sub->add_option("--tolerance-factor", opts->tolerance_factor,
                   "open-loop: tolerance = factor x signal floor (default 1)")
       ->check(CLI::PositiveNumber);
-  sub->add_option(
-         "--contact-settle-s", opts->contact_settle_s,
-         "open-loop: compare a restart's forces (f.*, force_total, cop) from this long after it (default 0.01)")
+  sub->add_option("--contact-settle-s", opts->contact_settle_s,
+                  "open-loop / closed-loop: compare the forces (f.*, force_total, cop) from this long after a "
+                  "simulator's reset (default 0.01)")
       ->check(CLI::NonNegativeNumber);
   return {sub, [opts] { return cmd_replay(*opts); }};
 }

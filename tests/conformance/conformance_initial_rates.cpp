@@ -60,7 +60,7 @@ TEST_CASE("conformance: a reset with joint rates starts every link moving as the
       MESSAGE(name << ", " << std::string(base) << " at rest: largest link move in one step " << moved
                    << " m, off the kinematics by " << worst << " m");
       CHECK(moved > 5e-6);  // the check below can see a missing velocity
-      CHECK(worst < 2e-7);      // second-order terms only
+      CHECK(worst < 2e-7);  // second-order terms only
       for (std::size_t k = 0; k < n; ++k) CHECK(std::fabs(rig.frame.theta_dot_radps[k] - rate0[k]) < 1e-3);
     }
   }

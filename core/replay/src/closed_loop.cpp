@@ -6,6 +6,7 @@
 #include "zmpctl/compare/compare.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/host/runner.hpp"
+#include "zmpctl/replay/measured_band.hpp"
 
 namespace zmpctl::replay {
 
@@ -26,7 +27,8 @@ compare::Series increasing(const compare::Series& s) {
 }  // namespace
 
 EngineClosedLoop replay_closed_loop(const RecordedRun& run, const std::string& backend, const PluginRegistry& registry,
-                                    double tolerance_factor, const std::filesystem::path& out_dir) {
+                                    double tolerance_factor, double contact_settle_s,
+                                    const std::filesystem::path& out_dir) {
   EngineClosedLoop e;
   e.backend = backend;
   e.dir = out_dir / backend;
@@ -59,9 +61,14 @@ EngineClosedLoop replay_closed_loop(const RecordedRun& run, const std::string& b
     SignalAgreement a;
     a.signal = s;
     a.unit = compare::signal_unit(s);
-    a.tolerance = tolerance_factor * compare::signal_floor(s);
-    const compare::Difference d =
-        compare::difference(increasing(compare::series(sim, s)), increasing(compare::series(run.log, s)));
+    const compare::Series recorded = increasing(compare::series(run.log, s));
+    a.noise = noise_sigma(recorded.value);
+    a.tolerance = measured_tolerance(s, a.noise, tolerance_factor);
+    compare::Difference d = compare::difference(increasing(compare::series(sim, s)), recorded);
+    // The simulator's contacts settle after its reset: forces are compared from contact_settle_s on.
+    if (force_signal(s))
+      for (std::size_t i = 0; i < d.t_s.size(); ++i)
+        if (d.t_s[i] < contact_settle_s - 1e-12) d.diff[i] = NAN;
     const compare::Stats st = compare::statistics(d, compare::signal_floor(s));
     a.rms = st.rms;
     a.max_abs = st.max_abs;
@@ -102,6 +109,7 @@ nlohmann::json to_json(const EngineClosedLoop& e) {
                    {"max_abs", s.max_abs},
                    {"t_max_s", s.t_max_s},
                    {"nrms", s.nrms},
+                   {"noise_sigma", s.noise},
                    {"tolerance", s.tolerance},
                    {"first_exit_s", s.first_exit_s < 0 ? nlohmann::json(nullptr) : nlohmann::json(s.first_exit_s)}});
   j["signals"] = sig;

@@ -8,6 +8,7 @@
 #include "zmpctl/error.hpp"
 #include "zmpctl/host/recorder.hpp"
 #include "zmpctl/host/run_setup.hpp"
+#include "zmpctl/replay/measured_band.hpp"
 
 namespace zmpctl::replay {
 
@@ -150,7 +151,6 @@ class Predictor {
   }
 
  private:
-  static bool force_signal(const std::string& s) { return s == "cop" || s == "force_total" || s.rfind("f.", 0) == 0; }
   static double value(const std::string& s, const SensorFrame& f, const State& st, const RobotModel& m) {
     if (s == "cop") return st.cop_valid ? st.cop_m : NAN;
     if (s == "phi") return st.phi_rad;
@@ -177,22 +177,8 @@ compare::Series slice(const std::vector<double>& t, const std::vector<double>& v
   return s;
 }
 
-/// The measurement noise of a recorded signal, from its frame-to-frame differences (the signal
-/// itself changes little in one period): σ = 1.4826 · median |Δx| / √2, robust to the steps.
-double noise_sigma(const std::vector<double>& x) {
-  std::vector<double> d;
-  d.reserve(x.size());
-  for (std::size_t i = 1; i < x.size(); ++i)
-    if (std::isfinite(x[i]) && std::isfinite(x[i - 1])) d.push_back(std::abs(x[i] - x[i - 1]));
-  if (d.empty()) return 0.0;
-  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
-  return 1.4826 * d[d.size() / 2] / std::sqrt(2.0);
-}
-
-/// The band of a signal against a measured source: its floor, or 4σ of the recording's own
-/// noise where that is larger (the CoP of noisy load cells), times the user's factor.
 double tolerance(const std::string& signal, double sigma, const OpenLoopOptions& o) {
-  return o.tolerance_factor * std::max(compare::signal_floor(signal), 4.0 * sigma);
+  return measured_tolerance(signal, sigma, o.tolerance_factor);
 }
 
 void write_prediction_log(const fs::path& path, const Predictor& pr, const Prediction& p) {
