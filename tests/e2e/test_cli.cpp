@@ -48,7 +48,8 @@ TEST_CASE("zmpctl run writes log.csv, summary.json and config.resolved.json and 
   for (const char* c : {"t", "phase", "support", "cop", "cop_ref", "phi", "com_x", "q.ankle", "qd.ankle", "tau.ankle",
                         "f.toe", "f.heel"})
     CHECK_MESSAGE(std::find(cols.begin(), cols.end(), c) != cols.end(), c);
-  CHECK(csv_rows(out / "log.csv") == 200);  // 2 s at 1 ms, every 10th tick
+  // 2 s at 1 ms: ticks 0 … 1999, every 10th (200 rows), and the last tick, 1999, before the stop.
+  CHECK(csv_rows(out / "log.csv") == 201);
   const auto summary = nlohmann::json::parse(read_text(out / "summary.json"));
   CHECK(summary["fell"] == false);
   CHECK(summary["exit_code"] == 0);
