@@ -4,7 +4,8 @@ file(GLOB ZMPCTL_SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(zmpctl_sweep STATIC ${ZMPCTL_SWEEP_SOURCES})
 target_include_directories(zmpctl_sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${PROJECT_SOURCE_DIR}/core/src)  # the core's strict JSON reader (json_reader.hpp)
-target_link_libraries(zmpctl_sweep PUBLIC zmpctl::core PRIVATE zmpctl_app_support)
+# zmpctl_analyze: the analytic stability boundary of a gain axis; zmpctl_view: report.html.
+target_link_libraries(zmpctl_sweep PUBLIC zmpctl::core PRIVATE zmpctl_app_support zmpctl::analyze zmpctl_view)
 add_dependencies(zmpctl_sweep zmpctl_sdk_version)
 zmpctl_warnings(zmpctl_sweep)
 

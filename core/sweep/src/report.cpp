@@ -10,6 +10,7 @@
 
 #include "gnuplot.hpp"
 #include "zmpctl/sweep/sweep.hpp"
+#include "zmpctl/view/view.hpp"
 
 namespace zmpctl::sweep {
 
@@ -77,6 +78,14 @@ std::string write_report(const Sweep& sweep) {
   const Plan& plan = sweep.plan();
   const Spec& spec = sweep.spec();
   const std::size_t nb = spec.backends.size();
+  // The analytic boundary of a cop_balance gain axis, as Sweep::finish put it into sweep.json.
+  nlohmann::json boundary;
+  try {
+    std::ifstream in(out / "sweep.json");
+    boundary = nlohmann::json::parse(in).value("analytic_boundary", nlohmann::json());
+  } catch (const std::exception&) {
+    boundary = nullptr;
+  }
   // Outcome of every parameter point on every backend that ran it.
   std::map<std::size_t, PointOutcome> points;
   for (const auto& row : t.rows) {
@@ -147,6 +156,38 @@ std::string write_report(const Sweep& sweep) {
         md << "| " << b << " | " << format_value(xv) << " | " << cell(fell_max) << " | " << cell(stand_min) << " |\n";
       }
   }
+  if (boundary.is_object()) {
+    const std::string g = boundary["gain_key"].get<std::string>(), o = boundary["other_key"].get<std::string>();
+    md << "\n## Analytic vs simulated boundary\n\nThe stability limit of " << g
+       << " by the paper's conditions (5)-(7) on the plant `zmpctl analyze` linearises from each row's resolved "
+          "scenario (I about the ankle, A L, l, the other gains as the row has them), against the simulated one: from "
+          "the stable end of the axis, the last value before the first fall. \"falls where stable\": runs that fell "
+          "on the side the conditions call stable; \"stands where unstable\": runs still standing at their end on the "
+          "other side (the linear model diverges there, too slowly for the run's duration).\n\n| "
+       << o << " | I (kg m^2) | A L (N m) | l (m) | analytic " << boundary["gain"].get<std::string>()
+       << " | stable | backend | simulated | falls where stable | stands where unstable |\n|---|---|---|---|---|---|---|"
+          "---|---|---|\n";
+    if (boundary.contains("error")) md << "\nNo boundary: " << boundary["error"].get<std::string>() << "\n";
+    auto n4 = [](const nlohmann::json& v) {
+      if (!v.is_number()) return std::string("-");
+      std::ostringstream s;
+      s.precision(4);
+      s << v.get<double>();
+      return s.str();
+    };
+    for (const auto& r : boundary["rows"]) {
+      const nlohmann::json plant = r.value("plant", nlohmann::json::object());
+      const std::string head = "| " + format_value(r["other"]) + " | " + n4(plant.value("inertia_kgm2", nlohmann::json())) +
+                               " | " + n4(plant.value("al_nm", nlohmann::json())) + " | " +
+                               n4(plant.value("half_length_m", nlohmann::json())) + " | " +
+                               (r["analytic"].is_number() ? n4(r["analytic"]) : "none: " + r.value("why", std::string())) +
+                               " | " + r["stable"].get<std::string>() + " | ";
+      if (r["simulated"].empty()) md << head << "- | - | - | - |\n";
+      for (const auto& [b, sim] : r["simulated"].items())
+        md << head << b << " | " << n4(sim["simulated"]) << " | " << sim["falls_where_stable"].get<std::size_t>() << " | "
+           << sim["stands_where_unstable"].get<std::size_t>() << " |\n";
+    }
+  }
   // Random samples: the fraction that stands, per backend.
   if (spec.samples > 0) {
     md << "\n## Monte Carlo\n\n"
@@ -196,6 +237,22 @@ std::string write_report(const Sweep& sweep) {
       gp << "data" << b << " = " << app::gnuplot_string((dir / ("data_" + std::to_string(b) + ".csv")).string()) << "\n"
          << "backend" << b << " = " << app::gnuplot_string(spec.backends[b]) << "\n";
     }
+    // The analytic boundary as a line over the grid (x, y as the heatmap's axes).
+    bool have_line = false;
+    if (axes == 2 && boundary.is_object()) {
+      std::ofstream d(dir / "boundary.csv");
+      const bool gain_is_y = boundary["gain_axis"].get<std::size_t>() == 1;
+      for (const auto& r : boundary["rows"]) {
+        if (!r["analytic"].is_number()) {
+          d << "\n";  // a gap in the line
+          continue;
+        }
+        const double ov = r["other"].is_number() ? r["other"].get<double>() : NAN, gv = r["analytic"].get<double>();
+        d << (gain_is_y ? ov : gv) << "," << (gain_is_y ? gv : ov) << "\n";
+        have_line = true;
+      }
+      gp << "boundary = " << app::gnuplot_string((dir / "boundary.csv").string()) << "\n";
+    }
     gp << "xkey = " << app::gnuplot_string(xkey) << "\nset xlabel xkey\n";
     if (axes == 2) gp << "ykey = " << app::gnuplot_string(ykey) << "\nset ylabel ykey\n";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
@@ -214,8 +271,13 @@ std::string write_report(const Sweep& sweep) {
           const std::string png = "heatmap_" + metrics[m] + "_" + spec.backends[b] + ".png";
           gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title "
              << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
-             << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\nunset key\n"
-             << "plot data" << b << " using 1:2:" << col << " with points pt 5 ps 4 palette\nset key\nunset title\n";
+             << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\n"
+             << (have_line && metrics[m] == "fell" ? "set key below horizontal\n" : "unset key\n")
+             << "plot data" << b << " using 1:2:" << col << " with points pt 5 ps 4 palette notitle";
+          if (have_line && metrics[m] == "fell")
+            gp << ", boundary using 1:2 with linespoints lw 2 pt 1 lc rgb '#000000' title "
+               << app::gnuplot_string("analytic boundary (5)-(7): stable " + boundary["stable"].get<std::string>());
+          gp << "\nset key outside right top\nunset title\n";
           figures.push_back(png);
         }
       }
@@ -256,6 +318,15 @@ std::string write_report(const Sweep& sweep) {
     for (const auto& f : figures) md << "![" << f << "](figures/" << f << ")\n";
   }
   std::ofstream(out / "report.md") << md.str();
+  // report.html: the sweep page of zmpctl view (heatmaps, agreement map, the boundary, links to kept runs).
+  try {
+    if (view::have_charting())
+      view::write_page(out / "report.html", view::render_html(view::page_data({out}, view::Limits{})), "report.html");
+    else
+      note += std::string(note.empty() ? "" : "; ") + "no report.html: this zmpctl was built without uPlot";
+  } catch (const std::exception& e) {
+    note += std::string(note.empty() ? "" : "; ") + "no report.html: " + e.what();
+  }
   return note;
 }
 

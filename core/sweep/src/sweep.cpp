@@ -17,6 +17,7 @@
 #include "zmpctl/host/plugin_loader.hpp"
 #include "zmpctl/host/runner.hpp"
 #include "zmpctl/host/scenario.hpp"
+#include "zmpctl/sweep/boundary.hpp"
 #include "zmpctl/sweep/report.hpp"
 #include "zmpctl/version.hpp"
 
@@ -342,6 +343,7 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
                  {"wall_time_s", wall}};
   j["interrupted"] = interrupted;
   j["failures"] = failures;
+  j["analytic_boundary"] = analytic_boundary(spec_, plan_, csv);  // null unless a grid axis is a cop_balance gain
   {
     std::ofstream o(ctx_.out / "sweep.json");
     o << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -8,7 +8,8 @@ namespace zmpctl::view {
 namespace {
 namespace fs = std::filesystem;
 const char* kWhat =
-    "the output directory of `zmpctl run` (log.csv, config.resolved.json) or of `zmpctl compare` (comparison.json)";
+    "the output directory of `zmpctl run` (log.csv, config.resolved.json), of `zmpctl compare` (comparison.json) or "
+    "of `zmpctl sweep` (sweep.json, results.csv)";
 }  // namespace
 
 DirKind classify(const fs::path& dir) {
@@ -21,10 +22,12 @@ DirKind classify(const fs::path& dir) {
     throw ConfigError(
         ConfigIssue{dir.string(), "", "not a directory", kWhat, "a file", "give the directory that holds it"});
   if (fs::is_regular_file(dir / "comparison.json", ec)) return DirKind::compare;
+  if (fs::is_regular_file(dir / "sweep.json", ec) && fs::is_regular_file(dir / "results.csv", ec))
+    return DirKind::sweep;
   if (fs::is_regular_file(dir / "log.csv", ec)) return DirKind::run;
-  throw ConfigError(ConfigIssue{dir.string(), "", "neither a run nor a comparison directory", kWhat,
-                                "no log.csv and no comparison.json",
-                                "give the --out directory of zmpctl run or zmpctl compare"});
+  throw ConfigError(ConfigIssue{dir.string(), "", "not a run, comparison or sweep directory", kWhat,
+                                "no log.csv, no comparison.json, no sweep.json with results.csv",
+                                "give the --out directory of zmpctl run, zmpctl compare or zmpctl sweep"});
 }
 
 nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits) {
@@ -47,12 +50,24 @@ nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits
     page["title"] = "comparison: " + page["compare"].value("scenario", dirs.front().string());
     return page;
   }
+  if (kinds.front() == DirKind::sweep) {
+    if (dirs.size() > 1)
+      throw ConfigError(ConfigIssue{dirs[1].string(), "", "a sweep is shown alone",
+                                    "one sweep directory, or run directories only",
+                                    std::to_string(dirs.size()) + " directories", "write one page per sweep"});
+    page["kind"] = "sweep";
+    page["sweep"] = sweep_page_data(dirs.front(), limits);
+    page["runs"] = nlohmann::json::array();
+    page["title"] = "sweep: " + page["sweep"].value("spec_file", dirs.front().string());
+    return page;
+  }
   page["kind"] = "runs";
   page["runs"] = nlohmann::json::array();
   std::string title;
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     if (kinds[i] != DirKind::run)
-      throw ConfigError(ConfigIssue{dirs[i].string(), "", "a comparison is shown alone",
+      throw ConfigError(ConfigIssue{dirs[i].string(), "",
+                                    kinds[i] == DirKind::sweep ? "a sweep is shown alone" : "a comparison is shown alone",
                                     "run directories only, or one comparison directory", "a comparison among runs",
                                     "write one page for the comparison and one for the runs"});
     const fs::path d = dirs[i].filename().empty() ? dirs[i].parent_path() : dirs[i];

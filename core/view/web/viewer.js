@@ -7,7 +7,8 @@
 // verdict table. Every text from the data enters the document through textContent, never as markup.
 //
 // Pages by kind: `pages[data.kind]` renders the kind-specific part (runs: nothing more; compare:
-// differences and verdicts). A new kind (a sweep) adds its renderer to `pages`.
+// differences and verdicts). A sweep page is sweep.js's own (window.zmpctlSweepPage), called
+// before anything here that needs runs.
 //
 // The drawn geometry is readable back from the DOM: every robot group (svg g of class robot) carries
 // data-t (the sample shown), data-scale (px per m), data-ox/data-oy (the ground frame's origin in
@@ -21,6 +22,12 @@
   var data = JSON.parse(document.getElementById('zmpctl-data').textContent);
   var app = document.getElementById('app');
   var runs = data.runs;
+  // A sweep has no runs to animate: its page is sweep.js's (inlined before this file).
+  if (data.kind === 'sweep') {
+    window.zmpctlSweepPage(data, app);
+    document.documentElement.setAttribute('data-ready', '1');
+    return;
+  }
   var state = { t: 0, playing: false, speed: 1, sideBySide: false, last: null };
   var charts = [];
   var robots = [];

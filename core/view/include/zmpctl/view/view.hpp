@@ -4,7 +4,8 @@
 /// the project's viewer.js/viewer.css inlined, the data embedded as JSON; no network needed).
 ///
 /// Kinds of directory (classify): a run (log.csv + config.resolved.json, as `zmpctl run` writes),
-/// a comparison (comparison.json + <backend>/log.csv, as `zmpctl compare` writes). A new kind
+/// a comparison (comparison.json + <backend>/log.csv, as `zmpctl compare` writes), a sweep
+/// (sweep.json + results.csv, as `zmpctl sweep` writes). A new kind
 /// (e.g. a sweep) adds a DirKind, its reader (like compare_page_data) and a page renderer in
 /// viewer.js (the `pages` table there), and nothing else changes.
 ///
@@ -28,7 +29,7 @@ struct Limits {
   std::size_t max_diff_points = 2000;
 };
 
-enum class DirKind { run, compare };
+enum class DirKind { run, compare, sweep };
 
 /// What @p dir holds; throws ConfigError (naming the path and the fix) when it is neither.
 DirKind classify(const std::filesystem::path& dir);
@@ -47,8 +48,14 @@ nlohmann::json run_data(const std::filesystem::path& log_dir, const std::string&
 /// band (recomputed with the compare library from the <backend>@half self-checks, as compare did).
 nlohmann::json compare_page_data(const std::filesystem::path& dir, const Limits& limits);
 
+/// A sweep directory: sweep.json's resolved spec, totals and analytic boundary, every row of
+/// results.csv (its cells as written), and per row the page of its kept run ("runs/<id>/view.html",
+/// relative to the sweep directory; "" when the run was not kept or has no log). A kept run's page
+/// is written here when it is missing or older than the run's log.csv.
+nlohmann::json sweep_page_data(const std::filesystem::path& dir, const Limits& limits);
+
 /// The page data of one or more directories: several runs overlay in one page; a compare dir is
-/// shown alone (more than one compare dir, or a compare dir mixed with runs, is an error).
+/// shown alone, and so is a sweep dir (more than one of them, or one mixed with runs, is an error).
 nlohmann::json page_data(const std::vector<std::filesystem::path>& dirs, const Limits& limits);
 
 /// The self-contained HTML page for @p data (page_data's result). Every text of the data reaches

@@ -1,0 +1,133 @@
+// A sweep directory's data for the page (view.hpp): sweep.json (the resolved spec, totals, the
+// analytic boundary) and every row of results.csv as the CSV holds it (strings, so that the page
+// shows and the tests read back exactly the file's values), with, per row, the page of its kept run.
+#include <fstream>
+#include <regex>
+
+#include "view_io.hpp"
+#include "zmpctl/error.hpp"
+#include "zmpctl/view/view.hpp"
+
+namespace zmpctl::view {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// One CSV line → cells (a quoted cell may hold commas and doubled quotes, as zmpctl sweep writes).
+std::vector<std::string> csv_cells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  cells.push_back(cur);
+  return cells;
+}
+
+/// The page of a kept run (runs/<id>/view.html), written here when missing or older than the run's
+/// log; "" if the run was not kept or has no log (a crash before the first row: run.log only).
+std::string kept_run_page(const fs::path& dir, const std::string& id, const Limits& limits, json& notes) {
+  static const std::regex safe("[0-9A-Za-z_-]{1,64}");  // run ids are 12 hex digits; anything else is not linked
+  if (!std::regex_match(id, safe)) return "";
+  const fs::path run = dir / "runs" / id;
+  std::error_code ec;
+  if (!fs::is_regular_file(run / "log.csv", ec) || !fs::is_regular_file(run / "config.resolved.json", ec)) return "";
+  const fs::path page = run / "view.html";
+  if (!fs::exists(page, ec) || fs::last_write_time(page, ec) < fs::last_write_time(run / "log.csv", ec)) {
+    try {
+      write_page(page, render_html(page_data({run}, limits)), "the run's view.html");
+    } catch (const std::exception& e) {
+      notes.push_back("run " + id + ": no page (" + std::string(e.what()) + ")");
+      return "";
+    }
+  }
+  return "runs/" + id + "/view.html";
+}
+
+}  // namespace
+
+json sweep_page_data(const fs::path& dir, const Limits& limits) {
+  const json sj = read_json_file(dir / "sweep.json", "the sweep.json of zmpctl sweep");
+  const fs::path csv = dir / "results.csv";
+  std::ifstream in(csv);
+  if (!in)
+    throw ConfigError(ConfigIssue{csv.string(), "", "cannot open the file", "results.csv of zmpctl sweep",
+                                  "no such file", "give the --out directory of zmpctl sweep"});
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = csv_cells(line);
+  const auto col = [&](const std::string& n) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), n) - header.begin());
+  };
+  for (const char* need : {"run_id", "index", "backend", "status", "exit_code", "error"})
+    if (col(need) == header.size())
+      throw ConfigError(ConfigIssue{csv.string(), "", std::string("no column ") + need,
+                                    "the header of zmpctl sweep's results.csv", line,
+                                    "the file was edited or is not a sweep's results; run the sweep again"});
+  json rows = json::array(), pages = json::array(), notes = json::array();
+  std::size_t lineno = 1;
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.empty()) continue;
+    auto cells = csv_cells(line);
+    if (cells.size() != header.size()) {
+      notes.push_back("results.csv line " + std::to_string(lineno) + ": " + std::to_string(cells.size()) +
+                      " cells, not " + std::to_string(header.size()) + ": left out");
+      continue;
+    }
+    pages.push_back(kept_run_page(dir, cells[col("run_id")], limits, notes));
+    rows.push_back(cells);
+  }
+  const json& resolved = sj.contains("resolved") ? sj["resolved"] : json::object();
+  json s;
+  s["spec_file"] = sj.value("spec_file", "");
+  s["description"] = sj.contains("spec") && sj["spec"].is_object() ? sj["spec"].value("description", "") : "";
+  s["scenario"] = resolved.value("scenario", "");
+  s["backends"] = resolved.value("backends", json::array());
+  s["value_columns"] = resolved.value("value_columns", json::array());
+  // results.csv's value columns start with the grid axes, in the spec's order (sweep.json's "grid" is
+  // an object, whose keys a JSON reader may reorder).
+  json grid = json::array();
+  const json g = resolved.value("grid", json::object());
+  for (const auto& k : s["value_columns"])
+    if (k.is_string() && g.contains(k.get<std::string>())) grid.push_back({{"key", k}, {"values", g[k.get<std::string>()]}});
+  s["grid"] = grid;
+  s["samples"] = resolved.value("samples", 0);
+  s["seed"] = resolved.value("seed", 0);
+  s["random"] = resolved.value("random", json::array());
+  json metrics = json::array();
+  if (sj.contains("spec") && sj["spec"].is_object() && sj["spec"].contains("metrics") && sj["spec"]["metrics"].is_array())
+    for (const auto& m : sj["spec"]["metrics"])
+      if (m.is_object() && m.contains("name") && m["name"].is_string()) metrics.push_back(m["name"]);
+  s["spec_metrics"] = metrics;
+  s["totals"] = sj.value("totals", json::object());
+  s["interrupted"] = sj.value("interrupted", false);
+  s["boundary"] = sj.value("analytic_boundary", json());
+  s["columns"] = header;
+  s["rows"] = rows;
+  s["pages"] = pages;
+  s["notes"] = notes;
+  return s;
+}
+
+}  // namespace zmpctl::view
