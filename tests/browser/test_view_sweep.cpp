@@ -7,7 +7,9 @@
 // description shown as text. A screenshot of the 2-D page goes to tests/browser/screenshots/.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <cstdlib>
 #include <fstream>
 #include <set>
@@ -50,7 +52,8 @@ void run_zmpctl(std::vector<std::string> args) {
 /// `zmpctl sweep` of @p spec (written to DIR/spec.json) into DIR/sweep.
 fs::path sweep(const fs::path& dir, const nlohmann::json& spec, bool keep_runs) {
   std::ofstream(dir / "spec.json") << spec.dump(2);
-  std::vector<std::string> args = {"sweep", (dir / "spec.json").string(), "--jobs", "2", "--out", (dir / "sweep").string()};
+  std::vector<std::string> args = {"sweep", (dir / "spec.json").string(), "--jobs", "2",
+                                   "--out", (dir / "sweep").string()};
   if (keep_runs) args.push_back("--keep-runs");
   run_zmpctl(args);
   return dir / "sweep";
@@ -146,8 +149,9 @@ double map_axis(const Element& svg, const std::string& axis, double v) {
 
 }  // namespace
 
-TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, the analytic K_p boundary is drawn at "
-          "the closed form within a pixel, kept runs are links to their pages") {
+TEST_CASE(
+    "view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, the analytic K_p boundary is drawn at "
+    "the closed form within a pixel, kept runs are links to their pages") {
   const fs::path dir = zmpctl::test::temp_dir("view-sweep-2d");
   const nlohmann::json spec = {
       {"description", "balance.json, 3 s per run: slope x K_p across the stability boundary of (5)-(7)"},
@@ -155,7 +159,7 @@ TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, th
       {"backends", {"ode"}},
       {"set", {{"run.duration_s", 3.0}, {"phases.balance.laws.ankle.params.allow_unstable", true}}},
       {"grid",
-       {{"environment.slope_rad", {-0.3, 0.0, 0.3}}, {"phases.balance.laws.ankle.params.kp", {1.0, 4.0, 6.0, 9.0}}}}};
+       {{"environment.slope_rad", {-0.4, 0.0, 0.4}}, {"phases.balance.laws.ankle.params.kp", {2.0, 4.0, 6.0, 9.0}}}}};
   const fs::path out = sweep(dir, spec, true);
   REQUIRE(fs::exists(out / "report.html"));
   run_zmpctl({"view", out.string()});
@@ -165,7 +169,7 @@ TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, th
   const auto plant = zmpctl::test::closed_form::single_link("single_link_l010.json");
   const double kp_star = plant.kp_boundary(30.0, 1.0);
 
-  for (const char* name : {"report.html", "view.html"}) {
+  for (const std::string name : {"report.html", "view.html"}) {
     CAPTURE(name);
     const std::string dom = dom_of(out / name, dir / "chromium.log");
     std::vector<Element> svgs;
@@ -199,9 +203,13 @@ TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, th
       const Element* svg = svg_of(r.offset);
       REQUIRE(svg != nullptr);
       CHECK(svg->at("data-metric") == m);
-      const double cx = r.num("x") + r.num("width") / 2, cy = r.num("y") + r.num("height") / 2;
-      CHECK(std::abs(cx - map_axis(*svg, "x", std::stod(r.at("data-x")))) < 1.0);
-      CHECK(std::abs(cy - map_axis(*svg, "y", std::stod(r.at("data-y")))) < 1.0);
+      // The cell covers its values' place on the axes (it reaches half way to its neighbours).
+      const double px = map_axis(*svg, "x", std::stod(r.at("data-x"))),
+                   py = map_axis(*svg, "y", std::stod(r.at("data-y")));
+      CHECK(px > r.num("x") + 1.0);
+      CHECK(px < r.num("x") + r.num("width") - 1.0);
+      CHECK(py > r.num("y") + 1.0);
+      CHECK(py < r.num("y") + r.num("height") - 1.0);
     }
     REQUIRE(cells_per_metric.count("fell"));
     for (const auto& [m, n] : cells_per_metric) {
@@ -217,8 +225,8 @@ TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, th
       if (svg->at("data-metric") == "fell") ++points_on_fell;
       CHECK(std::abs(c.num("cy") - map_axis(*svg, "y", kp_star)) < 1.0);
       CHECK(std::abs(c.num("cx") - map_axis(*svg, "x", c.num("data-other"))) < 1.0);
-      // and the y axis spans the grid's K_p (1 .. 9): the line sits between K_p = 4 and 6.
-      CHECK(svg->num("data-y-min") == 1.0);
+      // and the y axis spans the grid's K_p (2 .. 9): the line sits between K_p = 4 and 6.
+      CHECK(svg->num("data-y-min") == 2.0);
       CHECK(svg->num("data-y-max") == 9.0);
     }
     CHECK(points_on_fell == 3);
@@ -245,8 +253,9 @@ TEST_CASE("view sweep: a 2-D sweep's heatmaps equal results.csv cell by cell, th
   CHECK(fs::file_size(screenshot_dir() / "view-sweep.png") > 10000);
 }
 
-TEST_CASE("view sweep: a run not kept is said so, not linked; a 1-D sweep plots each metric per backend; a Monte "
-          "Carlo counts its outcomes as results.csv has them") {
+TEST_CASE(
+    "view sweep: a run not kept is said so, not linked; a 1-D sweep plots each metric per backend; a Monte "
+    "Carlo counts its outcomes as results.csv has them") {
   const fs::path dir1 = zmpctl::test::temp_dir("view-sweep-1d");
   const nlohmann::json spec1 = {{"scenario", scenario("balance.json")},
                                 {"backends", {"ode"}},
@@ -263,16 +272,15 @@ TEST_CASE("view sweep: a run not kept is said so, not linked; a 1-D sweep plots 
   CHECK(not_kept == 3);
 
   const fs::path dir2 = zmpctl::test::temp_dir("view-sweep-mc");
-  const nlohmann::json spec2 = {
-      {"scenario", scenario("balance.json")},
-      {"backends", {"ode"}},
-      {"set", {{"run.duration_s", 0.3}}},
-      {"random",
-       {{"samples", 5},
-        {"params",
-         {{"environment.friction", {{"uniform", {0.5, 1.0}}}},
-          {"robot.links.1.mass_kg", {{"uniform", {0.9, 1.1}}, {"scale", true}}}}}}},
-      {"seed", 3}};
+  const nlohmann::json spec2 = {{"scenario", scenario("balance.json")},
+                                {"backends", {"ode"}},
+                                {"set", {{"run.duration_s", 0.3}}},
+                                {"random",
+                                 {{"samples", 5},
+                                  {"params",
+                                   {{"environment.friction", {{"uniform", {0.5, 1.0}}}},
+                                    {"robot.links.1.mass_kg", {{"uniform", {0.9, 1.1}}, {"scale", true}}}}}}},
+                                {"seed", 3}};
   const fs::path out2 = sweep(dir2, spec2, false);
   const Csv res = read_csv(out2 / "results.csv");
   REQUIRE(res.rows.size() == 5);
@@ -321,7 +329,55 @@ TEST_CASE("view sweep: hostile swept values, error line and description are show
   CHECK(dom.find("&lt;/script&gt;&lt;script&gt;document.documentElement.dataset.pwned=1&lt;/script&gt;") !=
         std::string::npos);
   CHECK(dom.find("\"&gt;&lt;img src=x onerror=\"document.documentElement.dataset.pwned=2\"&gt;") != std::string::npos);
-  CHECK(dom.find("error: &lt;img src=y onerror=\"document.documentElement.dataset.pwned=3\"&gt;, &lt;b&gt;bold&lt;/b&gt;") !=
+  CHECK(dom.find(
+            "error: &lt;img src=y onerror=\"document.documentElement.dataset.pwned=3\"&gt;, &lt;b&gt;bold&lt;/b&gt;") !=
         std::string::npos);
-  CHECK(dom.find("&lt;script&gt;document.documentElement.dataset.pwned=4&lt;/script&gt; &amp; more") != std::string::npos);
+  CHECK(dom.find("&lt;script&gt;document.documentElement.dataset.pwned=4&lt;/script&gt; &amp; more") !=
+        std::string::npos);
+}
+
+TEST_CASE("view sweep: the cross-engine agreement map of two backends says, per grid point, what results.csv says") {
+  // ODE and the fake backend (tests/plugins_fake: stands rigidly; abort_after_s > 0 crashes it):
+  // points where both stand, and points where the fake run crashed ("failed").
+  const fs::path dir = zmpctl::test::temp_dir("view-sweep-agree");
+  const nlohmann::json spec = {
+      {"scenario", scenario("balance.json")},
+      {"backends", {"ode", "fake"}},
+      {"set", {{"backends.fake", {{"physics_step_s", 0.0001}}}, {"run.duration_s", 0.1}}},
+      {"grid", {{"backends.fake.abort_after_s", {0, 0.05}}, {"phases.balance.laws.ankle.params.kp", {300, 500}}}}};
+  std::ofstream(dir / "spec.json") << spec.dump(2);
+  const std::string path =
+      zmpctl::test::binary_path("tests/fake_plugins").string() + ":" + zmpctl::test::binary_path("lib/zmpctl").string();
+  std::string output;
+  const int rc =
+      zmpctl::test::run_command("ZMPCTL_PLUGIN_PATH='" + path + "' " + zmpctl_bin() + " sweep " +
+                                    (dir / "spec.json").string() + " --jobs 2 --out " + (dir / "sweep").string(),
+                                &output);
+  INFO(output);
+  REQUIRE(rc == 1);  // the crashed runs are failures
+  const Csv res = read_csv(dir / "sweep" / "results.csv");
+  REQUIRE(res.rows.size() == 8);
+  const std::size_t cx = res.col("backends.fake.abort_after_s"), cy = res.col("phases.balance.laws.ankle.params.kp");
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> outcomes;
+  for (const auto& r : res.rows) {
+    const std::string& st = r[res.col("status")];
+    outcomes[{r[cx], r[cy]}].push_back(st == "fell" ? "fall" : st == "ok" || st == "unmet" ? "stand" : "failed");
+  }
+  const std::string dom = dom_of(dir / "sweep" / "report.html", dir / "chromium.log");
+  std::set<std::string> seen;
+  std::size_t cells = 0;
+  for (const auto& r : elements(dom, "rect")) {
+    if (!has_class(r, "agreement")) continue;
+    ++cells;
+    const auto& o = outcomes.at({r.at("data-x"), r.at("data-y")});
+    REQUIRE(o.size() == 2);
+    const std::string expected = std::count(o.begin(), o.end(), "failed")       ? "failed"
+                                 : std::count(o.begin(), o.end(), "stand") == 2 ? "all stand"
+                                 : std::count(o.begin(), o.end(), "fall") == 2  ? "all fall"
+                                                                                : "one falls";
+    CHECK(r.at("data-agreement") == expected);
+    seen.insert(expected);
+  }
+  CHECK(cells == 4);
+  CHECK(seen == std::set<std::string>{"all stand", "failed"});
 }

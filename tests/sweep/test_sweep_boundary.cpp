@@ -34,8 +34,9 @@ nlohmann::json sweep_json(const fs::path& spec, const fs::path& out, std::string
 }  // namespace
 
 TEST_SUITE("sweep") {
-  TEST_CASE("sweep boundary: balance_slope_gain's analytic K_p boundary is K_d l A L / (K_d l - K_f I) = 5.133 on "
-            "every slope") {
+  TEST_CASE(
+      "sweep boundary: balance_slope_gain's analytic K_p boundary is K_d l A L / (K_d l - K_f I) = 5.133 on "
+      "every slope") {
     const auto dir = temp_dir("sweep-boundary-shipped");
     nlohmann::json s = shipped_spec();
     // The shipped grid's nine slopes, K_p on both sides of the boundary, 0.2 s runs.
@@ -97,25 +98,25 @@ TEST_SUITE("sweep") {
     CHECK(fs::exists(dir / "out" / "report.html"));
   }
 
-  TEST_CASE("sweep boundary: a plant not shipped (body 4 kg, K_d = 10, K_f = 2) against its own closed form; a K_d "
-            "axis against K_f I K_p / (l (K_p - A L))") {
+  TEST_CASE(
+      "sweep boundary: a plant not shipped (body 4 kg, K_d = 10, K_f = 2) against its own closed form; a K_d "
+      "axis against K_f I K_p / (l (K_p - A L))") {
     const auto dir = temp_dir("sweep-boundary-other");
     const double mass = 4.0, kd = 10.0, kf = 2.0;
     const auto plant = single_link("single_link_l010.json", mass);
     const double kp_star = plant.kp_boundary(kd, kf);
     REQUIRE(kp_star > plant.al);  // (7) binds, not (5)
     CHECK(kp_star == doctest::Approx(12.796).epsilon(1e-3));
-    nlohmann::json s = {{"scenario", scenario("balance.json")},
-                        {"backends", {"ode"}},
-                        {"set",
-                         {{"run.duration_s", 0.2},
-                          {"robot.links.1.mass_kg", mass},
-                          {"phases.balance.laws.ankle.params.kd", kd},
-                          {"phases.balance.laws.ankle.params.kf", kf},
-                          {"phases.balance.laws.ankle.params.allow_unstable", true}}},
-                        {"grid",
-                         {{"phases.balance.laws.ankle.params.kp", {10.0, 16.0}},
-                          {"environment.slope_rad", {0.0, 0.2}}}}};
+    nlohmann::json s = {
+        {"scenario", scenario("balance.json")},
+        {"backends", {"ode"}},
+        {"set",
+         {{"run.duration_s", 0.2},
+          {"robot.links.1.mass_kg", mass},
+          {"phases.balance.laws.ankle.params.kd", kd},
+          {"phases.balance.laws.ankle.params.kf", kf},
+          {"phases.balance.laws.ankle.params.allow_unstable", true}}},
+        {"grid", {{"phases.balance.laws.ankle.params.kp", {10.0, 16.0}}, {"environment.slope_rad", {0.0, 0.2}}}}};
     std::string output;
     const nlohmann::json sj = sweep_json(write_spec(dir, s, "kp.json"), dir / "kp", &output);
     const nlohmann::json& b = sj["analytic_boundary"];

@@ -76,7 +76,8 @@ nlohmann::json analysed_conditions(const Spec& spec, const RunPoint& run, const 
   if (!pj.value("linearised", false))
     return {{"why", "phase " + axis.phase + " not linearised: " + pj.value("reason", std::string("?"))}};
   bool balance = false;
-  for (const auto& l : pj["laws"]) balance = balance || (l.value("law", "") == axis.law && l.value("plugin", "") == "cop_balance");
+  for (const auto& l : pj["laws"])
+    balance = balance || (l.value("law", "") == axis.law && l.value("plugin", "") == "cop_balance");
   if (!balance) return {{"why", "law " + axis.law + " of phase " + axis.phase + " is not a cop_balance law"}};
   if (pj.value("primary_law", "") != axis.law)
     return {{"why", "law " + axis.law + " is not the primary law of phase " + axis.phase}};

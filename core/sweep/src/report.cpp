@@ -165,7 +165,8 @@ std::string write_report(const Sweep& sweep) {
           "on the side the conditions call stable; \"stands where unstable\": runs still standing at their end on the "
           "other side (the linear model diverges there, too slowly for the run's duration).\n\n| "
        << o << " | I (kg m^2) | A L (N m) | l (m) | analytic " << boundary["gain"].get<std::string>()
-       << " | stable | backend | simulated | falls where stable | stands where unstable |\n|---|---|---|---|---|---|---|"
+       << " | stable | backend | simulated | falls where stable | stands where unstable "
+          "|\n|---|---|---|---|---|---|---|"
           "---|---|---|\n";
     if (boundary.contains("error")) md << "\nNo boundary: " << boundary["error"].get<std::string>() << "\n";
     auto n4 = [](const nlohmann::json& v) {
@@ -177,15 +178,15 @@ std::string write_report(const Sweep& sweep) {
     };
     for (const auto& r : boundary["rows"]) {
       const nlohmann::json plant = r.value("plant", nlohmann::json::object());
-      const std::string head = "| " + format_value(r["other"]) + " | " + n4(plant.value("inertia_kgm2", nlohmann::json())) +
-                               " | " + n4(plant.value("al_nm", nlohmann::json())) + " | " +
-                               n4(plant.value("half_length_m", nlohmann::json())) + " | " +
-                               (r["analytic"].is_number() ? n4(r["analytic"]) : "none: " + r.value("why", std::string())) +
-                               " | " + r["stable"].get<std::string>() + " | ";
+      const std::string head =
+          "| " + format_value(r["other"]) + " | " + n4(plant.value("inertia_kgm2", nlohmann::json())) + " | " +
+          n4(plant.value("al_nm", nlohmann::json())) + " | " + n4(plant.value("half_length_m", nlohmann::json())) +
+          " | " + (r["analytic"].is_number() ? n4(r["analytic"]) : "none: " + r.value("why", std::string())) + " | " +
+          r["stable"].get<std::string>() + " | ";
       if (r["simulated"].empty()) md << head << "- | - | - | - |\n";
       for (const auto& [b, sim] : r["simulated"].items())
-        md << head << b << " | " << n4(sim["simulated"]) << " | " << sim["falls_where_stable"].get<std::size_t>() << " | "
-           << sim["stands_where_unstable"].get<std::size_t>() << " |\n";
+        md << head << b << " | " << n4(sim["simulated"]) << " | " << sim["falls_where_stable"].get<std::size_t>()
+           << " | " << sim["stands_where_unstable"].get<std::size_t>() << " |\n";
     }
   }
   // Random samples: the fraction that stands, per backend.
@@ -272,8 +273,8 @@ std::string write_report(const Sweep& sweep) {
           gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title "
              << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
              << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\n"
-             << (have_line && metrics[m] == "fell" ? "set key below horizontal\n" : "unset key\n")
-             << "plot data" << b << " using 1:2:" << col << " with points pt 5 ps 4 palette notitle";
+             << (have_line && metrics[m] == "fell" ? "set key below horizontal\n" : "unset key\n") << "plot data" << b
+             << " using 1:2:" << col << " with points pt 5 ps 4 palette notitle";
           if (have_line && metrics[m] == "fell")
             gp << ", boundary using 1:2 with linespoints lw 2 pt 1 lc rgb '#000000' title "
                << app::gnuplot_string("analytic boundary (5)-(7): stable " + boundary["stable"].get<std::string>());
@@ -322,8 +323,7 @@ std::string write_report(const Sweep& sweep) {
   try {
     if (view::have_charting())
       view::write_page(out / "report.html", view::render_html(view::page_data({out}, view::Limits{})), "report.html");
-    else
-      note += std::string(note.empty() ? "" : "; ") + "no report.html: this zmpctl was built without uPlot";
+    else note += std::string(note.empty() ? "" : "; ") + "no report.html: this zmpctl was built without uPlot";
   } catch (const std::exception& e) {
     note += std::string(note.empty() ? "" : "; ") + "no report.html: " + e.what();
   }

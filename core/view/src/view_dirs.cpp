@@ -66,10 +66,10 @@ nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits
   std::string title;
   for (std::size_t i = 0; i < dirs.size(); ++i) {
     if (kinds[i] != DirKind::run)
-      throw ConfigError(ConfigIssue{dirs[i].string(), "",
-                                    kinds[i] == DirKind::sweep ? "a sweep is shown alone" : "a comparison is shown alone",
-                                    "run directories only, or one comparison directory", "a comparison among runs",
-                                    "write one page for the comparison and one for the runs"});
+      throw ConfigError(ConfigIssue{
+          dirs[i].string(), "", kinds[i] == DirKind::sweep ? "a sweep is shown alone" : "a comparison is shown alone",
+          "run directories only, or one comparison directory", "a comparison among runs",
+          "write one page for the comparison and one for the runs"});
     const fs::path d = dirs[i].filename().empty() ? dirs[i].parent_path() : dirs[i];
     page["runs"].push_back(run_data(dirs[i], d.filename().string(), limits));
     title += (title.empty() ? "" : ", ") + d.filename().string();

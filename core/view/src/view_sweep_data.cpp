@@ -110,13 +110,15 @@ json sweep_page_data(const fs::path& dir, const Limits& limits) {
   json grid = json::array();
   const json g = resolved.value("grid", json::object());
   for (const auto& k : s["value_columns"])
-    if (k.is_string() && g.contains(k.get<std::string>())) grid.push_back({{"key", k}, {"values", g[k.get<std::string>()]}});
+    if (k.is_string() && g.contains(k.get<std::string>()))
+      grid.push_back({{"key", k}, {"values", g[k.get<std::string>()]}});
   s["grid"] = grid;
   s["samples"] = resolved.value("samples", 0);
   s["seed"] = resolved.value("seed", 0);
   s["random"] = resolved.value("random", json::array());
   json metrics = json::array();
-  if (sj.contains("spec") && sj["spec"].is_object() && sj["spec"].contains("metrics") && sj["spec"]["metrics"].is_array())
+  if (sj.contains("spec") && sj["spec"].is_object() && sj["spec"].contains("metrics") &&
+      sj["spec"]["metrics"].is_array())
     for (const auto& m : sj["spec"]["metrics"])
       if (m.is_object() && m.contains("name") && m["name"].is_string()) metrics.push_back(m["name"]);
   s["spec_metrics"] = metrics;

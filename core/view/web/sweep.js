@@ -409,7 +409,11 @@
       t.appendChild(h);
       rows.slice(0, limit).forEach(function (r, i) {
         var tr = el('tr', { 'class': 'run-row ' + outcome(r), 'data-run': r[C.index] });
-        show.forEach(function (x) { tr.appendChild(el('td', null, ci(x) >= 0 ? r[ci(x)] : '')); });
+        show.forEach(function (x) {
+          var td = el('td', null, ci(x) >= 0 ? r[ci(x)] : '');
+          if (x === 'error') { td.setAttribute('class', 'error'); td.setAttribute('title', r[C.error]); }
+          tr.appendChild(td);
+        });
         var td = el('td');
         if (pages[i]) td.appendChild(el('a', { href: pages[i], 'class': 'run-link', 'data-run-id': r[C.id] }, 'open'));
         else td.textContent = 'not kept';
