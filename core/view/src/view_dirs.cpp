@@ -25,9 +25,9 @@ DirKind classify(const fs::path& dir) {
   if (fs::is_regular_file(dir / "sweep.json", ec) && fs::is_regular_file(dir / "results.csv", ec))
     return DirKind::sweep;
   if (fs::is_regular_file(dir / "log.csv", ec)) return DirKind::run;
-  throw ConfigError(ConfigIssue{dir.string(), "", "not a run, comparison or sweep directory", kWhat,
-                                "no log.csv, no comparison.json, no sweep.json with results.csv",
-                                "give the --out directory of zmpctl run, zmpctl compare or zmpctl sweep"});
+  throw ConfigError(ConfigIssue{dir.string(), "", "neither a run nor a comparison directory, nor a sweep directory",
+                                kWhat, "no log.csv, no comparison.json, no sweep.json with results.csv",
+                                "give the --out directory of zmpctl run or zmpctl compare, or of zmpctl sweep"});
 }
 
 nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits) {
