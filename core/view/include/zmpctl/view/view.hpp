@@ -1,13 +1,13 @@
 #pragma once
-/// @file The viewer behind `zmpctl view` and compare's report.html: reads run and compare
-/// directories into the page's data (JSON), and writes one self-contained HTML page (uPlot and
+/// @file The viewer behind `zmpctl view` and the report.html of compare and sweep: reads run,
+/// compare and sweep directories into the page's data (JSON), and writes one self-contained HTML page (uPlot and
 /// the project's viewer.js/viewer.css inlined, the data embedded as JSON; no network needed).
 ///
 /// Kinds of directory (classify): a run (log.csv + config.resolved.json, as `zmpctl run` writes),
 /// a comparison (comparison.json + <backend>/log.csv, as `zmpctl compare` writes), a sweep
-/// (sweep.json + results.csv, as `zmpctl sweep` writes). A new kind
-/// (e.g. a sweep) adds a DirKind, its reader (like compare_page_data) and a page renderer in
-/// viewer.js (the `pages` table there), and nothing else changes.
+/// (sweep.json + results.csv, as `zmpctl sweep` writes; its page is web/sweep.js). A new kind
+/// adds a DirKind, its reader (like compare_page_data) and a page renderer in viewer.js (the
+/// `pages` table there) or its own script, and nothing else changes.
 ///
 /// Errors a user can cause (not such a directory, missing log columns, an unreadable file) are
 /// ConfigError naming the path, what was expected and the fix; the command line exits 2.
