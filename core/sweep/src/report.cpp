@@ -224,6 +224,16 @@ std::string write_report(const Sweep& sweep) {
        << "set terminal pngcairo size 900,480 font ',10' noenhanced\n";
     const std::string xkey = spec.grid[0].key;
     const std::string ykey = axes == 2 ? spec.grid[1].key : "";
+    // An axis of strings (e.g. robot files) is drawn by the values' index, labelled with their last part.
+    std::vector<bool> by_index(axes, false);
+    for (std::size_t a = 0; a < axes; ++a)
+      for (const auto& v : spec.grid[a].values) by_index[a] = by_index[a] || !v.is_number();
+    auto axis_value = [&](std::size_t a, const std::string& cell) {
+      if (!by_index[a]) return num(cell);
+      for (std::size_t k = 0; k < spec.grid[a].values.size(); ++k)
+        if (format_value(spec.grid[a].values[k]) == cell) return static_cast<double>(k);
+      return static_cast<double>(NAN);
+    };
     // Data files: one per backend, the swept values then the metrics, from results.csv.
     const std::vector<std::string> metrics = {"fell",          "settle_time_s", "min_margin_single_m",
                                               "final_phi_rad", "final_cop_m",   "steps_completed"};
@@ -231,7 +241,7 @@ std::string write_report(const Sweep& sweep) {
       std::ofstream d(dir / ("data_" + std::to_string(b) + ".csv"));
       for (const auto& row : t.rows) {
         if (row[t.col("backend")] != spec.backends[b]) continue;
-        d << num(row[t.col(xkey)]) << "," << (axes == 2 ? num(row[t.col(ykey)]) : 0.0);
+        d << axis_value(0, row[t.col(xkey)]) << "," << (axes == 2 ? axis_value(1, row[t.col(ykey)]) : 0.0);
         for (const auto& m : metrics) d << "," << (t.col(m) < t.header.size() ? num(row[t.col(m)]) : NAN);
         d << "\n";
       }
@@ -248,7 +258,7 @@ std::string write_report(const Sweep& sweep) {
           d << "\n";  // a gap in the line
           continue;
         }
-        const double ov = r["other"].is_number() ? r["other"].get<double>() : NAN, gv = r["analytic"].get<double>();
+        const double ov = axis_value(gain_is_y ? 0 : 1, format_value(r["other"])), gv = r["analytic"].get<double>();
         d << (gain_is_y ? ov : gv) << "," << (gain_is_y ? gv : ov) << "\n";
         have_line = true;
       }
@@ -256,6 +266,18 @@ std::string write_report(const Sweep& sweep) {
     }
     gp << "xkey = " << app::gnuplot_string(xkey) << "\nset xlabel xkey\n";
     if (axes == 2) gp << "ykey = " << app::gnuplot_string(ykey) << "\nset ylabel ykey\n";
+    for (std::size_t a = 0; a < axes; ++a) {
+      if (!by_index[a]) continue;
+      const char* ax = a == 0 ? "x" : "y";
+      const auto& values = spec.grid[a].values;
+      gp << "set " << ax << "range [-0.5:" << static_cast<double>(values.size()) - 0.5 << "]\nset " << ax << "tics (";
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        std::string label = format_value(values[k]);
+        if (label.size() > 16 && label.find('/') != std::string::npos) label = label.substr(label.rfind('/') + 1);
+        gp << (k ? ", " : "") << app::gnuplot_string(label) << " " << k;
+      }
+      gp << ")\n";
+    }
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       const std::size_t col = 3 + m;
       if (axes == 1) {
@@ -273,6 +295,8 @@ std::string write_report(const Sweep& sweep) {
           gp << "set output " << app::gnuplot_string((dir / png).string()) << "\nset title "
              << app::gnuplot_string(metrics[m] + " on " + spec.backends[b])
              << "\nset palette defined (0 '#2166ac', 1 '#f7f7f7', 2 '#b2182b')\n"
+             << (metrics[m] == "fell" ? "set cbrange [0:1]\n"
+                                      : "set autoscale cb\n")  // 0 blue, 1 red, even if all alike
              << (have_line && metrics[m] == "fell" ? "set key below horizontal\n" : "unset key\n") << "plot data" << b
              << " using 1:2:" << col << " with points pt 5 ps 4 palette notitle";
           if (have_line && metrics[m] == "fell")
@@ -289,7 +313,7 @@ std::string write_report(const Sweep& sweep) {
       for (const auto& [k, p] : points) {
         if (p.values.empty()) continue;
         const std::string a = p.agreement();
-        d << num(p.values[0]) << "," << (axes == 2 ? num(p.values[1]) : 0.0) << ","
+        d << axis_value(0, p.values[0]) << "," << (axes == 2 ? axis_value(1, p.values[1]) : 0.0) << ","
           << (a == "all stand"  ? 0
               : a == "all fall" ? 1
               : a == "disagree" ? 2

@@ -162,14 +162,20 @@
           'data-y-min': String(my.lo), 'data-y-max': String(my.hi), 'data-y-px-min': String(my.pxLo), 'data-y-px-max': String(my.pxHi) });
         holder.appendChild(g);
         var every = Math.max(1, Math.ceil(nx / 12));
+        // A long value (a robot file's path) by its last part, in full as the tooltip.
+        function tick(attrs, v, room) {
+          var t = svg('text', attrs, g), full = String(v), shown = full;
+          if (shown.length > room) shown = shown.slice(shown.lastIndexOf('/') + 1);
+          if (shown.length > room) shown = shown.slice(0, room - 1) + '…';
+          t.textContent = shown;
+          svg('title', null, t).textContent = full;
+        }
         gx.values.forEach(function (v, k) {
-          if (k % every) return;
-          svg('text', { x: mx.f(v), y: T + ny * ch + 14, 'class': 'tick', 'text-anchor': 'middle' }, g).textContent = String(v);
+          if (!(k % every)) tick({ x: mx.f(v), y: T + ny * ch + 14, 'class': 'tick', 'text-anchor': 'middle' }, v, Math.max(4, Math.floor(cw * every / 6)));
         });
         var everyY = Math.max(1, Math.ceil(ny / 14));
         gy.values.forEach(function (v, k) {
-          if (k % everyY) return;
-          svg('text', { x: L - 6, y: my.f(v) + 4, 'class': 'tick', 'text-anchor': 'end' }, g).textContent = String(v);
+          if (!(k % everyY)) tick({ x: L - 6, y: my.f(v) + 4, 'class': 'tick', 'text-anchor': 'end' }, v, 11);
         });
         svg('text', { x: L + nx * cw / 2, y: H - 8, 'class': 'axis-title', 'text-anchor': 'middle' }, g).textContent = gx.key;
         var yt = svg('text', { x: 12, y: T + ny * ch / 2, 'class': 'axis-title', 'text-anchor': 'middle',
