@@ -198,6 +198,20 @@ TEST_CASE(
           CHECK(r.at("data-status") == row[res.col("status")]);
           CHECK(r.at("data-exit-code") == row[res.col("exit_code")]);
           CHECK(r.at("data-run-id") == row[res.col("run_id")]);
+          // Its tooltip: the swept values, status and exit code, and the first error line (as text).
+          const std::size_t t0 = dom.find("<title>", r.offset), t1 = dom.find("</title>", t0);
+          REQUIRE(t1 != std::string::npos);
+          const std::string tip = dom.substr(t0 + 7, t1 - t0 - 7);
+          CHECK(tip.find("environment.slope_rad = " + r.at("data-x")) != std::string::npos);
+          CHECK(tip.find("phases.balance.laws.ankle.params.kp = " + r.at("data-y")) != std::string::npos);
+          CHECK(tip.find("status " + row[res.col("status")] + ", exit code " + row[res.col("exit_code")]) !=
+                std::string::npos);
+          std::string err;
+          for (const char ch : row[res.col("error")])
+            err += ch == '<' ? "&lt;" : ch == '>' ? "&gt;" : ch == '&' ? "&amp;" : std::string(1, ch);
+          if (!err.empty()) CHECK(tip.find("first error line: " + err) != std::string::npos);
+          CHECK(tip.find(r.at("data-kept") == "1" ? "run kept: click to open runs/" : "run not kept") !=
+                std::string::npos);
         }
       CHECK(found == 1);
       const Element* svg = svg_of(r.offset);
