@@ -214,9 +214,9 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
       "constraints), the laws' control equations and the estimator's signals, linearised by central differences about "
       "each operating point; discrete model: zero-order hold at the control period, forward-Euler integrators as in "
       "the plugins, load cells read one tick late";
-  j["not_checked"] =
-      json::array({"the analytic stability boundary over K_p drawn on a simulated fall map: it needs the sweep "
-                   "command, which is not built yet"});
+  j["see_also"] =
+      "the analytic stability boundary over a cop_balance gain on the simulated fall map: zmpctl sweep with a "
+      "K_p, K_d or K_f grid axis (sweep.json analytic_boundary, report.md, the fall heatmap)";
   j["phases"] = json::array();
   bool found = options.phase.empty();
   for (const PhaseSpec& phase : s.phases) {
