@@ -86,17 +86,18 @@ struct RobotRun {
 /// The emulator on port 0, the scenario through the robot backend against it (watchdog 0.1 s
 /// unless @p default_watchdog: a loaded 2-core machine can hold a thread off the CPU for 20 ms).
 RobotRun run_robot(const std::string& name, std::vector<std::string> set, EmulatorOptions options = {},
-                   bool default_watchdog = false, const std::vector<std::string>& emulator_set = {}) {
+                   bool default_watchdog = false, const std::vector<std::string>& emulator_set = {},
+                   const std::string& scenario = balance()) {
   if (!default_watchdog) set.push_back("backends.robot.watchdog_s=0.1");
   options.listen = "127.0.0.1:0";
   LoadOptions lo;
   lo.set = set;
   lo.set.insert(lo.set.end(), emulator_set.begin(), emulator_set.end());
-  Emulator emulator(load_scenario(balance(), lo), test::registry(), options);
+  Emulator emulator(load_scenario(scenario, lo), test::registry(), options);
   emulator.start();
   RobotRun r;
   r.dir = test::temp_dir(name);
-  r.rc = test::run_command(bin() + " run " + balance() + " --backend robot" + set_args(set) +
+  r.rc = test::run_command(bin() + " run " + scenario + " --backend robot" + set_args(set) +
                                " --set backends.robot.address=127.0.0.1:" + std::to_string(emulator.port()) +
                                " --out " + r.dir.string(),
                            &r.output);
@@ -394,4 +395,31 @@ TEST_CASE("zmpctl replay --mode open-loop: an emulator log is predicted to its n
                                          << h.engine["median_horizon_s"] << " s");
   CHECK(h.engine["median_horizon_s"].get<double>() < r.engine["median_horizon_s"].get<double>());
   CHECK(h.horizon("q.ankle") < r.horizon("q.ankle"));
+}
+
+TEST_CASE(
+    "zmpctl replay: the weight shift through the robot backend against an ODE emulator replays exactly, and "
+    "ODE predicts every joint to the encoders' quantisation" *
+    doctest::test_suite("realtime")) {
+  // The 5-link robot in double support at the experiment's 1 ms loop (weight_shift.json, eq. (26)
+  // + (38)); the emulator's harness holds the posture at the physics step before the run starts.
+  const std::vector<std::string> set = {"run.log_every=1", "run.duration_s=3", "run.control_period_s=0.001"};
+  const RobotRun r = run_robot("replay-weight-shift", set, {}, false, {},
+                               test::source_path("configs/scenarios/weight_shift.json").string());
+  INFO(r.output);
+  // 3 s of the 5 s ramp: the scenario's end-state checks are not met yet (exit 4), but it stands.
+  REQUIRE((r.rc == 0 || r.rc == 4));
+  REQUIRE(r.summary["fell"] == false);
+  REQUIRE(r.summary["complete"] == true);
+  std::string out;
+  const auto ctl = test::temp_dir("replay-weight-shift-controller");
+  CHECK(replay(r.dir.string() + " --mode controller --out " + ctl.string(), &out) == 0);
+  CHECK(read_json(ctl / "comparison.json")["exact"] == true);
+  const OpenLoop ol = open_loop(r.dir, "replay-weight-shift-open-loop");
+  const double level = 2.0 * M_PI / 65536.0 / std::sqrt(12.0);  // quantisation's mean error, 2.77e-5 rad
+  for (const char* q : {"q.right_ankle", "q.right_hip", "q.left_hip", "q.left_ankle"}) {
+    CAPTURE(q);
+    CHECK(ol.early(q) < 1.5 * level);
+  }
+  CHECK(ol.engine["median_horizon_s"].get<double>() > 0.1);
 }

@@ -196,9 +196,24 @@ struct Emulator::Impl {
 
   void step_period() noexcept {
     if (st.sim_fault) return;
-    Status s = sim->write(applied, contacts);
-    for (std::size_t i = 0; i < substeps && s == Status::ok; ++i) s = sim->advance(physics_s);
-    if (s == Status::ok || s == Status::limit_clamped) s = sim->read(frame);
+    Status s = Status::ok;
+    if (!enabled) {
+      // The harness holds the posture with its own servo at the physics step, as a robot's
+      // joint servos run far faster than the host's period: held over a 1 ms period the PD is
+      // unstable on a light link (K_d T / I > 2 for a leg of the 5-link robot at T = 1 ms).
+      for (std::size_t i = 0; i < substeps && (s == Status::ok || s == Status::limit_clamped); ++i) {
+        for (std::size_t j = 0; j < nj; ++j)
+          applied.tau_nm[j] =
+              hold_kp * (initial.theta_rad[j] - frame.theta_rad[j]) - hold_kd * frame.theta_dot_radps[j];
+        s = sim->write(applied, contacts);
+        if (s == Status::ok || s == Status::limit_clamped) s = sim->advance(physics_s);
+        if (s == Status::ok || s == Status::limit_clamped) s = sim->read(frame);
+      }
+    } else {
+      s = sim->write(applied, contacts);
+      for (std::size_t i = 0; i < substeps && s == Status::ok; ++i) s = sim->advance(physics_s);
+      if (s == Status::ok || s == Status::limit_clamped) s = sim->read(frame);
+    }
     if (s != Status::ok && s != Status::limit_clamped) st.sim_fault = true;
   }
 
