@@ -312,12 +312,6 @@ struct OpenLoop {
     FAIL("no signal " << signal);
     return 0.0;
   }
-  double horizon(const std::string& signal) const {
-    for (const auto& s : engine["signals"])
-      if (s["signal"] == signal) return s["horizon_s"].get<double>();
-    FAIL("no signal " << signal);
-    return 0.0;
-  }
 };
 
 OpenLoop open_loop(const std::filesystem::path& run, const std::string& name, const std::string& backend = "ode") {
@@ -393,8 +387,9 @@ TEST_CASE("zmpctl replay --mode open-loop: an emulator log is predicted to its n
   CHECK(h.early("force_total") == doctest::Approx(0.25 * 9.81).epsilon(0.05));
   MESSAGE("median horizon: right model " << r.engine["median_horizon_s"] << " s, body 10 % heavier "
                                          << h.engine["median_horizon_s"] << " s");
+  // (The median over the restarts, not the single prediction from t = 0: how long that one lasts
+  // depends on the run's first frames, measured 0.03-0.28 s with the right model.)
   CHECK(h.engine["median_horizon_s"].get<double>() < r.engine["median_horizon_s"].get<double>());
-  CHECK(h.horizon("q.ankle") < r.horizon("q.ankle"));
 }
 
 TEST_CASE(
