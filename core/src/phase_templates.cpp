@@ -3,6 +3,7 @@
 #include <functional>
 #include <set>
 
+#include "cop_position.hpp"
 #include "json_reader.hpp"
 #include "json_text.hpp"
 
@@ -49,13 +50,17 @@ void mirror_guard(nlohmann::json& g) {
   if (!g.is_object()) return;
   if (g.contains("signal") && g["signal"].is_string() && is_lateral_signal(g["signal"].get<std::string>())) {
     const bool above = g.contains("above"), below = g.contains("below");
-    // A threshold that is not a number stays as written: the guard reader reports it.
-    if ((above && !g["above"].is_number()) || (below && !g["below"].is_number())) return;
+    // A threshold that is neither a number nor a foot-relative position (cop_position.hpp)
+    // stays as written: the guard reader reports it.
+    auto mirrorable = [&](const char* k) { return g[k].is_number() || is_foot_relative(g[k]); };
+    if ((above && !mirrorable("above")) || (below && !mirrorable("below"))) return;
     if (above && !below) {
-      g["below"] = -g["above"].get<double>();
+      g["below"] = g["above"];
+      mirror_cop_position(g["below"]);
       g.erase("above");
     } else if (below && !above) {
-      g["above"] = -g["below"].get<double>();
+      g["above"] = g["below"];
+      mirror_cop_position(g["above"]);
       g.erase("below");
     }
   }
@@ -68,12 +73,14 @@ void mirror_reference(const std::string& channel, nlohmann::json& ref) {
   if (!ref.is_object()) return;
   const std::string from = ref.contains("from") && ref["from"].is_string() ? ref["from"].get<std::string>() : channel;
   if (!is_lateral_signal(from)) return;
+  if (ref.contains("value") && is_foot_relative(ref["value"])) mirror_cop_position(ref["value"]);
   negate_number(ref, "value");
   if (ref.contains("params") && ref["params"].is_object()) {
     auto& p = ref["params"];
     negate_number(p, "then_rate");
     if (p.contains("segments") && p["segments"].is_array())
       for (auto& seg : p["segments"]) {
+        if (seg.is_object() && seg.contains("to") && is_foot_relative(seg["to"])) mirror_cop_position(seg["to"]);
         negate_number(seg, "to");
         negate_number(seg, "delta");
       }

@@ -51,6 +51,11 @@ Runner::Runner(Scenario scenario, const PluginRegistry& registry)
   const RunSpec& run = scenario_.run;
   actuator_ = ActuatorOutput(scenario_.robot, scenario_.actuator, run.control_period_s);
   cop_ref_channel_ = phases_->channel_id("cop");
+  if (scenario_.sensors.active() && backend_->realtime())
+    throw ConfigError(ConfigIssue{scenario_.file, "/sensors", "a real-time backend has real sensors",
+                                  "no \"sensors\" block with backend \"" + scenario_.backend_name + "\"",
+                                  "a sensor model", "the sensor model is for the simulated backends"});
+  sensors_ = SensorModel(scenario_.sensors, scenario_.robot.joints().size(), scenario_.robot.load_cells().size());
 
   // Log tables, sized for the whole run so that recording never allocates.
   max_ticks_ = static_cast<std::uint64_t>(std::llround(run.duration_s / run.control_period_s));
@@ -80,6 +85,7 @@ void Runner::start() {
   result_ = RunResult{};
   cause_ = StopCause{};
   falls_.reset();
+  sensors_.reset();
   pacer_->start();
 }
 
@@ -105,6 +111,7 @@ bool Runner::tick() noexcept {
 void Runner::read_and_estimate() noexcept {
   const Status read = backend_->read(frame_);
   if (read != Status::ok) faults_.count(read);
+  sensors_.apply(frame_);  // noise, quantisation, delay (off by default: the frame as read)
   if (first_tick_) {
     // The first frame initialises the estimator's filters and the phase machine.
     first_tick_ = false;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "cop_position.hpp"
 #include "json_reader.hpp"
 #include "json_text.hpp"
 #include "phase_templates.hpp"
@@ -330,6 +331,17 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     }
   }
 
+  // CoP positions relative to the feet (cop_position.hpp) in the success checks and the initial
+  // posture become numbers here, in the phases once their templates are expanded; the resolved
+  // config keeps them as written (its inline robot resolves them again).
+  const nlohmann::json as_written = doc;
+  {
+    nlohmann::json no_phases;
+    detail::resolve_cop_positions(no_phases, doc.contains("success") ? &doc["success"] : nullptr,
+                                  doc.contains("initial") ? &doc["initial"] : nullptr, robot_ok ? &s.robot : nullptr,
+                                  file, issues);
+  }
+
   // Environment.
   if (auto env = root.object("environment", false)) {
     Environment& e = s.environment;
@@ -464,9 +476,33 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     f->finish();
   }
 
+  // Sensor model of the simulated backends (host/sensor_model.hpp).
+  if (auto sn = root.object("sensors", false)) {
+    SensorSpec& m = s.sensors;
+    m.encoder_noise_rad = sn->number("encoder_noise_rad", 0.0, Range::between(0.0, 0.1), "sigma in rad, 0: none");
+    m.encoder_quantum_rad =
+        sn->number("encoder_quantum_rad", 0.0, Range::between(0.0, 0.1), "rad per count (2 pi / counts), 0: none");
+    m.cell_noise_n = sn->number("cell_noise_n", 0.0, Range::between(0.0, 1000.0), "sigma in N, 0: none");
+    // For delay_ticks and seed the fractional part is dropped, so that a sweep's uniform draw
+    // gives whole ticks and serves as a per-run seed (core/sweep draws it from (seed, run index)).
+    m.delay_ticks = static_cast<std::uint64_t>(
+        sn->number("delay_ticks", 0.0, Range::between(0.0, 10000.0), "control ticks (the whole part is used)"));
+    m.seed = static_cast<std::uint64_t>(
+        sn->number("seed", 1.0, Range::between(0.0, 9007199254740992.0), "a non-negative number"));
+    sn->allow("description");
+    sn->finish();
+    if (m.active() && s.backend_name == "robot")
+      root.error("sensors", "the robot backend has real sensors",
+                 "no \"sensors\" block (or all zero) on --backend robot", "a sensor model",
+                 "the sensor model is for the simulated backends; remove it or pick ode, simbody or mujoco");
+  }
+
   // Phases (templates "base"/"mirror"/"override" expanded first).
   nlohmann::json expanded_phases;
-  if (doc.contains("phases")) expanded_phases = detail::expand_phase_templates(doc["phases"], file, issues);
+  if (doc.contains("phases")) {
+    expanded_phases = detail::expand_phase_templates(doc["phases"], file, issues);
+    detail::resolve_cop_positions(expanded_phases, nullptr, nullptr, robot_ok ? &s.robot : nullptr, file, issues);
+  }
   std::optional<JsonReader> ph;
   root.allow("phases");
   if (!doc.contains("phases"))
@@ -624,7 +660,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   if (options.collect) options.collect->add_all(issues.issues());
   else issues.throw_if_any();
 
-  s.resolved = doc;
+  s.resolved = as_written;
   s.resolved["robot"] = robot_doc;
   s.resolved["backend"] = s.backend_name;
   return s;

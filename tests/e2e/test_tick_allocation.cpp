@@ -38,6 +38,13 @@ TEST_CASE("a control tick allocates nothing: balance with a welded foot on a slo
   CHECK(allocations_over_ticks("balance_welded.json", {"run.duration_s=5", "environment.slope_rad=0.2"}, 2000) == 0);
 }
 
+TEST_CASE("a control tick allocates nothing: balance with encoder and cell noise, quantisation and a delay") {
+  CHECK(allocations_over_ticks("balance.json",
+                               {"run.duration_s=5", "sensors.encoder_noise_rad=0.0005", "sensors.cell_noise_n=0.05",
+                                "sensors.encoder_quantum_rad=0.0015", "sensors.delay_ticks=20", "sensors.seed=7"},
+                               2000) == 0);
+}
+
 #ifdef ZMPCTL_TEST_MUJOCO
 // MuJoCo works in the mjData arena sized at mj_makeData (its stack for the solver's scratch), so
 // its step allocates nothing either; the weld switches of stepping.json (welded feet through

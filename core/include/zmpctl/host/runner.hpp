@@ -25,6 +25,7 @@
 #include "zmpctl/host/plugin_loader.hpp"
 #include "zmpctl/host/recorder.hpp"
 #include "zmpctl/host/scenario.hpp"
+#include "zmpctl/host/sensor_model.hpp"
 #include "zmpctl/host/success_checks.hpp"
 
 namespace zmpctl {
@@ -120,6 +121,7 @@ class Runner {
   bool activated_ = false;
   bool first_tick_ = true;  // the first tick resets the estimator and enters the initial phase
   SensorFrame frame_{};
+  SensorModel sensors_;  // the simulated backends' sensor model, between read and estimator
   State state_{};
   JointTorques torques_{}, previous_{};
   ActuatorCommand command_{};

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "zmpctl/host/actuator.hpp"
+#include "zmpctl/host/sensor_model.hpp"
 #include "zmpctl/environment.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/model.hpp"
@@ -130,6 +131,7 @@ struct Scenario {
   std::vector<PhaseSpec> phases;
   FallSpec fall;
   std::vector<SuccessCheckSpec> success;  ///< "success": checks of the run's end (none: exit 0 at the end)
+  SensorSpec sensors;                     ///< "sensors": the simulated backends' sensor model (default off)
   std::string description;
   bool robot_loaded = false;  ///< false only when loaded with LoadOptions::collect and the robot had errors
 
