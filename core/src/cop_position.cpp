@@ -60,8 +60,7 @@ struct Resolver {
     }
     for (const char* k : {"all", "any"})
       if (g.contains(k) && g[k].is_array())
-        for (std::size_t i = 0; i < g[k].size(); ++i)
-          guard(g[k][i], pointer + "/" + k + "/" + std::to_string(i));
+        for (std::size_t i = 0; i < g[k].size(); ++i) guard(g[k][i], pointer + "/" + k + "/" + std::to_string(i));
   }
 
   void reference(nlohmann::json& ref, const std::string& pointer) {
@@ -173,8 +172,7 @@ void resolve_cop_positions(nlohmann::json& phases, nlohmann::json* success, nloh
           if (lt.value().is_object() && lt.value().contains("references") && lt.value()["references"].is_object()) {
             auto& refs = lt.value()["references"];
             if (refs.contains("cop"))
-              res.reference(refs["cop"],
-                            ptr + "/laws/" + pointer_token(lt.key()) + "/references/cop");
+              res.reference(refs["cop"], ptr + "/laws/" + pointer_token(lt.key()) + "/references/cop");
           }
     }
   if (success && success->is_array())

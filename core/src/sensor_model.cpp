@@ -40,7 +40,8 @@ void SensorModel::apply(SensorFrame& frame) noexcept {
   for (std::size_t j = 0; j < joints_; ++j) {
     double theta = frame.theta_rad[j];
     if (spec_.encoder_noise_rad > 0.0) theta += spec_.encoder_noise_rad * gaussian(spec_.seed, tick, j);
-    if (spec_.encoder_quantum_rad > 0.0) theta = std::round(theta / spec_.encoder_quantum_rad) * spec_.encoder_quantum_rad;
+    if (spec_.encoder_quantum_rad > 0.0)
+      theta = std::round(theta / spec_.encoder_quantum_rad) * spec_.encoder_quantum_rad;
     slot.theta_rad[j] = theta;
   }
   if (spec_.cell_noise_n > 0.0)

@@ -85,10 +85,9 @@ TEST_CASE("stepping.json steps, unedited, on a robot with x_f = 0.085 m written 
 
 TEST_CASE("a foot-relative CoP position naming no foot of the robot exits 2 with the pointer and the fix") {
   std::string out;
-  const int rc =
-      run_argv({zmpctl_bin(), "validate", test::scenario_path("stepping.json"), "--set",
-                R"(phases.shift_left.exits.0.when.above={"foot": "middle", "offset_m": 0})"},
-               &out);
+  const int rc = run_argv({zmpctl_bin(), "validate", test::scenario_path("stepping.json"), "--set",
+                           R"(phases.shift_left.exits.0.when.above={"foot": "middle", "offset_m": 0})"},
+                          &out);
   CHECK(rc == 2);
   CHECK(out.find("/phases/shift_left/exits/0/when/above/foot: robot \"biped5_xf07\" has no such foot") !=
         std::string::npos);
