@@ -6,9 +6,9 @@ usage: tools/sweeps/agreement_map.py DIR/results.csv SPEC.json OUT.png
 `zmpctl sweep` draws its heatmaps and agreement map over numeric axes; a grid over "robot" (robot
 files) is not numeric, so its figures cannot be drawn there. This script maps each robot file to its
 ankle half-spacing x_f (the x of the joint named left_ankle, as the file gives it) and draws, for
-every (slope, x_f) point, whether the backends agree: all step (every check met), all fall, or
-they differ, with each backend's outcome written at the point (s: stepped, f: fell, u: ran to the
-end without meeting the checks). Needs gnuplot; only the standard library.
+every (slope, x_f) point, whether the backends agree: all step (every check met), all fall, they
+differ, or a run gave no outcome; each backend's outcome is written at the point (s: stepped,
+f: fell, u: ran to the end without meeting the checks, t: killed at the wall-time limit, x: other). Needs gnuplot; only the standard library.
 """
 import csv
 import json
@@ -34,7 +34,8 @@ def main():
     points = {}
     for r in rows:
         key = (float(r["environment.slope_rad"]), xf[r["robot"]])
-        code = "s" if r["exit_code"] == "0" else "f" if r["fell"] == "1" else "u"
+        code = ("s" if r["exit_code"] == "0" else "f" if r["fell"] == "1" else "t" if r["status"] == "timeout"
+                else "u" if r["status"] == "unmet" else "x")
         points.setdefault(key, {})[r["backend"]] = code
     backends = spec["backends"]
     with tempfile.TemporaryDirectory() as tmp:
@@ -42,7 +43,7 @@ def main():
         with open(data, "w") as d:
             for (slope, x), by in sorted(points.items()):
                 codes = [by.get(b, "?") for b in backends]
-                kind = (3 if "?" in codes else 0 if all(c == "s" for c in codes)
+                kind = (3 if any(c in "?tx" for c in codes) else 0 if all(c == "s" for c in codes)
                         else 1 if all(c == "f" for c in codes) else 2)
                 label = " ".join(f"{b}:{c}" for b, c in zip(backends, codes))
                 d.write(f'{slope} {x} {kind} "{label}"\n')
@@ -59,7 +60,7 @@ set key outside right
 plot '{data}' using 1:($3==0?$2:1/0) with points pt 5 ps 5 lc rgb '#2ca02c' title 'all step', \\
      '{data}' using 1:($3==1?$2:1/0) with points pt 5 ps 5 lc rgb '#7f7f7f' title 'all fall', \\
      '{data}' using 1:($3==2?$2:1/0) with points pt 5 ps 5 lc rgb '#d62728' title 'differ', \\
-     '{data}' using 1:($3==3?$2:1/0) with points pt 4 ps 5 lc rgb '#000000' title 'not run', \\
+     '{data}' using 1:($3==3?$2:1/0) with points pt 4 ps 5 lc rgb '#000000' title 'no outcome', \\
      '{data}' using 1:($2+0.006):4 with labels font ',9' notitle
 """)
         subprocess.run(["gnuplot", gp], check=True)
