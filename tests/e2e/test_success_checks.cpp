@@ -62,7 +62,7 @@ double robot_mass(const std::string& robot_file) {
 
 TEST_CASE("success: stepping.json with the feet too far apart for a step runs to its end but exits 4, steps 0") {
   // A copy of biped5_xf07 with the ankles 0.20 m each side of the middle (legs tilted inward):
-  // the weight shift never brings the CoP to the 55 mm switch, no foot ever leaves the ground, and
+  // the weight shift never brings the CoP to a 55 mm switch, no foot ever leaves the ground, and
   // the run goes on until run.duration_s without a fall (measured on ODE: 80 s, steps 0, final
   // CoP -125 mm). That end is not a success: exit 4, naming the steps check.
   const fs::path dir = zmpctl::test::temp_dir("success-wide");
@@ -95,8 +95,12 @@ TEST_CASE("success: stepping.json with the feet too far apart for a step runs to
     c["position_m"] = {side * (xf + off), 0.0};
   }
   std::ofstream(dir / "wide.json") << robot.dump(2);
+  // stepping.json gives its target and switch relative to the feet, which would move them out
+  // with the wide feet: they are set to the absolute 60 / 55 mm that xf07 resolves to.
   const Outcome o = run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(),
-                         "--set", "run.duration_s=30"},
+                         "--set", "run.duration_s=30", "--set",
+                         "phases.shift_left.laws.shift.references.cop.params.segments.0.to=0.06", "--set",
+                         "phases.shift_left.exits.0.when.above=0.055"},
                         dir / "out");
   INFO(o.text);
   CHECK(o.code == 4);
