@@ -97,11 +97,11 @@ TEST_CASE("success: stepping.json with the feet too far apart for a step runs to
   std::ofstream(dir / "wide.json") << robot.dump(2);
   // stepping.json gives its target and switch relative to the feet, which would move them out
   // with the wide feet: they are set to the absolute 60 / 55 mm that xf07 resolves to.
-  const Outcome o = run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(),
-                         "--set", "run.duration_s=30", "--set",
-                         "phases.shift_left.laws.shift.references.cop.params.segments.0.to=0.06", "--set",
-                         "phases.shift_left.exits.0.when.above=0.055"},
-                        dir / "out");
+  const Outcome o =
+      run({"run", scenario_path("stepping.json"), "--set", "robot=" + (dir / "wide.json").string(), "--set",
+           "run.duration_s=30", "--set", "phases.shift_left.laws.shift.references.cop.params.segments.0.to=0.06",
+           "--set", "phases.shift_left.exits.0.when.above=0.055"},
+          dir / "out");
   INFO(o.text);
   CHECK(o.code == 4);
   REQUIRE(o.summary.is_object());
