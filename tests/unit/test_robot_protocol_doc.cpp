@@ -6,6 +6,9 @@
 
 #include <fstream>
 #include <map>
+// GCC 12 at -O1 (the sanitizer job) warns inside std::regex's own code (-Wmaybe-uninitialized on
+// a std::function member of its NFA states, a known false positive); -Werror would stop the build.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <regex>
 #include <sstream>
 #include <string>

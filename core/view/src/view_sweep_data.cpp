@@ -1,8 +1,9 @@
 // A sweep directory's data for the page (view.hpp): sweep.json (the resolved spec, totals, the
 // analytic boundary) and every row of results.csv as the CSV holds it (strings, so that the page
 // shows and the tests read back exactly the file's values), with, per row, the page of its kept run.
+#include <algorithm>
+#include <cctype>
 #include <fstream>
-#include <regex>
 
 #include "view_io.hpp"
 #include "zmpctl/error.hpp"
@@ -47,8 +48,11 @@ std::vector<std::string> csv_cells(const std::string& line) {
 /// The page of a kept run (runs/<id>/view.html), written here when missing or older than the run's
 /// log; "" if the run was not kept or has no log (a crash before the first row: run.log only).
 std::string kept_run_page(const fs::path& dir, const std::string& id, const Limits& limits, json& notes) {
-  static const std::regex safe("[0-9A-Za-z_-]{1,64}");  // run ids are 12 hex digits; anything else is not linked
-  if (!std::regex_match(id, safe)) return "";
+  // Run ids are 12 hex digits; anything but 1-64 of [0-9A-Za-z_-] is not linked.
+  const bool safe = !id.empty() && id.size() <= 64 && std::all_of(id.begin(), id.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+  if (!safe) return "";
   const fs::path run = dir / "runs" / id;
   std::error_code ec;
   if (!fs::is_regular_file(run / "log.csv", ec) || !fs::is_regular_file(run / "config.resolved.json", ec)) return "";
