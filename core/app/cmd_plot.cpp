@@ -79,8 +79,10 @@ RunLog read_run(const std::filesystem::path& dir) {
     try {
       const auto s = nlohmann::json::parse(sj);
       char buf[96];
-      std::snprintf(buf, sizeof buf, "slope %.2f rad (%s)", s["environment"]["slope_rad"].get<double>(),
-                    s["backend"]["name"].get<std::string>().c_str());
+      // at(), not operator[]: on a const json a missing key is undefined behaviour, and the
+      // summary of an interrupted run (written at its start) has neither key.
+      std::snprintf(buf, sizeof buf, "slope %.2f rad (%s)", s.at("environment").at("slope_rad").get<double>(),
+                    s.at("backend").at("name").get<std::string>().c_str());
       r.label = buf;
     } catch (...) {
     }

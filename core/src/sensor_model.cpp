@@ -1,5 +1,7 @@
 #include "zmpctl/host/sensor_model.hpp"
 
+#include "zmpctl/host/counter_random.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,22 +9,13 @@
 namespace zmpctl {
 
 namespace {
-/// splitmix64, as the robot emulator's fault and noise draws.
-std::uint64_t mix(std::uint64_t x) noexcept {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-double uniform(std::uint64_t seed, std::uint64_t tick, std::uint64_t draw) noexcept {
-  return static_cast<double>(mix(seed ^ mix(tick * 256 + draw)) >> 11) * 0x1.0p-53;
-}
+/// Draws reserved per tick: two per channel (Box-Muller), joints then cells.
+constexpr std::uint64_t kDrawsPerTick = 256;
 }  // namespace
 
 double SensorModel::gaussian(std::uint64_t seed, std::uint64_t tick, std::uint64_t channel) noexcept {
-  // Box-Muller on two uniforms of the channel's own pair of draws.
-  const double u1 = std::max(uniform(seed, tick, 2 * channel), 1e-300), u2 = uniform(seed, tick, 2 * channel + 1);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  // Box-Muller on the channel's own pair of draws.
+  return counter_random::gaussian(seed, tick, 2 * channel, kDrawsPerTick);
 }
 
 SensorModel::SensorModel(const SensorSpec& spec, std::size_t joints, std::size_t cells)

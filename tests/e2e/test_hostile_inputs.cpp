@@ -277,3 +277,37 @@ TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or 
     CHECK_FALSE(fs::exists(fs::current_path() / f));
   }
 }
+
+TEST_CASE("hostile: plot draws a run whose summary.json lacks, mistypes or garbles its fields") {
+  // The summary of an interrupted run (written when it starts) has no environment or backend;
+  // a hand-edited one may have anything. plot labels such a run by its folder name and draws it.
+  const auto dir = zmpctl::test::temp_dir("hostile-plot-summary");
+  const fs::path run = dir / "run";
+  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
+  INFO(o.text);
+  REQUIRE(o.code == 0);
+  const std::vector<std::string> summaries = {
+      R"({"complete": true})",
+      R"({"complete": false, "scenario": "x"})",
+      R"({"environment": 5, "backend": [1, 2]})",
+      R"({"environment": {"slope_rad": "steep"}, "backend": {"name": null}})",
+      R"({"environment": {}, "backend": {}})",
+      R"([1, 2, 3])",
+      R"("just a string")",
+      R"({"complete": "yes", "t_logged_s": "soon"})",
+      "{not json",
+      "",
+  };
+  for (const auto& text : summaries) {
+    write_text(run / "summary.json", text);
+    o = cli({"plot", run.string(), "--out", (dir / "figs").string()});
+    INFO("summary.json = " << text << "\n" << o.text);
+    CHECK(o.text.find("internal error") == std::string::npos);
+    if (has(o, "gnuplot not found")) {
+      CHECK(o.code == 2);
+      continue;
+    }
+    CHECK(o.code == 0);
+    CHECK(fs::file_size(dir / "figs" / "cop.png") > 1000);
+  }
+}

@@ -27,32 +27,8 @@ using zmpctl::test::zmpctl_bin;
 
 std::string balance() { return test::source_path("configs/scenarios/balance.json").string(); }
 
-struct Log {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::size_t col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    FAIL("no column " << name);
-    return 0;
-  }
-};
-
-Log read_log(const std::filesystem::path& p) {
-  Log log;
-  std::ifstream in(p);
-  std::string line, c;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  while (std::getline(hs, c, ',')) log.header.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    while (std::getline(ss, c, ',')) row.push_back(std::strtod(c.c_str(), nullptr));
-    log.rows.push_back(row);
-  }
-  return log;
-}
+using Log = test::NumericCsv;
+Log read_log(const std::filesystem::path& p) { return test::read_numeric_csv(p); }
 
 /// The scenario with @p set applied, as both the emulator and `zmpctl run` see it.
 Scenario scenario(const std::vector<std::string>& set) {

@@ -26,47 +26,10 @@ std::string bin() {
 }
 std::string balance() { return test::source_path("configs/scenarios/balance.json").string(); }
 
-nlohmann::json read_json(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-void write_json(const std::filesystem::path& p, const nlohmann::json& j) {
-  std::ofstream out(p);
-  out << j.dump(2) << '\n';
-}
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::size_t col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return i;
-    FAIL("no column " << name);
-    return 0;
-  }
-  bool has(const std::string& name) const {
-    for (const auto& h : header)
-      if (h == name) return true;
-    return false;
-  }
-  double at(std::size_t row, const std::string& name) const { return rows.at(row).at(col(name)); }
-};
-
-Csv read_csv(const std::filesystem::path& p) {
-  Csv csv;
-  std::ifstream in(p);
-  std::string line, c;
-  std::getline(in, line);
-  std::stringstream hs(line);
-  while (std::getline(hs, c, ',')) csv.header.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream ss(line);
-    while (std::getline(ss, c, ',')) row.push_back(std::strtod(c.c_str(), nullptr));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
+using test::read_json;
+using Csv = test::NumericCsv;
+Csv read_csv(const std::filesystem::path& p) { return test::read_numeric_csv(p); }
+void write_json(const std::filesystem::path& p, const nlohmann::json& j) { test::write_text(p, j.dump(2) + "\n"); }
 
 std::string set_args(const std::vector<std::string>& set) {
   std::string s;

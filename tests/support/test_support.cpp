@@ -164,4 +164,32 @@ nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(in);
 }
 
+std::size_t NumericCsv::col(const std::string& name) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  throw std::runtime_error("no column " + name);
+}
+
+bool NumericCsv::has(const std::string& name) const {
+  for (const auto& h : header)
+    if (h == name) return true;
+  return false;
+}
+
+NumericCsv read_numeric_csv(const std::filesystem::path& p) {
+  NumericCsv csv;
+  std::ifstream in(p);
+  std::string line, c;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  while (std::getline(hs, c, ',')) csv.header.push_back(c);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ss(line);
+    while (std::getline(ss, c, ',')) row.push_back(std::strtod(c.c_str(), nullptr));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
 }  // namespace zmpctl::test

@@ -64,4 +64,18 @@ void write_text(const std::filesystem::path& p, const std::string& text);
 /// A JSON file, parsed; throws (failing the test) if missing or malformed.
 nlohmann::json read_json(const std::filesystem::path& p);
 
+/// A CSV file of numbers under a header row (log.csv, frames.csv): every cell read by strtod (a
+/// text cell reads as 0, "nan" as NaN); rows as they are, ragged or not.
+struct NumericCsv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  /// Index of column @p name; throws std::runtime_error (failing the test) if there is none.
+  std::size_t col(const std::string& name) const;
+  bool has(const std::string& name) const;
+  /// The cell of column @p name in row @p row; throws if either is missing.
+  double at(std::size_t row, const std::string& name) const { return rows.at(row).at(col(name)); }
+};
+/// @p p as a NumericCsv (empty if the file cannot be opened).
+NumericCsv read_numeric_csv(const std::filesystem::path& p);
+
 }  // namespace zmpctl::test

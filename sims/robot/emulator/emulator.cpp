@@ -11,6 +11,7 @@
 
 #include "zmpctl/backend.hpp"
 #include "zmpctl/clock.hpp"
+#include "zmpctl/host/counter_random.hpp"
 #include "zmpctl/host/run_setup.hpp"
 #include "zmpctl/robot/protocol.hpp"
 
@@ -18,20 +19,14 @@ namespace zmpctl {
 
 namespace {
 
-/// splitmix64: the per-frame random stream is a pure function of (seed, frame, draw), so the
-/// same frames are dropped / corrupted whatever the timing.
-std::uint64_t mix(std::uint64_t x) noexcept {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+/// The per-frame random stream is a pure function of (seed, frame, draw) (counter_random.hpp), so
+/// the same frames are dropped / corrupted whatever the timing; 64 draws are reserved per frame.
+constexpr std::uint64_t kDrawsPerFrame = 64;
 double uniform(std::uint64_t seed, std::uint64_t frame, std::uint64_t draw) noexcept {
-  return static_cast<double>(mix(seed ^ mix(frame * 64 + draw)) >> 11) * 0x1.0p-53;
+  return counter_random::uniform(seed, frame, draw, kDrawsPerFrame);
 }
 double gaussian(std::uint64_t seed, std::uint64_t frame, std::uint64_t draw) noexcept {
-  const double u1 = std::max(uniform(seed, frame, draw), 1e-300), u2 = uniform(seed, frame, draw + 1);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  return counter_random::gaussian(seed, frame, draw, kDrawsPerFrame);
 }
 
 ConfigIssue option_issue(const std::string& option, const std::string& message, const std::string& expected,

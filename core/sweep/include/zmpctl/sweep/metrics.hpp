@@ -19,7 +19,8 @@ struct RunOutcome {
   bool timed_out = false;  ///< killed by the sweep beyond limits.wall_time_s
   double wall_s = 0.0;     ///< wall time of the process, as the sweep measured it
   std::string error;       ///< first error line of the run's output (or why it was not started)
-  /// ok, fell, unmet (ran to its end, failed a success check), bad_input, internal, stopped,
+  /// ok, fell (exit code 1: a fall, or a runaway / backend fault, which the `fell` metric tells
+  /// apart), unmet (ran to its end, failed a success check), bad_input, internal, stopped,
   /// crashed (killed by a signal), timeout, not_started, exit_<n>.
   std::string status() const;
   /// The exit code, or 128 + signal when killed (as a shell reports it).
