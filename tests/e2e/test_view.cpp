@@ -138,3 +138,38 @@ TEST_CASE("view: a log longer than 8000 rows is decimated to every k-th row, k =
   CHECK(t[4500].get<double>() == doctest::Approx(8.999));  // the last logged row
   CHECK(run["columns"]["q.ankle"].size() == 4501);
 }
+
+TEST_CASE(
+    "view: a hand-edited comparison.json: a backend entry or name that is no folder is refused, stray fields ignored") {
+  const fs::path base = zmpctl::test::temp_dir("view-bad-compare");
+  const fs::path cmp = base / "cmp";
+  fs::create_directories(cmp);
+  fs::copy(short_run(), cmp / "ode", fs::copy_options::recursive);
+  const fs::path file = cmp / "comparison.json";
+  std::string out;
+  // A backend entry that is not an object.
+  zmpctl::test::write_text(file, R"({"backends": [5], "pairs": []})");
+  CHECK(run_zmpctl({"view", cmp.string(), "--out", (base / "a.html").string()}, out) == 2);
+  INFO(out);
+  CHECK(out.find(file.string() + ": /backends/0: not a backend entry of zmpctl compare") != std::string::npos);
+  CHECK(out.find("json.exception") == std::string::npos);
+  // A backend name that is a path out of the comparison (its folder would be read).
+  for (const char* name : {"\"../cmp/ode\"", "\"..\"", "\"\"", "7", "null"}) {
+    zmpctl::test::write_text(file, std::string(R"({"backends": [{"name": )") + name + R"(}], "pairs": []})");
+    CHECK(run_zmpctl({"view", cmp.string(), "--out", (base / "b.html").string()}, out) == 2);
+    INFO(name << ": " << out);
+    CHECK(out.find(file.string() + ": /backends/0/name: not a backend name") != std::string::npos);
+    CHECK(out.find("json.exception") == std::string::npos);
+  }
+  // Mistyped optional fields and pairs that are no verdicts: the page is written from what there is.
+  zmpctl::test::write_text(file, R"({"scenario": 5, "overrides": "x", "notes": {"a": 1}, "triangulation": 3,
+    "rules": {"band_factor": "wide"}, "backends": [{"name": "ode", "realtime": "no"}],
+    "pairs": [3, "x", {"a": 1, "b": ["ode"], "signal": "cop", "nrms": "big", "samples_outside_band": "many"}]})");
+  const int rc = run_zmpctl({"view", cmp.string(), "--out", (base / "c.html").string()}, out);
+  INFO(out);
+  CHECK(rc == 0);
+  CHECK(out.find("json.exception") == std::string::npos);
+  const std::string page = read_file(base / "c.html");
+  CHECK(page.size() > 1000);
+  CHECK(page.find("\"signal\":\"cop\"") != std::string::npos);
+}

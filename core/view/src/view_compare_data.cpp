@@ -71,6 +71,29 @@ json difference_curve(const compare::PairResult& p, std::size_t max_points) {
           {"stride", stride}};
 }
 
+/// A text field of one entry of comparison.json: "" when the entry is not an object or the field
+/// is missing or not a string (the page shows what there is; a hand-edited file does not throw).
+std::string text_field(const json& entry, const char* key) {
+  return entry.is_object() && entry.contains(key) && entry[key].is_string() ? entry[key].get<std::string>() : "";
+}
+
+/// The backend entry @p i of comparison.json: an object whose name is a plain folder name (the
+/// backend's run folder inside the comparison), never a path out of it.
+std::string backend_name(const fs::path& file, const json& entry, std::size_t i) {
+  const std::string at = "/backends/" + std::to_string(i);
+  if (!entry.is_object())
+    throw ConfigError(ConfigIssue{file.string(), at, "not a backend entry of zmpctl compare",
+                                  "an object with a \"name\"", entry.type_name(), "run zmpctl compare again"});
+  const std::string name = text_field(entry, "name");
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+      name.find('\0') != std::string::npos)
+    throw ConfigError(ConfigIssue{file.string(), at + "/name", "not a backend name",
+                                  "the name of a backend's run folder (e.g. \"ode\"), not a path",
+                                  entry.contains("name") ? entry["name"].dump() : std::string("nothing"),
+                                  "run zmpctl compare again"});
+  return name;
+}
+
 }  // namespace
 
 json compare_page_data(const fs::path& dir, const Limits& limits) {
@@ -85,19 +108,19 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
     opt.band_factor = c[p].get<double>();
 
   json out;
-  out["scenario"] = c.value("scenario", "");
-  out["overrides"] = c.value("overrides", json::array());
+  out["scenario"] = text_field(c, "scenario");
+  out["overrides"] = c.contains("overrides") && c["overrides"].is_array() ? c["overrides"] : json::array();
   out["dir"] = dir.string();
   out["band_factor"] = opt.band_factor;
   out["runs"] = json::array();
   std::vector<compare::RunData> runs;
   for (std::size_t i = 0; i < c["backends"].size(); ++i) {
     const json& b = c["backends"][i];
-    const std::string name = b.value("name", "");
+    const std::string name = backend_name(cj, b, i);
     compare::RunData r;
     r.backend = name;
     r.dir = dir / name;
-    r.realtime = b.value("realtime", false);
+    r.realtime = b.contains("realtime") && b["realtime"].is_boolean() && b["realtime"].get<bool>();
     r.log = try_log(r.dir / "log.csv");
     if (!r.log) continue;  // a backend that produced no log: only in the verdict table's notes
     r.summary = optional_json(r.dir / "summary.json");
@@ -119,19 +142,26 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
   out["differences"] = diffs;
   // The verdict table as compare wrote it (reference pairs included; their curves are not redrawn).
   json verdicts = json::array();
-  for (const auto& p : c["pairs"])
-    verdicts.push_back({{"a", p.value("a", "")},
-                        {"b", p.value("b", "")},
-                        {"signal", p.value("signal", "")},
-                        {"unit", p.value("unit", "")},
-                        {"verdict", p.value("verdict", "")},
-                        {"nrms", p.contains("nrms") ? p["nrms"] : json(nullptr)},
-                        {"max_abs", p.contains("max_abs") ? p["max_abs"] : json(nullptr)},
-                        {"first_exit_t_s", p.contains("first_exit_t_s") ? p["first_exit_t_s"] : json(nullptr)},
-                        {"samples_outside_band", p.value("samples_outside_band", 0)}});
+  auto number_field = [](const json& p, const char* key) {
+    return p.is_object() && p.contains(key) && p[key].is_number() ? p[key] : json(nullptr);
+  };
+  for (const auto& p : c["pairs"]) {
+    if (!p.is_object()) continue;  // not a verdict: nothing to show
+    verdicts.push_back({{"a", text_field(p, "a")},
+                        {"b", text_field(p, "b")},
+                        {"signal", text_field(p, "signal")},
+                        {"unit", text_field(p, "unit")},
+                        {"verdict", text_field(p, "verdict")},
+                        {"nrms", number_field(p, "nrms")},
+                        {"max_abs", number_field(p, "max_abs")},
+                        {"first_exit_t_s", number_field(p, "first_exit_t_s")},
+                        {"samples_outside_band",
+                         number_field(p, "samples_outside_band").is_number() ? p["samples_outside_band"] : json(0)}});
+  }
   out["verdicts"] = verdicts;
-  out["notes"] = c.value("notes", json::array());
-  out["triangulation"] = c.value("triangulation", json::array());
+  out["notes"] = c.contains("notes") && c["notes"].is_array() ? c["notes"] : json::array();
+  out["triangulation"] =
+      c.contains("triangulation") && c["triangulation"].is_array() ? c["triangulation"] : json::array();
   return out;
 }
 
