@@ -50,5 +50,26 @@ TEST_SUITE("sweep") {
     CHECK(run_command(zmpctl_bin() + " view " + (dir / "trunc").string(), &out) == 2);
     CHECK(c_str_contains(out, (dir / "trunc" / "sweep.json").string() + ": /: not valid JSON"));
     CHECK(!fs::exists(dir / "trunc" / "view.html"));
+
+    // sweep.json that is JSON but not an object: exit 2 naming it.
+    std::ofstream(dir / "trunc" / "sweep.json") << "[1, 2]";
+    CHECK(run_command(zmpctl_bin() + " view " + (dir / "trunc").string(), &out) == 2);
+    CHECK(c_str_contains(out, (dir / "trunc" / "sweep.json").string() + ": /: not the sweep.json of zmpctl sweep"));
+    CHECK(!c_str_contains(out, "json.exception"));
+
+    // A hand-edited sweep.json whose fields have other types than the sweep writes: the page is
+    // written from what there is (results.csv's rows), never a raw library error.
+    for (const char* edited : {R"({"resolved": 5, "spec": "x", "totals": 2, "interrupted": "no"})",
+                               R"({"spec_file": 3, "spec": {"description": 4, "metrics": 5},
+                                   "resolved": {"scenario": 1, "backends": "ode", "grid": 3, "samples": "many",
+                                                "value_columns": [7, "environment.slope_rad"]},
+                                   "analytic_boundary": [1]})"}) {
+      std::ofstream(dir / "trunc" / "sweep.json") << edited;
+      INFO(edited);
+      CHECK(run_command(zmpctl_bin() + " view " + (dir / "trunc").string(), &out) == 0);
+      CHECK(!c_str_contains(out, "json.exception"));
+      CHECK(fs::exists(dir / "trunc" / "view.html"));
+      fs::remove(dir / "trunc" / "view.html");
+    }
   }
 }

@@ -72,6 +72,9 @@ std::string kept_run_page(const fs::path& dir, const std::string& id, const Limi
 
 json sweep_page_data(const fs::path& dir, const Limits& limits) {
   const json sj = read_json_file(dir / "sweep.json", "the sweep.json of zmpctl sweep");
+  if (!sj.is_object())
+    throw ConfigError(ConfigIssue{(dir / "sweep.json").string(), "", "not the sweep.json of zmpctl sweep", "an object",
+                                  sj.type_name(), "give the --out directory of zmpctl sweep"});
   const fs::path csv = dir / "results.csv";
   std::ifstream in(csv);
   if (!in)
@@ -102,33 +105,41 @@ json sweep_page_data(const fs::path& dir, const Limits& limits) {
     pages.push_back(kept_run_page(dir, cells[col("run_id")], limits, notes));
     rows.push_back(cells);
   }
-  const json& resolved = sj.contains("resolved") ? sj["resolved"] : json::object();
+  // sweep.json is read leniently: a field that is missing or of another JSON type than the one
+  // zmpctl sweep writes reads as its default (a hand-edited file shows what it has, never throws).
+  const auto field = [](const json& o, const char* key, const json& fallback) -> json {
+    if (!o.is_object() || !o.contains(key)) return fallback;
+    const json& v = o[key];
+    return v.type() == fallback.type() || (v.is_number() && fallback.is_number()) ? v : fallback;
+  };
+  const json resolved = field(sj, "resolved", json::object());
+  const json spec = field(sj, "spec", json::object());
   json s;
-  s["spec_file"] = sj.value("spec_file", "");
-  s["description"] = sj.contains("spec") && sj["spec"].is_object() ? sj["spec"].value("description", "") : "";
-  s["scenario"] = resolved.value("scenario", "");
-  s["backends"] = resolved.value("backends", json::array());
-  s["value_columns"] = resolved.value("value_columns", json::array());
+  s["spec_file"] = field(sj, "spec_file", "");
+  s["description"] = field(spec, "description", "");
+  s["scenario"] = field(resolved, "scenario", "");
+  s["backends"] = field(resolved, "backends", json::array());
+  s["value_columns"] = field(resolved, "value_columns", json::array());
   // results.csv's value columns start with the grid axes, in the spec's order (sweep.json's "grid" is
   // an object, whose keys a JSON reader may reorder).
   json grid = json::array();
-  const json g = resolved.value("grid", json::object());
+  const json g = field(resolved, "grid", json::object());
   for (const auto& k : s["value_columns"])
     if (k.is_string() && g.contains(k.get<std::string>()))
       grid.push_back({{"key", k}, {"values", g[k.get<std::string>()]}});
   s["grid"] = grid;
-  s["samples"] = resolved.value("samples", 0);
-  s["seed"] = resolved.value("seed", 0);
-  s["random"] = resolved.value("random", json::array());
+  s["samples"] = field(resolved, "samples", 0);
+  s["seed"] = field(resolved, "seed", 0);
+  s["random"] = field(resolved, "random", json::array());
   json metrics = json::array();
-  if (sj.contains("spec") && sj["spec"].is_object() && sj["spec"].contains("metrics") &&
-      sj["spec"]["metrics"].is_array())
-    for (const auto& m : sj["spec"]["metrics"])
-      if (m.is_object() && m.contains("name") && m["name"].is_string()) metrics.push_back(m["name"]);
+  for (const auto& m : field(spec, "metrics", json::array()))
+    if (m.is_object() && m.contains("name") && m["name"].is_string()) metrics.push_back(m["name"]);
   s["spec_metrics"] = metrics;
-  s["totals"] = sj.value("totals", json::object());
-  s["interrupted"] = sj.value("interrupted", false);
-  s["boundary"] = sj.value("analytic_boundary", json());
+  s["totals"] = field(sj, "totals", json::object());
+  s["interrupted"] = field(sj, "interrupted", false);
+  s["boundary"] = sj.is_object() && sj.contains("analytic_boundary") && sj["analytic_boundary"].is_object()
+                      ? sj["analytic_boundary"]
+                      : json();
   s["columns"] = header;
   s["rows"] = rows;
   s["pages"] = pages;
