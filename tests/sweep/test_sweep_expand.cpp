@@ -60,6 +60,25 @@ TEST_SUITE("sweep") {
     CHECK(ids.size() == plan.runs.size());
   }
 
+  TEST_CASE("grid: the axes in the order the spec file writes them, not sorted by key") {
+    const auto dir = zmpctl::test::temp_dir("sweep-grid-order");
+    const fs::path p = dir / "spec.json";
+    zmpctl::test::write_text(p, R"({"scenario": ")" + zmpctl::test::sweep::scenario("balance.json") +
+                                    R"(", "backends": ["ode"],
+      "grid": {"run.duration_s": [0.5, 1.0], "phases.balance.laws.ankle.params.kp": [100, 500, 900],
+               "environment.slope_rad": [-0.1, 0.1]}})");
+    const Spec spec = load_spec(p.string(), {});
+    const Plan plan = expand(spec, scenario_document(spec.scenario));
+    REQUIRE(plan.runs.size() == 2 * 3 * 2);
+    CHECK(plan.value_columns ==
+          std::vector<std::string>{"run.duration_s", "phases.balance.laws.ankle.params.kp", "environment.slope_rad"});
+    // The last written axis (the slope) varies fastest, the first (the duration) slowest.
+    CHECK(plan.runs[0].values == std::vector<nlohmann::json>{0.5, 100, -0.1});
+    CHECK(plan.runs[1].values == std::vector<nlohmann::json>{0.5, 100, 0.1});
+    CHECK(plan.runs[2].values == std::vector<nlohmann::json>{0.5, 500, -0.1});
+    CHECK(plan.runs[6].values == std::vector<nlohmann::json>{1.0, 100, -0.1});
+  }
+
   TEST_CASE("grid: n = 1 gives the 'from' value; a single-value list is one point") {
     auto s = base_spec();
     s["backends"] = {"ode"};

@@ -63,7 +63,16 @@ bool valid_backend(const std::string& b) {
   });
 }
 
-void read_grid(JsonReader& root, Spec& s, IssueList& issues) {
+/// The grid's keys in the order the spec file writes them (nlohmann::json's objects are sorted).
+std::vector<std::string> grid_key_order(const std::string& text) {
+  std::vector<std::string> keys;
+  const auto doc = nlohmann::ordered_json::parse(text);  // parse_strict has accepted the text
+  if (doc.is_object() && doc.contains("grid") && doc["grid"].is_object())
+    for (const auto& [key, value] : doc["grid"].items()) keys.push_back(key);
+  return keys;
+}
+
+void read_grid(JsonReader& root, Spec& s, IssueList& issues, const std::vector<std::string>& order) {
   const auto* g = root.raw("grid");
   if (!g) return;
   const std::string gp = root.pointer_of("grid");
@@ -110,6 +119,12 @@ void read_grid(JsonReader& root, Spec& s, IssueList& issues) {
     }
     s.grid.push_back(std::move(axis));
   }
+  // Axes in the spec's order: the first is the outermost loop and results.csv's first value column.
+  auto rank = [&](const GridAxis& a) {
+    return static_cast<std::size_t>(std::find(order.begin(), order.end(), a.key) - order.begin());
+  };
+  std::stable_sort(s.grid.begin(), s.grid.end(),
+                   [&](const GridAxis& a, const GridAxis& b) { return rank(a) < rank(b); });
 }
 
 void read_distribution(const nlohmann::json& j, const std::string& pointer, Spec& s, IssueList& issues) {
@@ -223,7 +238,8 @@ void read_metrics(JsonReader& root, Spec& s, IssueList& issues) {
 Spec load_spec(const std::string& path, const std::vector<std::string>& cli_set) {
   Spec s;
   s.file = path;
-  s.given = detail::parse_strict(detail::read_config_file(path), path);
+  const std::string text = detail::read_config_file(path);
+  s.given = detail::parse_strict(text, path);
   IssueList issues;
   JsonReader root(s.given, path, "", issues);
   if (!root.ok()) issues.throw_if_any();
@@ -265,7 +281,7 @@ Spec load_spec(const std::string& path, const std::vector<std::string>& cli_set)
     }
   }
   s.set.insert(s.set.end(), cli_set.begin(), cli_set.end());
-  read_grid(root, s, issues);
+  read_grid(root, s, issues, grid_key_order(text));
   read_random(root, s, issues);
   const double seed = root.number("seed", 1.0, Range::between(0.0, 9007199254740992.0), "a non-negative integer");
   if (root.has("seed") && seed != std::floor(seed))
