@@ -190,6 +190,15 @@ TEST_CASE("zmpctl replay --mode controller: bad inputs are clear errors, exit 2"
   write_json(ode / "summary.json", summary);
   CHECK(replay(ode.string() + " --mode controller", &out) == 2);
   CHECK(out.find("interrupted run: its last rows are missing") != std::string::npos);
+  // A hand-edited summary: not an object, or no boolean "complete".
+  for (const char* text : {"[1, 2]", "{\"complete\": \"yes\"}", "{}"}) {
+    test::write_text(ode / "summary.json", text);
+    INFO(text);
+    CHECK(replay(ode.string() + " --mode controller", &out) == 2);
+    CHECK(out.find((ode / "summary.json").string()) != std::string::npos);
+    CHECK(out.find("record the run again") != std::string::npos);
+    CHECK(out.find("json.exception") == std::string::npos);
+  }
   std::filesystem::remove(ode / "summary.json");
   CHECK(replay(ode.string() + " --mode controller", &out) == 2);
   CHECK(out.find("interrupted run") != std::string::npos);

@@ -87,7 +87,14 @@ RecordedRun load_recorded_run(const fs::path& dir, const std::vector<std::string
     refuse(summary, "not readable JSON (the run was interrupted while writing it)", "a run that finished", e.what(),
            "record the run again");
   }
-  if (!run.summary.is_object() || !run.summary.value("complete", false))
+  const nlohmann::json& sj = run.summary;
+  if (!sj.is_object())
+    refuse(summary, "not the summary.json of zmpctl run", "an object", sj.type_name(), "record the run again");
+  if (!sj.contains("complete") || !sj["complete"].is_boolean())
+    refuse(summary, "no run outcome", "\"complete\": true (a run that finished)",
+           sj.contains("complete") ? "\"complete\": " + sj["complete"].dump() : std::string("no \"complete\""),
+           "record the run again: the summary.json of zmpctl run says whether it finished", "/complete");
+  if (!sj["complete"].get<bool>())
     refuse(summary, "interrupted run: its last rows are missing", "\"complete\": true (a run that finished)",
            "\"complete\": false (killed part way; the log holds the ticks up to shortly before)",
            "record the run again and let it finish (or stop it with SIGINT, which finishes the log)", "/complete");
