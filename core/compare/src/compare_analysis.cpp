@@ -48,14 +48,18 @@ Comparison analyse(const std::vector<RunData>& runs, const Reference* reference,
                         "; its side of the band is the floor");
       continue;
     }
+    // Fields of summary.json read with their types checked (a hand-edited file read by view).
     const auto outcome = [](const nlohmann::json& sm) {
       if (!sm.is_object()) return std::string("no summary");
-      const std::string m = sm.value("message", "");
+      const std::string m = sm.contains("message") && sm["message"].is_string() ? sm["message"].get<std::string>() : "";
       return m.empty() ? std::string("ran to the end") : m;
     };
+    const auto field = [](const nlohmann::json& sm, const char* key) {
+      return sm.contains(key) ? sm[key] : nlohmann::json();
+    };
     if (r->summary.is_object() && r->half_summary.is_object() &&
-        (r->summary.value("exit_code", -1) != r->half_summary.value("exit_code", -1) ||
-         r->summary.value("fell", false) != r->half_summary.value("fell", false)))
+        (field(r->summary, "exit_code") != field(r->half_summary, "exit_code") ||
+         field(r->summary, "fell") != field(r->half_summary, "fell")))
       c.notes.push_back(
           r->backend + ": the outcome depends on the physics step — at h: " + outcome(r->summary) +
           "; at h/2: " + outcome(r->half_summary) +

@@ -11,7 +11,9 @@ std::vector<Event> phase_events(const nlohmann::json& summary) {
   std::vector<Event> out;
   if (!summary.is_object() || !summary.contains("phases") || !summary["phases"].is_array()) return out;
   for (const auto& p : summary["phases"]) {
-    if (!p.is_object() || !p.contains("phase") || !p.contains("t_s")) continue;
+    if (!p.is_object() || !p.contains("phase") || !p["phase"].is_string() || !p.contains("t_s") ||
+        !p["t_s"].is_number())
+      continue;  // not a phase entry of zmpctl run's summary.json (e.g. a hand-edited file)
     out.push_back({p["t_s"].get<double>(), p["phase"].get<std::string>()});
   }
   return out;
