@@ -172,4 +172,11 @@ TEST_CASE(
   const std::string page = read_file(base / "c.html");
   CHECK(page.size() > 1000);
   CHECK(page.find("\"signal\":\"cop\"") != std::string::npos);
+  // A backend's summary.json with fields of other types than zmpctl run writes: still shown.
+  zmpctl::test::write_text(cmp / "ode" / "summary.json",
+                           R"({"complete": true, "phases": [{"phase": 3, "t_s": "x"}, 5], "message": 7,
+                               "exit_code": "a", "fell": "no", "backend": [1]})");
+  zmpctl::test::write_text(file, R"({"backends": [{"name": "ode"}], "pairs": []})");
+  CHECK(run_zmpctl({"view", cmp.string(), "--out", (base / "d.html").string()}, out) == 0);
+  CHECK(out.find("json.exception") == std::string::npos);
 }
