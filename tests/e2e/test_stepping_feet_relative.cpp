@@ -1,11 +1,14 @@
 // End-to-end: stepping.json's CoP target and switch threshold are written relative to the feet
 // (README "Scenario format"), so the same file steps on a robot it was not written for: a
-// 5-link robot with x_f = 0.085 m written by this test from the geometry of docs/model.md 2.6.
+// 5-link robot with x_f = 0.085 m or 0.093 m written by this test from the geometry of docs/model.md
+// 2.6, and the shipped biped5_xf10.
 // Bad forms exit 2 naming the field; the sensor model is refused on the robot backend and,
 // when off, leaves the log as it was.
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <string>
 #include <sstream>
 #include <vector>
 
@@ -46,7 +49,61 @@ json biped5(double xf) {
   return r;
 }
 
+/// Runs stepping.json unedited on @p robot (ODE) and checks what the file promises for any x_f:
+/// exit 0 with its three success checks (4 steps, the graph reached its end, final |CoP| < 10 mm),
+/// no fall, and in every logged sample of single support the CoP inside the stance foot, i.e.
+/// between its two cells at +-(x_f -+ l_f), l_f = 0.02 m (docs/model.md 2.1).
+void check_steps_on(const std::filesystem::path& robot, double xf, const std::string& name) {
+  const auto dir = test::temp_dir(name);
+  std::string out;
+  const int rc = run_argv({zmpctl_bin(), "run", test::scenario_path("stepping.json"), "--set",
+                           "robot=" + robot.string(), "--out", (dir / "run").string()},
+                          &out);
+  CAPTURE(out);
+  CHECK(rc == 0);
+  CHECK(out.find("success: 3 of 3 checks passed") != std::string::npos);
+  const json summary = test::read_json(dir / "run" / "summary.json");
+  CAPTURE(summary.dump());
+  std::istringstream log(test::read_text(dir / "run" / "log.csv"));
+  std::string line;
+  std::getline(log, line);
+  std::size_t left = 0, right = 0, outside = 0;
+  double last_cop = NAN;
+  while (std::getline(log, line)) {
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    if (f.size() < 4) continue;
+    const double cop = std::stod(f[3]);
+    if (std::isfinite(cop)) last_cop = cop;
+    const bool on_left = f[2] == "left", on_right = f[2] == "right";
+    if (!on_left && !on_right) continue;
+    (on_left ? left : right) += 1;
+    const double s = on_left ? 1.0 : -1.0;
+    const double inner = xf - 0.02, outer = xf + 0.02;
+    if (!(s * cop >= inner - 1e-9 && s * cop <= outer + 1e-9)) ++outside;
+  }
+  // Two single supports per side of ~11 s each, logged every 10 ms.
+  CHECK(left > 1500);
+  CHECK(right > 1500);
+  CHECK(outside == 0);
+  CHECK(std::abs(last_cop) < 0.01);
+}
+
 }  // namespace
+
+TEST_CASE("stepping.json steps, unedited, on the shipped biped5_xf10 (x_f = 0.10 m) on ODE") {
+  // Until the stance hips' Kd went from 100 to 50 this robot fell in the first single support:
+  // the explicit hip D loop, Kd dt / I = 2.45 on the 0.0041 kg m^2 body while the swing foot
+  // still touched, fell into a period-2 oscillation at the 20 N m torque limit.
+  check_steps_on(test::source_path("configs/robots/biped5_xf10.json"), 0.10, "feet_relative_xf10");
+}
+
+TEST_CASE("stepping.json steps, unedited, on a robot with x_f = 0.093 m (not shipped) written by the test") {
+  const auto dir = test::temp_dir("feet_relative_093");
+  test::write_text(dir / "robot.json", biped5(0.093).dump(2));
+  check_steps_on(dir / "robot.json", 0.093, "feet_relative_093_run");
+}
 
 TEST_CASE("stepping.json steps, unedited, on a robot with x_f = 0.085 m written by the test") {
   const auto dir = test::temp_dir("feet_relative");
