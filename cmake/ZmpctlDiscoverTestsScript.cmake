@@ -18,10 +18,19 @@ endif()
 # "<semi>" until the entities are undone ('<' cannot occur raw in doctest's XML). A ';' in a case
 # name becomes ',' in the ctest name and '?' (any one character) in the doctest filter.
 string(REPLACE ";" "<semi>" xml "${xml}")
+# An unbalanced '[' or ']' (a name such as "in [0, 1)") would make CMake's list splitting join
+# every following line into one element, and those cases would silently not be registered: the
+# brackets are "<lb>" / "<rb>" until a name is taken out of its line.
+string(REPLACE "[" "<lb>" xml "${xml}")
+string(REPLACE "]" "<rb>" xml "${xml}")
+string(REGEX MATCHALL "<TestCase " listed "${xml}")
+list(LENGTH listed listed_count)
 string(REPLACE "\n" ";" lines "${xml}")
 
-# Undo doctest's XmlEncode for attribute values (&amp; last).
+# Undo doctest's XmlEncode for attribute values (&amp; last), and the bracket placeholders.
 function(xml_unescape out text)
+  string(REPLACE "<lb>" "[" text "${text}")
+  string(REPLACE "<rb>" "]" text "${text}")
   string(REPLACE "&lt<semi>" "<" text "${text}")
   string(REPLACE "&gt<semi>" ">" text "${text}")
   string(REPLACE "&quot<semi>" "\"" text "${text}")
@@ -80,5 +89,9 @@ foreach(line IN LISTS lines)
 endforeach()
 if(count EQUAL 0)
   message(FATAL_ERROR "zmpctl_discover_tests: no test cases found in ${TEST_EXECUTABLE}:\n${xml}")
+endif()
+if(NOT count EQUAL listed_count)
+  message(FATAL_ERROR "zmpctl_discover_tests: ${TEST_EXECUTABLE} lists ${listed_count} test cases, ${count} were "
+                      "registered: a case name this script cannot parse (see the XML of --list-test-cases)")
 endif()
 file(WRITE "${CTEST_FILE}" "${script}")
