@@ -35,6 +35,24 @@ Outcome cli(std::vector<std::string> args) {
   return o;
 }
 bool has(const Outcome& o, const std::string& s) { return o.text.find(s) != std::string::npos; }
+/// A 0.2 s run of balance.json into @p out, for the plot cases; fails the case if it does not run.
+void short_balance_run(const fs::path& out) {
+  const Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", out.string()});
+  INFO(o.text);
+  REQUIRE(o.code == 0);
+}
+/// Checks a plot into @p figs: exit 0 and a drawn cop.png, or, without gnuplot, exit 2 saying so.
+/// Returns whether there is a figure to look at.
+bool check_plot(const Outcome& o, const fs::path& figs) {
+  if (has(o, "gnuplot not found")) {
+    CHECK(o.code == 2);
+    return false;
+  }
+  CHECK(o.code == 0);
+  const bool drawn = fs::exists(figs / "cop.png") && fs::file_size(figs / "cop.png") > 1000;
+  CHECK(drawn);
+  return drawn;
+}
 std::size_t count(const std::string& text, const std::string& s) {
   std::size_t n = 0;
   for (auto p = text.find(s); p != std::string::npos; p = text.find(s, p + 1)) ++n;
@@ -244,9 +262,7 @@ TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or 
   const auto dir = zmpctl::test::temp_dir("hostile-plot");
   // A run folder whose name is itself an injection attempt.
   const fs::path run = dir / "it's a \"run\" `touch BACKQUOTE` $(touch DOLLAR)";
-  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
-  INFO(o.text);
-  REQUIRE(o.code == 0);
+  short_balance_run(run);
   const std::string marker = (dir / "PWNED").string();
   const std::vector<std::string> titles = {
       "it's an apostrophe",
@@ -257,15 +273,10 @@ TEST_CASE("hostile: plot titles and run folder names are data, never gnuplot or 
       "unicode \xc3\xa9 and a tab\t",
   };
   for (const auto& t : titles) {
-    o = cli({"plot", run.string(), "--out", (dir / "figs").string(), "--title", t});
+    fs::remove_all(dir / "figs");
+    const Outcome o = cli({"plot", run.string(), "--out", (dir / "figs").string(), "--title", t});
     INFO(t << ": " << o.text);
-    if (has(o, "gnuplot not found")) {
-      CHECK(o.code == 2);
-      continue;
-    }
-    CHECK(o.code == 0);
-    CHECK(fs::exists(dir / "figs" / "cop.png"));
-    CHECK(fs::file_size(dir / "figs" / "cop.png") > 1000);
+    if (!check_plot(o, dir / "figs")) continue;
     const std::string script = read_text(dir / "figs" / "figures.gp");
     // No byte of the title or the folder name is in the script as text.
     CHECK(script.find("touch") == std::string::npos);
@@ -283,9 +294,7 @@ TEST_CASE("hostile: plot draws a run whose summary.json lacks, mistypes or garbl
   // a hand-edited one may have anything. plot labels such a run by its folder name and draws it.
   const auto dir = zmpctl::test::temp_dir("hostile-plot-summary");
   const fs::path run = dir / "run";
-  Outcome o = cli({"run", scenario_path("balance.json"), "--set", "run.duration_s=0.2", "--out", run.string()});
-  INFO(o.text);
-  REQUIRE(o.code == 0);
+  short_balance_run(run);
   const std::vector<std::string> summaries = {
       R"({"complete": true})",
       R"({"complete": false, "scenario": "x"})",
@@ -300,14 +309,10 @@ TEST_CASE("hostile: plot draws a run whose summary.json lacks, mistypes or garbl
   };
   for (const auto& text : summaries) {
     write_text(run / "summary.json", text);
-    o = cli({"plot", run.string(), "--out", (dir / "figs").string()});
+    fs::remove_all(dir / "figs");
+    const Outcome o = cli({"plot", run.string(), "--out", (dir / "figs").string()});
     INFO("summary.json = " << text << "\n" << o.text);
     CHECK(o.text.find("internal error") == std::string::npos);
-    if (has(o, "gnuplot not found")) {
-      CHECK(o.code == 2);
-      continue;
-    }
-    CHECK(o.code == 0);
-    CHECK(fs::file_size(dir / "figs" / "cop.png") > 1000);
+    check_plot(o, dir / "figs");
   }
 }

@@ -71,12 +71,6 @@ json difference_curve(const compare::PairResult& p, std::size_t max_points) {
           {"stride", stride}};
 }
 
-/// A text field of one entry of comparison.json: "" when the entry is not an object or the field
-/// is missing or not a string (the page shows what there is; a hand-edited file does not throw).
-std::string text_field(const json& entry, const char* key) {
-  return entry.is_object() && entry.contains(key) && entry[key].is_string() ? entry[key].get<std::string>() : "";
-}
-
 /// The backend entry @p i of comparison.json: an object whose name is a plain folder name (the
 /// backend's run folder inside the comparison), never a path out of it.
 std::string backend_name(const fs::path& file, const json& entry, std::size_t i) {
@@ -84,7 +78,7 @@ std::string backend_name(const fs::path& file, const json& entry, std::size_t i)
   if (!entry.is_object())
     throw ConfigError(ConfigIssue{file.string(), at, "not a backend entry of zmpctl compare",
                                   "an object with a \"name\"", entry.type_name(), "run zmpctl compare again"});
-  const std::string name = text_field(entry, "name");
+  const std::string name = lenient_field(entry, "name", "").get<std::string>();
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
       name.find('\0') != std::string::npos)
     throw ConfigError(ConfigIssue{file.string(), at + "/name", "not a backend name",
@@ -108,8 +102,9 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
     opt.band_factor = c[p].get<double>();
 
   json out;
-  out["scenario"] = text_field(c, "scenario");
-  out["overrides"] = c.contains("overrides") && c["overrides"].is_array() ? c["overrides"] : json::array();
+  // comparison.json is read leniently where the page only shows a field (lenient_field).
+  out["scenario"] = lenient_field(c, "scenario", "");
+  out["overrides"] = lenient_field(c, "overrides", json::array());
   out["dir"] = dir.string();
   out["band_factor"] = opt.band_factor;
   out["runs"] = json::array();
@@ -120,7 +115,7 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
     compare::RunData r;
     r.backend = name;
     r.dir = dir / name;
-    r.realtime = b.contains("realtime") && b["realtime"].is_boolean() && b["realtime"].get<bool>();
+    r.realtime = lenient_field(b, "realtime", false).get<bool>();
     r.log = try_log(r.dir / "log.csv");
     if (!r.log) continue;  // a backend that produced no log: only in the verdict table's notes
     r.summary = optional_json(r.dir / "summary.json");
@@ -142,26 +137,24 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
   out["differences"] = diffs;
   // The verdict table as compare wrote it (reference pairs included; their curves are not redrawn).
   json verdicts = json::array();
-  auto number_field = [](const json& p, const char* key) {
-    return p.is_object() && p.contains(key) && p[key].is_number() ? p[key] : json(nullptr);
+  auto number_field = [](const json& p, const char* key) {  // a number, or null (none)
+    return p.contains(key) && p[key].is_number() ? p[key] : json(nullptr);
   };
   for (const auto& p : c["pairs"]) {
     if (!p.is_object()) continue;  // not a verdict: nothing to show
-    verdicts.push_back({{"a", text_field(p, "a")},
-                        {"b", text_field(p, "b")},
-                        {"signal", text_field(p, "signal")},
-                        {"unit", text_field(p, "unit")},
-                        {"verdict", text_field(p, "verdict")},
+    verdicts.push_back({{"a", lenient_field(p, "a", "")},
+                        {"b", lenient_field(p, "b", "")},
+                        {"signal", lenient_field(p, "signal", "")},
+                        {"unit", lenient_field(p, "unit", "")},
+                        {"verdict", lenient_field(p, "verdict", "")},
                         {"nrms", number_field(p, "nrms")},
                         {"max_abs", number_field(p, "max_abs")},
                         {"first_exit_t_s", number_field(p, "first_exit_t_s")},
-                        {"samples_outside_band",
-                         number_field(p, "samples_outside_band").is_number() ? p["samples_outside_band"] : json(0)}});
+                        {"samples_outside_band", lenient_field(p, "samples_outside_band", 0)}});
   }
   out["verdicts"] = verdicts;
-  out["notes"] = c.contains("notes") && c["notes"].is_array() ? c["notes"] : json::array();
-  out["triangulation"] =
-      c.contains("triangulation") && c["triangulation"].is_array() ? c["triangulation"] : json::array();
+  out["notes"] = lenient_field(c, "notes", json::array());
+  out["triangulation"] = lenient_field(c, "triangulation", json::array());
   return out;
 }
 

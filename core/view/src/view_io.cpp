@@ -28,6 +28,12 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
   }
 }
 
+nlohmann::json lenient_field(const nlohmann::json& object, const char* key, const nlohmann::json& fallback) {
+  if (!object.is_object() || !object.contains(key)) return fallback;
+  const nlohmann::json& v = object[key];
+  return v.type() == fallback.type() || (v.is_number() && fallback.is_number()) ? v : fallback;
+}
+
 nlohmann::json page_number(double v, int digits) {
   if (!std::isfinite(v)) return nullptr;
   char buf[32];

@@ -107,36 +107,31 @@ json sweep_page_data(const fs::path& dir, const Limits& limits) {
   }
   // sweep.json is read leniently: a field that is missing or of another JSON type than the one
   // zmpctl sweep writes reads as its default (a hand-edited file shows what it has, never throws).
-  const auto field = [](const json& o, const char* key, const json& fallback) -> json {
-    if (!o.is_object() || !o.contains(key)) return fallback;
-    const json& v = o[key];
-    return v.type() == fallback.type() || (v.is_number() && fallback.is_number()) ? v : fallback;
-  };
-  const json resolved = field(sj, "resolved", json::object());
-  const json spec = field(sj, "spec", json::object());
+  const json resolved = lenient_field(sj, "resolved", json::object());
+  const json spec = lenient_field(sj, "spec", json::object());
   json s;
-  s["spec_file"] = field(sj, "spec_file", "");
-  s["description"] = field(spec, "description", "");
-  s["scenario"] = field(resolved, "scenario", "");
-  s["backends"] = field(resolved, "backends", json::array());
-  s["value_columns"] = field(resolved, "value_columns", json::array());
+  s["spec_file"] = lenient_field(sj, "spec_file", "");
+  s["description"] = lenient_field(spec, "description", "");
+  s["scenario"] = lenient_field(resolved, "scenario", "");
+  s["backends"] = lenient_field(resolved, "backends", json::array());
+  s["value_columns"] = lenient_field(resolved, "value_columns", json::array());
   // results.csv's value columns start with the grid axes, in the spec's order (sweep.json's "grid" is
   // an object, whose keys a JSON reader may reorder).
   json grid = json::array();
-  const json g = field(resolved, "grid", json::object());
+  const json g = lenient_field(resolved, "grid", json::object());
   for (const auto& k : s["value_columns"])
     if (k.is_string() && g.contains(k.get<std::string>()))
       grid.push_back({{"key", k}, {"values", g[k.get<std::string>()]}});
   s["grid"] = grid;
-  s["samples"] = field(resolved, "samples", 0);
-  s["seed"] = field(resolved, "seed", 0);
-  s["random"] = field(resolved, "random", json::array());
+  s["samples"] = lenient_field(resolved, "samples", 0);
+  s["seed"] = lenient_field(resolved, "seed", 0);
+  s["random"] = lenient_field(resolved, "random", json::array());
   json metrics = json::array();
-  for (const auto& m : field(spec, "metrics", json::array()))
+  for (const auto& m : lenient_field(spec, "metrics", json::array()))
     if (m.is_object() && m.contains("name") && m["name"].is_string()) metrics.push_back(m["name"]);
   s["spec_metrics"] = metrics;
-  s["totals"] = field(sj, "totals", json::object());
-  s["interrupted"] = field(sj, "interrupted", false);
+  s["totals"] = lenient_field(sj, "totals", json::object());
+  s["interrupted"] = lenient_field(sj, "interrupted", false);
   s["boundary"] = sj.is_object() && sj.contains("analytic_boundary") && sj["analytic_boundary"].is_object()
                       ? sj["analytic_boundary"]
                       : json();
