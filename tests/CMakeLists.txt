@@ -62,6 +62,11 @@ zmpctl_test_suite(zmpctl-sweep-tests sweep zmpctl_sweep)
 
 zmpctl_discover_tests(zmpctl-unit-tests LABEL unit ENVIRONMENT ${ZMPCTL_TEST_ENV})
 zmpctl_discover_tests(zmpctl-e2e-tests LABEL e2e ENVIRONMENT ${ZMPCTL_TEST_ENV})
+# Every relative link (and #anchor) of the README and the docs resolves: a CMake script, so it
+# needs nothing built (tests/e2e/doc_links.cmake).
+add_test(NAME "docs: every relative link resolves"
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/e2e/doc_links.cmake)
+set_tests_properties("docs: every relative link resolves" PROPERTIES LABELS "e2e")
 string(REPLACE ";" "," conformance_list "${ZMPCTL_CONFORMANCE_BACKENDS}")
 target_compile_definitions(zmpctl-conformance-tests PRIVATE ZMPCTL_CONFORMANCE_BACKENDS="${conformance_list}")
 foreach(backend IN LISTS ZMPCTL_CONFORMANCE_BACKENDS)
