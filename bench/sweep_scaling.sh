@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Sweep throughput on this machine (a benchmark, not a test: README "Sweeps" quotes its output).
+# Sweep throughput on this machine (a benchmark, not a test: docs/results.md "Sweep throughput" quotes its output).
 #   bash bench/sweep_scaling.sh [BUILD_DIR] [RUNS] [DURATION_S]
 # 1. RUNS runs of balance.json (DURATION_S simulated seconds each, ODE) with --jobs 1 and --jobs 2:
 #    throughput (runs/s) and the ratio.

@@ -1,5 +1,5 @@
 // zmpctl sweep SPEC.json: many runs of one scenario over a grid and random perturbations, each run
-// its own `zmpctl run` child process, N at a time (core/sweep; README "Sweeps").
+// its own `zmpctl run` child process, N at a time (core/sweep; docs/sweep.md).
 #include <iostream>
 #include <optional>
 #include <thread>

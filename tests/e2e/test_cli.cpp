@@ -1,4 +1,4 @@
-// The command line contract (README "Commands"): outputs, exit codes 0 / 1 / 2, messages.
+// The command line contract (docs/cli.md): outputs, exit codes 0 / 1 / 2, messages.
 #include <doctest/doctest.h>
 
 #include <cstdlib>

@@ -1,5 +1,5 @@
 // End-to-end: stepping.json's CoP target and switch threshold are written relative to the feet
-// (README "Scenario format"), so the same file steps on a robot it was not written for: a
+// (docs/scenarios.md), so the same file steps on a robot it was not written for: a
 // 5-link robot with x_f = 0.085 m or 0.093 m written by this test from the geometry of docs/model.md
 // 2.6, and the shipped biped5_xf10.
 // Bad forms exit 2 naming the field; the sensor model is refused on the robot backend and,

@@ -49,7 +49,7 @@ TEST_SUITE("sweep") {
     const auto plant = single_link("single_link_l010.json");
     const double kd = 30.0, kf = 1.0;  // balance.json's ankle law, not swept
     const double expected = plant.kp_boundary(kd, kf);
-    CHECK(expected == doctest::Approx(5.133).epsilon(1e-3));  // the number README and docs/model.md give
+    CHECK(expected == doctest::Approx(5.133).epsilon(1e-3));  // the number docs/sweep.md and docs/model.md give
     const nlohmann::json& b = sj["analytic_boundary"];
     REQUIRE(b.is_object());
     CHECK(b["gain"] == "kp");

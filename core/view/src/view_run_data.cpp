@@ -18,7 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-/// A value for the page: 7 significant digits (well below a pixel for positions, see the README),
+/// A value for the page: 7 significant digits (well below a pixel for positions, see docs/view.md),
 /// NaN as null.
 json number(double v) { return page_number(v, 7); }
 

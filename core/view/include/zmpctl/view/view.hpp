@@ -20,7 +20,7 @@
 
 namespace zmpctl::view {
 
-/// Size limits of the embedded data (README "Seeing a run: zmpctl view").
+/// Size limits of the embedded data (docs/view.md, "Limits").
 struct Limits {
   /// Rows of one log embedded for the animation and the plots: a longer log is decimated to every
   /// k-th row (k = ceil(rows / max_rows)); phases and supports are taken from every row.
