@@ -83,8 +83,10 @@ foreach(line IN LISTS lines)
     "add_test([==[${test_name}]==] [==[${TEST_EXECUTABLE}]==] [==[--test-case=${filter}]==])\n"
     "set_tests_properties([==[${test_name}]==] PROPERTIES WORKING_DIRECTORY [==[${work_dir}]==]"
     " LABELS [==[${labels}]==] TIMEOUT ${timeout}${serial} ENVIRONMENT \"\${${TEST_ENV_VAR}}\""
-    # A filter that matches no case makes doctest exit 0: that must fail, not pass.
-    " FAIL_REGULAR_EXPRESSION [==[test cases: +0 +[|]]==])\n")
+    # A filter that matches no case makes doctest exit 0: that must fail, not pass. A case that
+    # could not run here (a backend without a capability it needs) prints "zmpctl-skip: <why>"
+    # (tests/support/test_support.hpp skip_case): ctest then shows it as skipped, not passed.
+    " FAIL_REGULAR_EXPRESSION [==[test cases: +0 +[|]]==] SKIP_REGULAR_EXPRESSION [==[zmpctl-skip: ]==])\n")
   math(EXPR count "${count} + 1")
 endforeach()
 if(count EQUAL 0)

@@ -17,6 +17,14 @@ set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core EXPORT_NAME
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 zmpctl_warnings(zmpctl_core)
 add_dependencies(zmpctl_core zmpctl_sdk_version)  # zmpctl/version.hpp
+# zmpctl/build_info.hpp: the git commit of the build, for the provenance of every output
+# (core/src/provenance.cpp); re-read at every build, rewritten only when it changes.
+add_custom_target(zmpctl_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${PROJECT_BINARY_DIR}/include/zmpctl/build_info.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/ZmpctlBuildInfo.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/include/zmpctl/build_info.hpp
+  COMMENT "zmpctl: build commit")
+add_dependencies(zmpctl_core zmpctl_build_info)
 
 # Header-only law math shared by the law plugins and the analysis (core/laws).
 add_subdirectory(laws)

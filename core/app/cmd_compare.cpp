@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "compare_plots.hpp"
 #include "zmpctl/compare/compare.hpp"
+#include "zmpctl/host/provenance.hpp"
 #include "zmpctl/host/runner.hpp"
 #include "zmpctl/view/view.hpp"
 
@@ -33,12 +34,6 @@ std::string read_text(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-void write_text(const fs::path& p, const std::string& s) {
-  std::ofstream out(p);
-  out << s;
-  if (!out) throw std::runtime_error("cannot write " + p.string());
 }
 
 std::vector<std::string> run_args(const CompareOptions& o, const std::string& command, const std::string& backend) {
@@ -96,11 +91,7 @@ Scenario check_inputs(const CompareOptions& o, std::optional<compare::Reference>
       registry.find("backend", b, sc.file, sc.backend.pointer);
       if (!first) first.emplace(std::move(sc));
     } catch (const ConfigError& e) {
-      for (const auto& i : e.issues()) {
-        bool dup = false;
-        for (const auto& j : issues.issues()) dup = dup || (j.pointer == i.pointer && j.message == i.message);
-        if (!dup) issues.add(i);
-      }
+      for (const auto& i : e.issues()) issues.add_unique(i);
     }
   }
   issues.throw_if_any();
@@ -293,8 +284,11 @@ int cmd_compare(const CompareOptions& o) {
     if (s == "cop" || s == "phi" || s.rfind("q.", 0) == 0) plotted.push_back(s);
   ctx.figures = draw_compare_figures(out, runs, reference ? &*reference : nullptr, c, plotted, ctx.figures_note);
   try {
+    nlohmann::json comparison = compare::to_json(c, runs, ctx);
+    // The hash is the first backend's resolved config (each backend's own is in its folder).
+    comparison["provenance"] = provenance(scenario->resolved);
     write_text(out / "comparison.json",
-               compare::to_json(c, runs, ctx).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+               comparison.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     write_text(out / "report.md", compare::report_markdown(c, runs, ctx));
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -58,9 +58,31 @@ RunLog read_run(const std::filesystem::path& dir) {
   if (ct == r.header.size() || cs == r.header.size())
     throw std::runtime_error((dir / "log.csv").string() + ": not a zmpctl log (no t or support column)");
   double open = -1.0, last_t = 0.0;
-  while (std::getline(in, line)) {
+  const std::string file = (dir / "log.csv").string();
+  for (std::size_t row = 1; std::getline(in, line); ++row) {
     const auto cols = split(line);
-    if (cols.size() <= std::max(ct, cs)) continue;
+    // A line without its newline at the end of the file is a write a kill cut short (the log
+    // streams during the run): left out. Anything else that is not a row of numbers is bad input
+    // that gnuplot would choke on: named here, by row, line and column.
+    std::string problem;
+    if (cols.size() != r.header.size()) {
+      problem = "has " + std::to_string(cols.size()) + " cells, the header " + std::to_string(r.header.size());
+    } else {
+      for (std::size_t c = 0; c < cols.size() && problem.empty(); ++c) {
+        if (c == cs || r.header[c] == "phase") continue;  // labels
+        char* end = nullptr;
+        (void)std::strtod(cols[c].c_str(), &end);
+        if (cols[c].empty() || end != cols[c].c_str() + cols[c].size())
+          problem = "column " + r.header[c] + ": not a number (\"" + cols[c].substr(0, 40) + "\")";
+      }
+    }
+    if (!problem.empty()) {
+      if (in.eof()) break;
+      throw std::runtime_error(file + ": row " + std::to_string(row) + " (line " + std::to_string(row + 1) + ") " +
+                               problem +
+                               "; every row has the header's cells and numbers in all but phase and support: the log "
+                               "is damaged or hand-edited");
+    }
     last_t = std::strtod(cols[ct].c_str(), nullptr);
     const bool single = cols[cs] == "left" || cols[cs] == "right";
     if (single && open < 0) open = last_t;

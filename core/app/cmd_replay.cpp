@@ -38,12 +38,6 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-void write_text(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  if (!out) throw std::runtime_error("cannot write " + p.string());
-}
-
 std::string controller_report(const replay::RecordedRun& run, const replay::ControllerReplayResult& r,
                               const ReplayOptions& o) {
   std::string md = "# Controller replay of " + run.dir.string() + "\n\n";

@@ -90,11 +90,7 @@ int cmd_validate(const RunOptions& options) {
                         runner.backend().physics_step_s());
         work = buf;
       } catch (const ConfigError& e) {
-        for (const auto& i : e.issues()) {
-          bool dup = false;
-          for (const auto& j : issues.issues()) dup = dup || (j.pointer == i.pointer && j.message == i.message);
-          if (!dup) issues.add(i);
-        }
+        for (const auto& i : e.issues()) issues.add_unique(i);
       }
     }
     issues.throw_if_any();

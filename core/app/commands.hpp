@@ -19,6 +19,9 @@ constexpr int kExitInternal = 3;
 /// Make @p dir usable as an output directory (created if missing). On failure prints
 /// "error: OPTION DIR: why; hint" and returns false; the caller exits 2 (bad input).
 bool prepare_output_dir(const std::filesystem::path& dir, const std::string& option);
+/// Write @p text to @p path through a temporary file renamed over it: a reader (or a kill) never
+/// sees half a report. Throws std::runtime_error naming the file.
+void write_text(const std::filesystem::path& path, const std::string& text);
 
 /// Whether the run in @p dir finished writing its outputs: its summary.json exists and does not
 /// say "complete": false (a run killed part way leaves none, or the one written at its start).

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "zmpctl/host/provenance.hpp"
 #include "zmpctl/host/runner.hpp"
 
 namespace {
@@ -14,6 +15,7 @@ extern "C" void on_signal(int) { zmpctl::Runner::stop_flag().store(true); }
 }  // namespace
 
 int main(int argc, char** argv) {
+  zmpctl::set_command_line(argc, argv);  // the provenance of every output (host/provenance.hpp)
   CLI::App app{"zmpctl — biped balance by ZMP (CoP) feedback, composed from JSON plugins"};
   app.require_subcommand(1);
   zmpctl::app::RunOptions run_opts, validate_opts;

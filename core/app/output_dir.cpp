@@ -10,6 +10,18 @@
 
 namespace zmpctl::app {
 
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error("cannot write " + path.string() + " (" + ec.message() + ")");
+}
+
 bool prepare_output_dir(const std::filesystem::path& dir, const std::string& option) {
   namespace fs = std::filesystem;
   auto fail = [&](const std::string& why, const std::string& hint) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "zmpctl/host/provenance.hpp"
 #include "zmpctl/host/runner.hpp"
 
 namespace zmpctl {
@@ -162,6 +163,7 @@ nlohmann::json run_summary(const Runner& runner) {
   s["loop"] = loop;
   s["log_rows"] = runner.recorder().rows();
   s["log_rows_dropped"] = runner.recorder().dropped();
+  s["provenance"] = provenance(sc.resolved);
   s["environment"] = {{"slope_rad", sc.environment.slope_rad},
                       {"external_force_n", {sc.environment.external_force_n.x, sc.environment.external_force_n.y}},
                       {"contact", to_string(sc.environment.contact)}};

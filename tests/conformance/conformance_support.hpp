@@ -63,7 +63,7 @@ inline bool has_capabilities(const std::string& name, std::initializer_list<cons
     bool found = false;
     for (const auto& c : info.capabilities) found = found || c == cap;
     if (!found) {
-      MESSAGE(name << ": skipped: no capability '" << cap << "'");
+      test::skip_case(name + ": no capability '" + cap + "'");
       return false;
     }
   }

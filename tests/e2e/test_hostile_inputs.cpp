@@ -316,3 +316,42 @@ TEST_CASE("hostile: plot draws a run whose summary.json lacks, mistypes or garbl
     check_plot(o, dir / "figs");
   }
 }
+
+TEST_CASE(
+    "hostile: plot on a log.csv with a non-numeric or short row is exit 2 naming the row; a cut-off last line is "
+    "left out") {
+  const auto dir = zmpctl::test::temp_dir("hostile-plot-rows");
+  short_balance_run(dir / "run");
+  const std::string log = read_text(dir / "run" / "log.csv");
+  REQUIRE(log.size() > 100);
+  std::vector<std::string> lines;
+  for (std::size_t a = 0, b; (b = log.find('\n', a)) != std::string::npos; a = b + 1)
+    lines.push_back(log.substr(a, b - a));
+  REQUIRE(lines.size() > 5);
+  auto with_row3 = [&](const std::string& row, bool trailing_newline = true) {
+    std::string text;
+    for (std::size_t i = 0; i < lines.size(); ++i) text += (i == 3 ? row : lines[i]) + "\n";
+    if (!trailing_newline) text += row;
+    write_text(dir / "run" / "log.csv", text);
+  };
+  // A number replaced by text in data row 3 (line 4): named by row, line and column.
+  std::string bad = lines[3];
+  const std::size_t comma = bad.find(',');  // t, then phase: the first cell is t
+  bad = "abc" + bad.substr(comma);
+  with_row3(bad);
+  Outcome o = cli({"plot", (dir / "run").string(), "--out", (dir / "figs").string()});
+  INFO(o.text);
+  CHECK(o.code == 2);
+  CHECK(has(o, "log.csv: row 3 (line 4) column t: not a number (\"abc\")"));
+  // A row with a cell missing.
+  with_row3(lines[3].substr(0, lines[3].rfind(',')));
+  o = cli({"plot", (dir / "run").string(), "--out", (dir / "figs").string()});
+  CHECK(o.code == 2);
+  CHECK(has(o, "log.csv: row 3 (line 4) has "));
+  // The log as written plus a final line a kill cut off mid-number: drawn, the cut line left out.
+  std::string text = log + lines.back().substr(0, lines.back().size() / 2);
+  write_text(dir / "run" / "log.csv", text);
+  fs::remove_all(dir / "figs");
+  o = cli({"plot", (dir / "run").string(), "--out", (dir / "figs").string()});
+  check_plot(o, dir / "figs");
+}

@@ -1,6 +1,6 @@
 // End-to-end: stepping.json with real contacts on MuJoCo (issue 12), flat and on a 0.2 rad slope,
 // one step per side (the file's own switch: /phases/hold_left/exits/0/when/all/1/at_least = 1)
-// to keep the runtime modest. Checked against ODE's events for the same file (docs/model.md §4.3
+// to keep the runtime modest. Checked against the idealised reference model's events (docs/model.md §4.3
 // "physical (60/55 mm, 0.3 rad)": lift-off 4.951 / 4.938 s, touchdown 16.323 / 16.372 s on
 // α = 0 / 0.2), and physically: no fall, the CoP inside the stance foot in single support.
 #include <doctest/doctest.h>
@@ -67,7 +67,7 @@ void check(const Outcome& r, double lift_off_s, double touchdown_s) {
   CHECK(std::vector<std::string>(got.begin(), got.begin() + static_cast<long>(expected.size())) == expected);
   CHECK(r.result.steps_completed == 2);
   MESSAGE("mujoco: lift-off " << entry(r, "stance_left") << " s, touchdown " << entry(r, "hold_left") << " s");
-  // ODE's events within 20 ms (the engines' contact models differ; measured: a few ms).
+  // The reference model's events within 20 ms (its contacts are idealised; measured: a few ms).
   CHECK(std::abs(entry(r, "stance_left") - lift_off_s) < 0.02);
   CHECK(std::abs(entry(r, "hold_left") - touchdown_s) < 0.02);
   CHECK(r.single > 1000);
@@ -76,11 +76,12 @@ void check(const Outcome& r, double lift_off_s, double touchdown_s) {
 
 }  // namespace
 
-TEST_CASE("stepping.json on MuJoCo, flat: a step per side without falling, ODE's switch times") {
+TEST_CASE("stepping.json on MuJoCo, flat: a step per side without falling, the reference model's switch times") {
   check(run_mujoco(0.0), 4.951, 16.323);
 }
 
-TEST_CASE("stepping.json on MuJoCo, 0.2 rad slope: a step per side without falling, ODE's switch times") {
+TEST_CASE(
+    "stepping.json on MuJoCo, 0.2 rad slope: a step per side without falling, the reference model's switch times") {
   check(run_mujoco(0.2), 4.938, 16.372);
 }
 

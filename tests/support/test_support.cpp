@@ -18,6 +18,11 @@ extern char** environ;
 
 namespace zmpctl::test {
 
+void skip_case(const std::string& why) {
+  std::printf("zmpctl-skip: %s\n", why.c_str());
+  std::fflush(stdout);
+}
+
 std::filesystem::path source_path(const std::string& relative) {
   return std::filesystem::path(ZMPCTL_SOURCE_DIR) / relative;
 }

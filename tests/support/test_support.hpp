@@ -24,6 +24,11 @@ class AllocationCounter {
   long start_;
 };
 
+/// Mark the running case as skipped for @p why: prints "zmpctl-skip: <why>" on stdout, which
+/// ctest's SKIP_REGULAR_EXPRESSION (cmake/ZmpctlDiscoverTestsScript.cmake) reports as skipped.
+/// The case must then check nothing more.
+void skip_case(const std::string& why);
+
 /// Path inside the source tree, e.g. source_path("configs/robots/single_link.json").
 std::filesystem::path source_path(const std::string& relative);
 /// Path inside the build tree.

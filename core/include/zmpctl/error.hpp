@@ -41,6 +41,13 @@ class IssueList {
  public:
   void add(ConfigIssue issue) { issues_.push_back(std::move(issue)); }
   void add_all(const std::vector<ConfigIssue>& more) { issues_.insert(issues_.end(), more.begin(), more.end()); }
+  /// Add @p issue unless one with the same pointer and message is already there (the same
+  /// mistake found again, e.g. once per backend of a comparison).
+  void add_unique(const ConfigIssue& issue) {
+    for (const auto& i : issues_)
+      if (i.pointer == issue.pointer && i.message == issue.message) return;
+    issues_.push_back(issue);
+  }
   bool empty() const noexcept { return issues_.empty(); }
   const std::vector<ConfigIssue>& issues() const noexcept { return issues_; }
   std::vector<ConfigIssue>& mutable_issues() noexcept { return issues_; }

@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "zmpctl/host/provenance.hpp"
 #include "zmpctl/host/runner.hpp"
 #include "zmpctl/sweep/sweep.hpp"
 
@@ -161,6 +162,7 @@ int handout_benchmark(mpi::communicator& world, Sweep& sw, long n) {
 
 int main(int argc, char** argv) {
   mpi::environment env(argc, argv);
+  zmpctl::set_command_line(argc, argv);
   mpi::communicator world;
   CLI::App app{"zmpctl-sweep-mpi — the runs of a zmpctl sweep over the ranks of an MPI job"};
   Options o;

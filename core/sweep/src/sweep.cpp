@@ -1,6 +1,8 @@
 // One sweep: checks, results.csv, sweep.json (sweep/sweep.hpp).
 #include "zmpctl/sweep/sweep.hpp"
 
+#include "zmpctl/host/provenance.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -337,6 +339,7 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
                    {"limits", {{"wall_time_s", spec_.wall_time_s}}},
                    {"value_columns", plan_.value_columns}};
   j["zmpctl_version"] = kSdkVersion;
+  j["provenance"] = provenance(j["resolved"]);
   j["executor"] = {{"kind", options_.executor}, {"workers", workers}};
   j["totals"] = {{"runs", plan_.runs.size()}, {"done_before", skipped_},   {"done_now", done_now_},
                  {"failed_now", failed_now_}, {"in_results", rows.size()}, {"by_status", by_status},
