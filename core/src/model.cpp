@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "actuator_block.hpp"
 #include "json_reader.hpp"
 #include "json_text.hpp"
 
@@ -135,6 +136,8 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
         j.angle_min_rad = lim.x;
         j.angle_max_rad = lim.y;
       }
+      // The drive as built (docs/model.md §6); without the block an ideal torque source, as before.
+      j.has_actuator = detail::read_actuator_block(r, j.actuator);
       r.allow("description");
       r.finish();
       if (j.parent == j.child && m.links_.size() > 1 && r.has("child"))

@@ -24,7 +24,7 @@ struct Geometry {
   double half_stance_m = 0.07;  ///< x_f: half the ankle-to-ankle distance
 };
 
-/// Gains of eq. (26) (printed as the "gains of (38)", docs/model.md §8.4).
+/// Gains of eq. (26) (printed as the "gains of (38)", docs/model.md §10.4).
 struct Gains {
   double kd = 5.0;    ///< K_d, N·m·s/rad
   double kp = 10.0;   ///< K_p, N·m/rad
