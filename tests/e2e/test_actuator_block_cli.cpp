@@ -85,9 +85,11 @@ TEST_CASE("actuator block: an inline robot's bad value is reported at /robot/joi
   const Outcome o = cli({"validate", file.string(), "--set", "robot.joints.0.actuator.gear_ratio=0"});
   INFO(o.text);
   CHECK(o.code == 2);
-  CHECK(has(o, "/robot/joints/0/actuator/gear_ratio: out of range; expected a number > 0, found number 0"));
+  CHECK(has(o, file.string() + ": /robot/joints/0/actuator/gear_ratio: out of range (value from --set "
+                               "robot.joints.0.actuator.gear_ratio=0); expected a number > 0, found number 0"));
   const Outcome typo = cli({"validate", file.string(), "--set", "robot.joints.2.actuator.backlash=0.01"});
   INFO(typo.text);
   CHECK(typo.code == 2);
-  CHECK(has(typo, "/robot/joints/2/actuator/backlash: unknown key; did you mean \"backlash_rad\"?"));
+  CHECK(has(typo, "/robot/joints/2/actuator/backlash: unknown key"));
+  CHECK(has(typo, "did you mean \"backlash_rad\"?"));
 }

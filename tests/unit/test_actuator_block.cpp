@@ -276,9 +276,10 @@ TEST_CASE("motor class geared_dc_10_20w: a value just inside its range passes, j
       {"continuous_torque_nm", 0.2, 1.0 + 1e9, [](json& b, double q) { b["continuous_torque_nm"] = q * 5.0; }},
   };
   for (const Row& row : rows) {
-    CAPTURE(row.key);
+    const std::string key = row.key;
+    CAPTURE(key);
     // Integer counts: one count inside / outside; the rest 0.1 % inside / outside.
-    const bool counts = std::string(row.key) == "encoder_counts_per_rev";
+    const bool counts = key == "encoder_counts_per_rev";
     auto at = [&](double q) {
       json b = good_block();
       row.write(b, q);
@@ -320,7 +321,8 @@ TEST_CASE("motor class geared_dc_10_20w: a value just inside its range passes, j
     CHECK(out[0].found == "reflected inertia N^2*J_r = 1.2 kg m^2");
   }
   // A class needs the keys without which a drive is ideal: each missing one is reported.
-  for (const char* key : {"gear_ratio", "efficiency", "peak_torque_nm", "lag_s", "coulomb_nm", "rotor_inertia_kgm2"}) {
+  for (const std::string key :
+       {"gear_ratio", "efficiency", "peak_torque_nm", "lag_s", "coulomb_nm", "rotor_inertia_kgm2"}) {
     CAPTURE(key);
     json b = good_block();
     b.erase(key);
