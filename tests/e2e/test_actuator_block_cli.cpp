@@ -92,4 +92,9 @@ TEST_CASE("actuator block: an inline robot's bad value is reported at /robot/joi
   CHECK(typo.code == 2);
   CHECK(has(typo, "/robot/joints/2/actuator/backlash: unknown key"));
   CHECK(has(typo, "did you mean \"backlash_rad\"?"));
+  // A number beyond a double through --set: refused where the value is read, not as infinity.
+  const Outcome huge = cli({"validate", file.string(), "--set", "robot.joints.1.actuator.peak_torque_nm=1e400"});
+  INFO(huge.text);
+  CHECK(huge.code == 2);
+  CHECK(has(huge, "/robot/joints/1/actuator/peak_torque_nm: number out of range"));
 }
