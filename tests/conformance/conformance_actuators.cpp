@@ -26,10 +26,10 @@ struct Bob {
 constexpr Bob kLight{1.0, 0.2, 1.0 * 0.4 * 0.4 / 12.0};
 constexpr Bob kHeavy{5.0, 0.3, 5.0 * 0.6 * 0.6 / 12.0};
 
-/// The pendulum robot with @p actuator as the pivot's "actuator" block ("motor_class": "custom":
-/// values outside the catalogued motor classes, checked only for physical validity).
+/// The pendulum robot with @p actuator as the pivot's "actuator" block (no "motor_class": values
+/// outside the catalogued motor classes, checked only for physical consistency).
 RobotModel pendulum(const Bob& bob, nlohmann::json actuator) {
-  actuator["motor_class"] = "custom";
+  if (actuator.is_null()) actuator = nlohmann::json::object();
   nlohmann::json doc = nlohmann::json::parse(R"({
     "name": "actuated_pendulum",
     "links": [
