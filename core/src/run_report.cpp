@@ -29,7 +29,7 @@ nlohmann::json backend_model_json(const BackendInfo& info) {
 std::string stop_message(const Runner& runner) {
   const StopCause& cause = runner.stop_cause();
   const State& state = runner.state();
-  char buf[256];
+  char buf[768];  // room for the backend's fault message (512) after the prefix
   const std::string signal = cause.signal >= 0 ? runner.recorder().names()[static_cast<std::size_t>(cause.signal)] : "";
   if (cause.status != Status::ok) {
     if (cause.signal >= 0)

@@ -17,7 +17,7 @@
 #include "mujoco_mjcf.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/sim/environment_checks.hpp"
-#include "zmpctl/sim/lockstep.hpp"
+#include "zmpctl/sim/runaway_limits.hpp"
 #include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
@@ -38,7 +38,9 @@ int find(const mjModel* m, int type, const std::string& name) {
 
 }  // namespace
 
-MujocoBackend::MujocoBackend(const nlohmann::json& params) : params_(parse_params(params)) { install_handlers(); }
+MujocoBackend::MujocoBackend(const nlohmann::json& params) : Backend({"mujoco", false}), params_(parse_params(params)) {
+  install_handlers();
+}
 
 MujocoBackend::~MujocoBackend() { free_engine(); }
 
@@ -49,17 +51,17 @@ void MujocoBackend::free_engine() noexcept {
   m_ = nullptr;
 }
 
-void MujocoBackend::load(const RobotModel& model, const Environment& environment) {
+void MujocoBackend::do_load() {
+  const RobotModel& model = this->model();
+  const Environment& environment = this->environment();
   // MuJoCo's friction coefficient is a finite number (the contact's friction cone).
   if (std::isinf(environment.friction))
     throw ConfigError(ConfigIssue{"", "/environment/friction", "infinite friction for MuJoCo", "a finite number >= 0",
                                   std::to_string(environment.friction),
                                   "MuJoCo has no infinite friction: give a large finite value, e.g. 100"});
   external_link_ = sim::check_environment(model, environment);
-  ready_ = false;
+  set_physics_step_s(params_.physics_step_s);
   free_engine();
-  model_.emplace(model);
-  environment_ = environment;
   InitialState reference;  // the reference pose (every q = 0), for describe() before reset
   for (std::size_t j = 0; j < model.joints().size(); ++j) reference.theta_rad[j] = model.joints()[j].theta_from_q(0.0);
   reference.base_link = model.root_link();
@@ -73,8 +75,8 @@ void MujocoBackend::load(const RobotModel& model, const Environment& environment
 }
 
 void MujocoBackend::compile() {
-  const RobotModel& m = *model_;
-  const std::string xml = make_mjcf(m, environment_, params_);
+  const RobotModel& m = model();
+  const std::string xml = make_mjcf(m, environment(), params_);
   // mjVFS holds 2000 file slots (about 2 MB): on the heap, never on the stack.
   const auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -113,7 +115,7 @@ void MujocoBackend::compile() {
 }
 
 Pose2 MujocoBackend::root_pose() const noexcept {
-  const Link& root = model_->links()[model_->root_link()];
+  const Link& root = model().links()[model().root_link()];
   const double* q = d_->qpos + root_qpos_;
   Pose2 pose;
   pose.angle_rad = q[2];
@@ -123,7 +125,7 @@ Pose2 MujocoBackend::root_pose() const noexcept {
 }
 
 void MujocoBackend::place(const InitialState& initial) {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   if (d_) mj_deleteData(d_);
   d_ = nullptr;
   mjData* d = nullptr;
@@ -156,8 +158,8 @@ void MujocoBackend::place(const InitialState& initial) {
   welded_.fill(false);
   if (external_link_ != RobotModel::npos) {
     double* x = d_->xfrc_applied + 6 * body_[external_link_];  // at the body's CoM, world frame
-    x[0] = environment_.external_force_n.x;
-    x[1] = environment_.external_force_n.y;
+    x[0] = environment().external_force_n.x;
+    x[1] = environment().external_force_n.y;
   }
   if (!guarded([this] { mj_kinematics(m_, d_); })) throw std::runtime_error(guard_state().error);
   // The tree reproduces the given poses if the model and the angles are consistent.
@@ -169,7 +171,7 @@ void MujocoBackend::place(const InitialState& initial) {
       throw std::runtime_error("link \"" + m.links()[i].name + "\" placed " + std::to_string(gap) +
                                " m from its forward-kinematics pose (inconsistent model)");
   }
-  if (environment_.contact == ContactMode::welded)
+  if (environment().contact == ContactMode::welded)
     for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, true);
   hinge_torque_nm_.fill(0.0);
   // The first frame carries the loads of the initial state (as Simbody's): one forward pass.
@@ -193,17 +195,7 @@ void MujocoBackend::place(const InitialState& initial) {
   }
 }
 
-void MujocoBackend::reset(const InitialState& initial) {
-  if (!model_ || !m_) throw std::logic_error("mujoco: reset() called before load()");
-  const RobotModel& m = *model_;
-  if (initial.base_link >= m.links().size())
-    throw std::invalid_argument("mujoco: reset(): base_link " + std::to_string(initial.base_link) +
-                                " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
-  for (std::size_t j = 0; j < m.joints().size(); ++j)
-    if (!std::isfinite(initial.theta_rad[j]))
-      throw std::invalid_argument("mujoco: reset(): initial angle of joint \"" + m.joints()[j].name +
-                                  "\" is not finite");
-  ready_ = false;
+void MujocoBackend::do_reset(const InitialState& initial) {
   // A fresh mjData every reset: identical runs start from identical engine state (warm starts
   // included), and data left behind by an engine error is never stepped again.
   try {
@@ -214,13 +206,10 @@ void MujocoBackend::reset(const InitialState& initial) {
   t_s_ = 0.0;
   sequence_ = 0;
   warnings_at_reset_ = guard_state().warnings;
-  fault_ = Status::ok;
-  fault_message_[0] = '\0';
-  ready_ = true;
 }
 
 void MujocoBackend::set_weld(std::size_t foot, bool on) noexcept {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   const Foot& f = m.feet()[foot];
   if (on) {
     // Weld the foot where it is now (its pose from qpos: d_->xpos is from before the last step).
@@ -252,7 +241,7 @@ void MujocoBackend::set_weld(std::size_t foot, bool on) noexcept {
 }
 
 void MujocoBackend::update_cell_forces() noexcept {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   cell_force_n_.fill(0.0);
   // Contacts: mj_contactForce gives the force in the contact frame (rows of contact.frame:
   // normal, tangent 1, tangent 2), acting on geom2 and opposite on geom1 (as mj_rnePostConstraint
@@ -302,20 +291,19 @@ void MujocoBackend::update_cell_forces() noexcept {
   }
 }
 
-void MujocoBackend::latch(Status s, const char* message) noexcept {
-  fault_ = s;
-  set_fault_message(fault_message_, message);
+void MujocoBackend::do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept {
+  const auto& joints = model().joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) hinge_torque_nm_[j] = joints[j].hinge_torque(tau_nm[j]);
 }
 
 Status MujocoBackend::step_once(double t_before_s) noexcept {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
   const double engine_time_before = d_->time;
   if (!guarded([this] { mj_step(m_, d_); })) {
     char msg[640];
     std::snprintf(msg, sizeof msg, "mujoco: error at t = %.6f s: %s", t_before_s, guard_state().error);
-    latch(Status::engine_error, msg);
-    return fault_;
+    return latch_fault(Status::engine_error, msg);
   }
   // MuJoCo hides a divergence: mj_checkPos/Vel/Acc reset the data (time back to 0) and count a
   // warning. That is a fault of this run at this time, never a silent restart.
@@ -334,83 +322,72 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
                   "mujoco: the simulation diverged at t = %.6f s: a non-finite or huge %s of dof %d (%s); "
                   "MuJoCo reset its state, the run stops here",
                   t_before_s, d_->warning[w].number ? what : "state", dof, signal);
-    latch(Status::not_finite, msg);
-    return fault_;
+    return latch_fault(Status::not_finite, msg);
   }
   if (d_->warning[mjWARN_CONTACTFULL].number > 0 || d_->warning[mjWARN_CNSTRFULL].number > 0) {
     char msg[256];
     std::snprintf(msg, sizeof msg, "mujoco: the contact or constraint buffer overflowed at t = %.6f s", t_before_s);
-    latch(Status::engine_error, msg);
-    return fault_;
+    return latch_fault(Status::engine_error, msg);
   }
   update_cell_forces();
   for (int i = 0; i < m_->nq; ++i)
-    if (!std::isfinite(d_->qpos[i])) return latch(Status::not_finite, "mujoco: the state is not finite"), fault_;
+    if (!std::isfinite(d_->qpos[i])) return latch_fault(Status::not_finite, "mujoco: the state is not finite");
   for (int i = 0; i < m_->nv; ++i) {
-    if (!std::isfinite(d_->qvel[i])) return latch(Status::not_finite, "mujoco: the state is not finite"), fault_;
+    if (!std::isfinite(d_->qvel[i])) return latch_fault(Status::not_finite, "mujoco: the state is not finite");
     const bool slide = i == root_dof_ || i == root_dof_ + 1;
     if (std::abs(d_->qvel[i]) > (slide ? kMaxSpeed_mps : kMaxAngularSpeed_radps) ||
         (slide && std::abs(d_->qpos[root_qpos_ + (i - root_dof_)]) > kMaxDistance_m))
-      return latch(Status::runaway, "mujoco: " ZMPCTL_RUNAWAY_MESSAGE), fault_;
+      return latch_fault(Status::runaway, "mujoco: " ZMPCTL_RUNAWAY_MESSAGE);
   }
   for (std::size_t c = 0; c < m.load_cells().size(); ++c)
-    if (!std::isfinite(cell_force_n_[c]))
-      return latch(Status::not_finite, "mujoco: a cell force is not finite"), fault_;
+    if (!std::isfinite(cell_force_n_[c])) return latch_fault(Status::not_finite, "mujoco: a cell force is not finite");
   return Status::ok;
 }
 
-Status MujocoBackend::advance(double dt_s) noexcept {
-  if (const Status pre = lockstep_precheck(ready_, fault_, dt_s); pre != Status::ok) return pre;
-  if (dt_s == 0.0) return Status::ok;
-  const LockstepSplit split = lockstep_split(dt_s, params_.physics_step_s);
-  m_->opt.timestep = split.step_s;
-  for (std::uint64_t i = 0; i < split.n; ++i) {
-    const Status s = step_once(t_s_);
-    if (s != Status::ok) return s;
-    t_s_ += split.step_s;
-  }
+Status MujocoBackend::do_step(double h_s) noexcept {
+  m_->opt.timestep = h_s;
+  const Status s = step_once(t_s_);
+  if (s != Status::ok) return s;
+  t_s_ += h_s;
   return Status::ok;
 }
 
-Status MujocoBackend::read(SensorFrame& frame) noexcept {
-  if (!ready_) return Status::not_configured;
+Status MujocoBackend::do_read(SensorFrame& frame) noexcept {
   return fill_sim_frame(
-      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[qpos_adr_[j]]; },
+      model(), t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[qpos_adr_[j]]; },
       [this](std::size_t j) { return d_->qvel[dof_adr_[j]]; }, cell_force_n_, frame);
 }
 
-Status MujocoBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
-  if (!ready_) return Status::not_configured;
-  const RobotModel& m = *model_;
-  const Status s = hinge_torques_from(m, command, hinge_torque_nm_);
-  if (environment_.contact == ContactMode::welded && fault_ == Status::ok)
+Status MujocoBackend::do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
+  (void)command;  // its torques reach the engine in do_apply_torques, once per step
+  const RobotModel& m = model();
+  if (environment().contact == ContactMode::welded && fault() == Status::ok)
     for (std::size_t f = 0; f < m.feet().size(); ++f)
       if (contacts.weld[f] != welded_[f]) set_weld(f, contacts.weld[f]);
-  return fault_ != Status::ok ? fault_ : s;
+  return Status::ok;
 }
 
-bool MujocoBackend::ground_truth(LinkPoses& poses) const noexcept {
-  if (!ready_ || !d_) return false;
-  const RobotModel& m = *model_;
+bool MujocoBackend::do_ground_truth(LinkPoses& poses) const noexcept {
+  if (!d_) return false;
+  const RobotModel& m = model();
   std::array<double, kMaxJoints> theta{};
   for (std::size_t j = 0; j < m.joints().size(); ++j) theta[j] = m.joints()[j].theta_from_q(d_->qpos[qpos_adr_[j]]);
   forward_kinematics(m, m.root_link(), root_pose(), std::span<const double>(theta.data(), m.joints().size()), poses);
   return true;
 }
 
-BackendInfo MujocoBackend::describe() const {
+BackendInfo MujocoBackend::do_describe() const {
   BackendInfo info;
   info.name = "mujoco";
   info.engine = "MuJoCo";
   info.engine_version = mj_versionString();
   info.capabilities = string_list(kCapabilities);
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
-  info.physics_step_s = params_.physics_step_s;
-  if (model_ && m_ && d_) {
-    for (std::size_t i = 0; i < model_->links().size(); ++i) info.links.push_back(built_links_[i]);
+  if (stage() != BackendStage::created && m_ && d_) {
+    for (std::size_t i = 0; i < model().links().size(); ++i) info.links.push_back(built_links_[i]);
     summarise_mass(info);
-    for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
-      info.cells.push_back(BuiltCell{model_->load_cells()[c].name, built_cells_[c]});
+    for (std::size_t c = 0; c < model().load_cells().size(); ++c)
+      info.cells.push_back(BuiltCell{model().load_cells()[c].name, built_cells_[c]});
     const unsigned long w = guard_state().warnings - warnings_at_reset_;
     if (w > 0)
       info.warnings.push_back(std::to_string(w) +

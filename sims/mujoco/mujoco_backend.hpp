@@ -5,7 +5,6 @@
 // silent reset on divergence (mjWARN_BADQACC: time back to 0) is a run-time fault.
 #include <array>
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
 
 #include "mujoco_params.hpp"
 #include "zmpctl/backend.hpp"
@@ -22,17 +21,16 @@ class MujocoBackend final : public Backend {
   MujocoBackend(const MujocoBackend&) = delete;
   MujocoBackend& operator=(const MujocoBackend&) = delete;
 
-  void load(const RobotModel& model, const Environment& environment) override;
-  void reset(const InitialState& initial) override;
-  Status read(SensorFrame& frame) noexcept override;
-  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
-  Status advance(double dt_s) noexcept override;
-  double physics_step_s() const noexcept override { return params_.physics_step_s; }
-  bool ground_truth(LinkPoses& poses) const noexcept override;
-  BackendInfo describe() const override;
-  const char* fault_message() const noexcept override { return fault_message_.data(); }
-
  private:
+  void do_load() override;
+  void do_reset(const InitialState& initial) override;
+  Status do_read(SensorFrame& frame) noexcept override;
+  Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  void do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept override;
+  Status do_step(double h_s) noexcept override;
+  bool do_ground_truth(LinkPoses& poses) const noexcept override;
+  BackendInfo do_describe() const override;
+
   void free_engine() noexcept;
   void compile();                           // model_ → m_ (throws)
   void place(const InitialState& initial);  // fresh d_ at rest in @p initial (throws)
@@ -40,11 +38,8 @@ class MujocoBackend final : public Backend {
   Status step_once(double t_before_s) noexcept;
   void update_cell_forces() noexcept;
   Pose2 root_pose() const noexcept;
-  void latch(Status s, const char* message) noexcept;
 
   MujocoParams params_;
-  std::optional<RobotModel> model_;
-  Environment environment_;
   std::size_t external_link_ = RobotModel::npos;
   mjModel_* m_ = nullptr;
   mjData_* d_ = nullptr;
@@ -70,9 +65,6 @@ class MujocoBackend final : public Backend {
   double t_s_ = 0.0;
   std::uint64_t sequence_ = 0;
   unsigned long warnings_at_reset_ = 0;
-  bool ready_ = false;
-  Status fault_ = Status::ok;
-  std::array<char, 512> fault_message_{};
 };
 
 }  // namespace zmpctl::mujoco

@@ -11,7 +11,7 @@
 
 #include "ode_runtime.hpp"
 #include "zmpctl/sim/environment_checks.hpp"
-#include "zmpctl/sim/lockstep.hpp"
+#include "zmpctl/sim/runaway_limits.hpp"
 #include "zmpctl/sim/sim_io.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 #include "zmpctl/error.hpp"
@@ -34,15 +34,16 @@ void set_planar_rotation(dBodyID body, double angle_rad) noexcept {
 
 }  // namespace
 
-OdeBackend::OdeBackend(const nlohmann::json& params) : params_(parse_params(params)) { ensure_ode_initialised(); }
+OdeBackend::OdeBackend(const nlohmann::json& params) : Backend({"ode", false}), params_(parse_params(params)) {
+  ensure_ode_initialised();
+}
 
 OdeBackend::~OdeBackend() { destroy_world(); }
 
-void OdeBackend::load(const RobotModel& model, const Environment& environment) {
+void OdeBackend::do_load() {
   ensure_ode_thread_data();
-  external_link_ = sim::check_environment(model, environment);
-  model_.emplace(model);
-  environment_ = environment;
+  external_link_ = sim::check_environment(model(), environment());
+  set_physics_step_s(params_.physics_step_s);
 
   // Spring-damper contact (k, c) as ODE's soft constraint for step h: ERP = hk/(hk + c),
   // CFM = 1/(hk + c) (ODE manual, "How do I make my constraints springy").
@@ -50,7 +51,6 @@ void OdeBackend::load(const RobotModel& model, const Environment& environment) {
   contact_erp_ = hk / (hk + params_.contact_damping_ns_per_m);
   contact_cfm_ = 1.0 / (hk + params_.contact_damping_ns_per_m);
 
-  ready_ = false;
   destroy_world();
   try {
     build_world();
@@ -61,9 +61,9 @@ void OdeBackend::load(const RobotModel& model, const Environment& environment) {
 }
 
 void OdeBackend::build_world() {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   world_ = dWorldCreate();
-  const Vec2 g = environment_.gravity_vector();
+  const Vec2 g = environment().gravity_vector();
   dWorldSetGravity(world_, g.x, g.y, 0.0);
   dWorldSetERP(world_, params_.erp);
   dWorldSetCFM(world_, params_.cfm);
@@ -151,17 +151,8 @@ void OdeBackend::destroy_world() noexcept {
   welded_.fill(false);
 }
 
-void OdeBackend::reset(const InitialState& initial) {
-  if (!model_) throw std::logic_error("ode: reset() called before load()");
-  const RobotModel& m = *model_;
-  if (initial.base_link >= m.links().size())
-    throw std::invalid_argument("ode: reset(): base_link " + std::to_string(initial.base_link) +
-                                " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
-  for (std::size_t j = 0; j < m.joints().size(); ++j)
-    if (!std::isfinite(initial.theta_rad[j]))
-      throw std::invalid_argument("ode: reset(): initial angle of joint \"" + m.joints()[j].name + "\" is not finite");
+void OdeBackend::do_reset(const InitialState& initial) {
   ensure_ode_thread_data();
-  ready_ = false;
   // A fresh world every reset: identical runs start from identical engine state, and a world
   // left behind by an engine error is never stepped again.
   destroy_world();
@@ -179,12 +170,10 @@ void OdeBackend::reset(const InitialState& initial) {
   cell_force_n_.fill(0.0);
   contact_feedback_ = {};
   weld_feedback_ = {};
-  fault_ = Status::ok;
-  ready_ = true;
 }
 
 void OdeBackend::place(const InitialState& initial) {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   LinkPoses poses{};
   forward_kinematics(m, initial.base_link, initial.base_pose,
                      std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses);
@@ -212,7 +201,7 @@ void OdeBackend::place(const InitialState& initial) {
       throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " + std::to_string(gap) +
                                " m apart (inconsistent forward kinematics)");
   }
-  for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment_.contact == ContactMode::welded);
+  for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment().contact == ContactMode::welded);
 }
 
 void OdeBackend::set_weld(std::size_t foot, bool on) {
@@ -227,7 +216,7 @@ void OdeBackend::set_weld(std::size_t foot, bool on) {
   // A welded foot pins the whole tree to the plane; the Plane2D rows would then duplicate
   // the weld's out-of-plane rows, so they are switched off while any foot is welded.
   bool any = false;
-  for (std::size_t f = 0; f < model_->feet().size(); ++f) any = any || welded_[f];
+  for (std::size_t f = 0; f < model().feet().size(); ++f) any = any || welded_[f];
   for (dJointID p : planes_) {
     if (!p) continue;
     if (any) dJointDisable(p);
@@ -236,14 +225,14 @@ void OdeBackend::set_weld(std::size_t foot, bool on) {
 }
 
 bool OdeBackend::foot_welded(std::size_t link) const noexcept {
-  const auto& feet = model_->feet();
+  const auto& feet = model().feet();
   for (std::size_t f = 0; f < feet.size(); ++f)
     if (feet[f].link == link && welded_[f]) return true;
   return false;
 }
 
 void OdeBackend::step_once(double h) {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   dJointGroupEmpty(contact_group_);
   const auto& cells = m.load_cells();
   for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -254,7 +243,7 @@ void OdeBackend::step_once(double h) {
     // Normal as a spring-damper; one friction direction along x (a second one, along z,
     // would only duplicate the plane constraint); Coulomb box scaled by the normal force.
     contact.surface.mode = dContactSoftERP | dContactSoftCFM | dContactMu2 | dContactFDir1 | dContactApprox1_1;
-    contact.surface.mu = std::isinf(environment_.friction) ? dInfinity : environment_.friction;
+    contact.surface.mu = std::isinf(environment().friction) ? dInfinity : environment().friction;
     contact.surface.mu2 = 0.0;
     contact.surface.soft_erp = contact_erp_;
     contact.surface.soft_cfm = contact_cfm_;
@@ -267,7 +256,7 @@ void OdeBackend::step_once(double h) {
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (hinge_torque_nm_[j] != 0.0) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
   if (external_link_ != RobotModel::npos)
-    dBodyAddForce(bodies_[external_link_], environment_.external_force_n.x, environment_.external_force_n.y, 0.0);
+    dBodyAddForce(bodies_[external_link_], environment().external_force_n.x, environment().external_force_n.y, 0.0);
 
   if (dWorldStep(world_, h) == 0) throw EngineError("ODE dWorldStep failed (out of step memory)");
   project_planar();
@@ -279,7 +268,7 @@ void OdeBackend::project_planar() {
   // Only once the drift exceeds 1e-12: resetting the quaternion every step would cost ~10 %
   // of the step (it re-normalises and rebuilds the rotation matrix).
   constexpr double kDrift = 1e-12;
-  for (std::size_t i = 0; i < model_->links().size(); ++i) {
+  for (std::size_t i = 0; i < model().links().size(); ++i) {
     dBodyID b = bodies_[i];
     const dReal* p = dBodyGetPosition(b);
     if (std::abs(p[2]) > kDrift) dBodySetPosition(b, p[0], p[1], 0.0);
@@ -299,7 +288,7 @@ void OdeBackend::project_planar() {
 }
 
 void OdeBackend::update_cell_forces() {
-  const RobotModel& m = *model_;
+  const RobotModel& m = model();
   const auto& cells = m.load_cells();
   for (std::size_t c = 0; c < cells.size(); ++c)
     cell_force_n_[c] = in_contact_[c] ? contact_feedback_[c].f1[1] : 0.0;  // ground on foot, +y
@@ -321,7 +310,7 @@ void OdeBackend::update_cell_forces() {
 
 Status OdeBackend::check_state() const {
   Status s = Status::ok;
-  for (std::size_t i = 0; i < model_->links().size(); ++i) {
+  for (std::size_t i = 0; i < model().links().size(); ++i) {
     const dReal* p = dBodyGetPosition(bodies_[i]);
     const dReal* q = dBodyGetQuaternion(bodies_[i]);
     const dReal* v = dBodyGetLinearVel(bodies_[i]);
@@ -330,7 +319,7 @@ Status OdeBackend::check_state() const {
       return Status::not_finite;
     if (norm3(p) > kMaxDistance_m || norm3(v) > kMaxSpeed_mps || norm3(w) > kMaxAngularSpeed_radps) s = Status::runaway;
   }
-  for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
+  for (std::size_t c = 0; c < model().load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c])) return Status::not_finite;
   return s;
 }
@@ -342,71 +331,63 @@ Pose2 OdeBackend::body_pose(std::size_t link) const {
   pose.angle_rad = 2.0 * std::atan2(q[3], q[0]);
   if (pose.angle_rad > M_PI) pose.angle_rad -= 2.0 * M_PI;
   if (pose.angle_rad <= -M_PI) pose.angle_rad += 2.0 * M_PI;
-  pose.position = Vec2{p[0], p[1]} - rotate(model_->links()[link].com_m, pose.angle_rad);
+  pose.position = Vec2{p[0], p[1]} - rotate(model().links()[link].com_m, pose.angle_rad);
   return pose;
 }
 
-Status OdeBackend::advance(double dt_s) noexcept {
-  if (const Status pre = lockstep_precheck(ready_, fault_, dt_s); pre != Status::ok) return pre;
-  if (dt_s == 0.0) return Status::ok;
-  const LockstepSplit split = lockstep_split(dt_s, params_.physics_step_s);
+void OdeBackend::do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept {
+  const auto& joints = model().joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) hinge_torque_nm_[j] = joints[j].hinge_torque(tau_nm[j]);
+}
+
+Status OdeBackend::do_step(double h_s) noexcept {
   try {
     ensure_ode_thread_data();  // a no-op unless this thread has never used ODE
-    for (std::uint64_t i = 0; i < split.n; ++i) {
-      step_once(split.step_s);
-      t_s_ += split.step_s;
-      const Status s = check_state();
-      if (s != Status::ok) {
-        set_fault_message(fault_message_,
-                          s == Status::not_finite ? "ode: the state is not finite" : "ode: " ZMPCTL_RUNAWAY_MESSAGE);
-        fault_ = s;
-        return s;
-      }
-    }
+    step_once(h_s);
+    t_s_ += h_s;
+    const Status s = check_state();
+    if (s != Status::ok)
+      return latch_fault(s, s == Status::not_finite ? "ode: the state is not finite" : "ode: " ZMPCTL_RUNAWAY_MESSAGE);
   } catch (const std::exception& e) {
-    set_fault_message(fault_message_, e.what());
-    fault_ = Status::engine_error;
-    return fault_;
+    return latch_fault(Status::engine_error, e.what());
   } catch (...) {
-    fault_ = Status::engine_error;
-    return fault_;
+    return latch_fault(Status::engine_error, "ode: unknown exception in a step");
   }
   return Status::ok;
 }
 
-Status OdeBackend::read(SensorFrame& frame) noexcept {
-  if (!ready_) return Status::not_configured;
+Status OdeBackend::do_read(SensorFrame& frame) noexcept {
   return fill_sim_frame(
-      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return dJointGetHingeAngle(hinges_[j]); },
+      model(), t_s_, ++sequence_, [this](std::size_t j) { return dJointGetHingeAngle(hinges_[j]); },
       [this](std::size_t j) { return dJointGetHingeAngleRate(hinges_[j]); }, cell_force_n_, frame);
 }
 
-Status OdeBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
-  if (!ready_) return Status::not_configured;
-  const RobotModel& m = *model_;
-  const Status s = hinge_torques_from(m, command, hinge_torque_nm_);
-  if (environment_.contact == ContactMode::welded && fault_ == Status::ok) {
+Status OdeBackend::do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
+  (void)command;  // its torques reach the engine in do_apply_torques, once per step
+  const RobotModel& m = model();
+  if (environment().contact == ContactMode::welded && fault() == Status::ok) {
     try {
       for (std::size_t f = 0; f < m.feet().size(); ++f)
         if (contacts.weld[f] != welded_[f]) set_weld(f, contacts.weld[f]);
+    } catch (const std::exception& e) {
+      return latch_fault(Status::engine_error, e.what());
     } catch (...) {
-      fault_ = Status::engine_error;
+      return latch_fault(Status::engine_error, "ode: unknown exception while switching a weld");
     }
   }
-  return fault_ != Status::ok ? fault_ : s;
+  return Status::ok;
 }
 
-bool OdeBackend::ground_truth(LinkPoses& poses) const noexcept {
-  if (!ready_ || fault_ == Status::engine_error) return false;
+bool OdeBackend::do_ground_truth(LinkPoses& poses) const noexcept {
   try {
-    for (std::size_t i = 0; i < model_->links().size(); ++i) poses[i] = body_pose(i);
+    for (std::size_t i = 0; i < model().links().size(); ++i) poses[i] = body_pose(i);
   } catch (...) {
     return false;
   }
   return true;
 }
 
-BackendInfo OdeBackend::describe() const {
+BackendInfo OdeBackend::do_describe() const {
   BackendInfo info;
   info.name = "ode";
   info.engine = "ODE";
@@ -416,9 +397,9 @@ BackendInfo OdeBackend::describe() const {
     info.warnings.push_back(std::to_string(warning_count()) +
                             " ODE warnings (the solver went on); last: " + last_warning());
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction", "contact"};
-  info.physics_step_s = params_.physics_step_s;
-  if (model_) {
-    const auto& links = model_->links();
+  if (stage() != BackendStage::created) {
+    const bool ready = stage() == BackendStage::ready;
+    const auto& links = model().links();
     for (std::size_t i = 0; i < links.size(); ++i) {
       BuiltLink b;
       b.name = links[i].name;
@@ -427,7 +408,7 @@ BackendInfo OdeBackend::describe() const {
         dBodyGetMass(bodies_[i], &mass);
         b.mass_kg = mass.mass;
         b.inertia_kgm2 = mass.I[2 * 4 + 2];  // I_zz (ODE stores a 3x4 matrix)
-        b.com_m = ready_ ? initial_com_m_[i] : links[i].com_m;
+        b.com_m = ready ? initial_com_m_[i] : links[i].com_m;
       } else {
         b.mass_kg = links[i].mass_kg;
         b.inertia_kgm2 = links[i].inertia_kgm2;
@@ -438,11 +419,11 @@ BackendInfo OdeBackend::describe() const {
     summarise_mass(info);
     // Contact points as the engine holds them: the lowest point of each sphere (its centre
     // minus r along the link's own -y), read back from the geom's world pose.
-    const auto& cells = model_->load_cells();
+    const auto& cells = model().load_cells();
     for (std::size_t c = 0; c < cells.size(); ++c) {
       BuiltCell bc;
       bc.name = cells[c].name;
-      if (spheres_[c] && ready_) {
+      if (spheres_[c] && ready) {
         const dReal* p = dGeomGetPosition(spheres_[c]);
         const dReal* R = dGeomGetRotation(spheres_[c]);
         const double r = params_.contact_sphere_radius_m;

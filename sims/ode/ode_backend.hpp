@@ -6,7 +6,6 @@
 
 #include <array>
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
 
 #include "ode_params.hpp"
 #include "zmpctl/backend.hpp"
@@ -20,17 +19,16 @@ class OdeBackend final : public Backend {
   OdeBackend(const OdeBackend&) = delete;
   OdeBackend& operator=(const OdeBackend&) = delete;
 
-  void load(const RobotModel& model, const Environment& environment) override;
-  void reset(const InitialState& initial) override;
-  Status read(SensorFrame& frame) noexcept override;
-  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
-  Status advance(double dt_s) noexcept override;
-  double physics_step_s() const noexcept override { return params_.physics_step_s; }
-  bool ground_truth(LinkPoses& poses) const noexcept override;
-  BackendInfo describe() const override;
-  const char* fault_message() const noexcept override { return fault_message_.data(); }
-
  private:
+  void do_load() override;
+  void do_reset(const InitialState& initial) override;
+  Status do_read(SensorFrame& frame) noexcept override;
+  Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  void do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept override;
+  Status do_step(double h_s) noexcept override;
+  bool do_ground_truth(LinkPoses& poses) const noexcept override;
+  BackendInfo do_describe() const override;
+
   void build_world();  // bodies and joints in the reference pose (hinge q = 0 there)
   void destroy_world() noexcept;
   void place(const InitialState& initial);  // move bodies to the initial posture, at rest
@@ -45,8 +43,6 @@ class OdeBackend final : public Backend {
   bool foot_welded(std::size_t link) const noexcept;
 
   OdeParams params_;
-  std::optional<RobotModel> model_;
-  Environment environment_;
   std::size_t external_link_ = RobotModel::npos;
   double contact_erp_ = 0.0;  // soft_erp/soft_cfm of the contacts for physics_step_s
   double contact_cfm_ = 0.0;
@@ -64,14 +60,11 @@ class OdeBackend final : public Backend {
   std::array<dJointFeedback, kMaxFeet> weld_feedback_{};
   std::array<bool, kMaxCells> in_contact_{};
   std::array<double, kMaxCells> cell_force_n_{};
-  std::array<double, kMaxJoints> hinge_torque_nm_{};  // u = angle_sign·τ, held between writes
+  std::array<double, kMaxJoints> hinge_torque_nm_{};  // u = angle_sign·τ for the next step
   std::array<Vec2, kMaxLinks> initial_com_m_{};       // CoMs as placed by the last reset
 
   double t_s_ = 0.0;
   std::uint64_t sequence_ = 0;
-  bool ready_ = false;         // load + reset done
-  Status fault_ = Status::ok;  // latched engine fault, cleared by reset
-  std::array<char, 256> fault_message_{};
 };
 
 }  // namespace zmpctl::ode

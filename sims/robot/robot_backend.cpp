@@ -40,18 +40,18 @@ std::string fault_names(std::uint32_t bits, const RobotModel& m) {
 }  // namespace
 
 RobotBackend::RobotBackend(const nlohmann::json& params)
-    : params_(parse_params(params)),
+    : Backend({"robot", true}),
+      params_(parse_params(params)),
       robot_(wire::parse_endpoint(params_.address)),
       bind_(wire::parse_endpoint(params_.bind)) {}
 
 RobotBackend::~RobotBackend() {
-  if (socket_.is_open() && ready_) send_safe();
+  if (socket_.is_open() && stage() == BackendStage::ready) send_safe();
 }
 
-void RobotBackend::load(const RobotModel& model, const Environment& environment) {
-  ready_ = false;
-  model_.emplace(model);
-  environment_ = environment;
+void RobotBackend::do_load() {
+  const RobotModel& model = this->model();
+  const Environment& environment = this->environment();
   nj_ = model.joints().size();
   nc_ = model.load_cells().size();
   IssueList issues;
@@ -105,8 +105,7 @@ void RobotBackend::load(const RobotModel& model, const Environment& environment)
   if (params_.load_cell_max_n == 0.0) params_.load_cell_max_n = 4.0 * weight_n_;
 }
 
-void RobotBackend::activate() {
-  if (!model_) throw std::runtime_error("robot backend: activate() before load()");
+void RobotBackend::do_activate() {
   if (!socket_.is_open()) socket_ = wire::UdpSocket(bind_);
 }
 
@@ -216,28 +215,41 @@ void RobotBackend::note_safe() noexcept {
     const double v = latest_.theta_dot_radps[j];
     if (std::isfinite(v)) applied_.tau_nm[j] = std::clamp(-safe_damping_nms_ * v, -tau_limit_[j], tau_limit_[j]);
   }
-}
-
-bool RobotBackend::applied_command(ActuatorCommand& command) const noexcept {
-  command.mode = applied_.mode;
-  command.tau_nm = applied_.tau_nm;
-  command.safe_damping_nms = applied_.safe_damping_nms;
-  return true;
+  record_applied(applied_);
 }
 
 void RobotBackend::trip(Fault f, Status s) noexcept {
-  if (fault_ != Status::ok) return;  // the first fault is the one reported
-  fault_ = s;
-  fault_kind_ = f;
-  fault_sequence_ = sequence64_;
-  fault_t_s_ = latest_.t_s;
+  if (fault() != Status::ok) return;  // the first fault is the one reported
+  const auto sequence = static_cast<unsigned long long>(sequence64_);
+  char message[320];
+  switch (f) {
+    case Fault::watchdog:
+      std::snprintf(message, sizeof message,
+                    "watchdog: no valid sensor frame from %s for %.1f ms (limit %.1f ms); last good frame #%llu at "
+                    "robot time %.4f s; safe mode commanded",
+                    robot_.text.c_str(), fault_age_s_ * 1e3, params_.watchdog_s * 1e3, sequence, latest_.t_s);
+      break;
+    case Fault::robot_fault_bits:
+      std::snprintf(message, sizeof message,
+                    "the robot reports fault bits 0x%08x in frame #%llu (bit j: encoder j, 8+k: load cell k, 16: "
+                    "drive, 17: power); safe mode commanded",
+                    fault_bits_, sequence);
+      break;
+    case Fault::joint_limit:
+      std::snprintf(message, sizeof message,
+                    "joint '%s' at %.4f rad outside its limits [%.4g, %.4g] rad; safe mode commanded",
+                    fault_joint_ < nj_ ? model().joints()[fault_joint_].name.c_str() : "?", fault_value_,
+                    theta_min_[fault_joint_], theta_max_[fault_joint_]);
+      break;
+  }
+  (void)latch_fault(s, message);
   send_safe();
 }
 
 bool RobotBackend::watchdog_expired(std::int64_t t_ns) noexcept {
   const double age_s = static_cast<double>(t_ns - last_rx_ns_) * 1e-9;
   if (age_s <= params_.watchdog_s) return false;
-  if (fault_ == Status::ok) {
+  if (fault() == Status::ok) {
     ++stats_.watchdog_trips;
     fault_age_s_ = age_s;
     trip(Fault::watchdog, Status::timeout);
@@ -245,17 +257,14 @@ bool RobotBackend::watchdog_expired(std::int64_t t_ns) noexcept {
   return true;
 }
 
-void RobotBackend::reset(const InitialState& initial) {
-  if (!model_) throw std::logic_error("robot: reset() called before load()");
+void RobotBackend::do_reset(const InitialState& initial) {
   if (!socket_.is_open()) throw std::logic_error("robot: reset() called before activate() (no UDP socket bound)");
-  const RobotModel& m = *model_;
-  fault_ = Status::ok;
-  fault_kind_ = Fault::none;
+  const RobotModel& m = model();
   have_frame_ = false;
   enabled_once_ = false;
   applied_ = ActuatorCommand{};
+  record_applied(applied_);  // nothing sent yet: the drives are off
   stats_ = RobotStats{};
-  ready_ = false;
 
   const std::size_t need = static_cast<std::size_t>(params_.dry_read_frames);
   std::vector<SensorFrame> frames;
@@ -341,15 +350,13 @@ void RobotBackend::reset(const InitialState& initial) {
                                (std::abs(lo) < 1e-3 ? " (dead?)" : " (stuck?)"));
   }
   total /= static_cast<double>(frames.size());
-  const double expected = weight_n_ * std::cos(environment_.slope_rad);
+  const double expected = weight_n_ * std::cos(environment().slope_rad);
   if (std::abs(total - expected) > params_.weight_tolerance * weight_n_)
     throw std::runtime_error(head + "the load cells carry " + fmt("%.3f", total) + " N in total, the robot weighs " +
                              fmt("%.3f", expected) + " N (is it standing on the ground? load-cell calibration?)");
-  ready_ = true;
 }
 
-Status RobotBackend::read(SensorFrame& frame) noexcept {
-  if (!ready_) return Status::not_configured;
+Status RobotBackend::do_read(SensorFrame& frame) noexcept {
   const std::int64_t t = monotonic_ns();
   const bool fresh = drain(t);
   frame = latest_;
@@ -357,22 +364,21 @@ Status RobotBackend::read(SensorFrame& frame) noexcept {
     frame.status |= kSensorStale;
     ++stats_.stale_reads;
   }
-  if (fresh && rx_.faults != 0 && fault_ == Status::ok) {
+  if (fresh && rx_.faults != 0 && fault() == Status::ok) {
     fault_bits_ = rx_.faults;
     trip(Fault::robot_fault_bits, Status::sensor_fault);
   }
   (void)watchdog_expired(t);
-  return fault_;
+  return fault();
 }
 
-Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
+Status RobotBackend::do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
   (void)contacts;  // a real robot's feet are never welded
-  if (!ready_) return Status::not_configured;
   applied_.t_s = command.t_s;
   if (std::isfinite(command.safe_damping_nms) && command.safe_damping_nms >= 0.0)
     safe_damping_nms_ = command.safe_damping_nms;
   // Angle limits on the newest measurement: outside, the robot goes to its safe mode.
-  for (std::size_t j = 0; j < nj_ && fault_ == Status::ok; ++j) {
+  for (std::size_t j = 0; j < nj_ && fault() == Status::ok; ++j) {
     const double th = latest_.theta_rad[j];
     if (!(th >= theta_min_[j] && th <= theta_max_[j])) {
       fault_joint_ = j;
@@ -380,22 +386,18 @@ Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest&
       trip(Fault::joint_limit, Status::runaway);
     }
   }
-  if (fault_ != Status::ok || command.mode == ActuatorMode::safe) {
+  if (fault() != Status::ok || command.mode == ActuatorMode::safe) {
     const std::array<double, kMaxJoints> zero{};
     send_command(wire::CommandMode::safe, zero);
     note_safe();
-    return fault_;
+    return fault();
   }
   std::array<double, kMaxJoints> raw{};
   Status s = Status::ok;
   const bool torque = command.mode == ActuatorMode::torque;
   bool clamped = false;
   for (std::size_t j = 0; j < nj_ && torque; ++j) {
-    double tau = command.tau_nm[j];
-    if (!std::isfinite(tau)) {
-      tau = 0.0;
-      s = Status::not_finite;
-    }
+    double tau = command.tau_nm[j];  // finite: the base replaced a non-finite torque by 0
     if (tau > tau_limit_[j] || tau < -tau_limit_[j]) {
       tau = std::clamp(tau, -tau_limit_[j], tau_limit_[j]);
       clamped = true;
@@ -404,59 +406,28 @@ Status RobotBackend::write(const ActuatorCommand& command, const ContactRequest&
   }
   if (clamped) {
     ++stats_.torque_clamps;
-    if (s == Status::ok) s = Status::limit_clamped;
+    s = Status::limit_clamped;
   }
   enabled_once_ = enabled_once_ || torque;
   send_command(torque ? wire::CommandMode::torque : wire::CommandMode::disabled, raw);
   applied_.mode = torque ? ActuatorMode::torque : ActuatorMode::disabled;
   applied_.safe_damping_nms = safe_damping_nms_;
   for (std::size_t j = 0; j < kMaxJoints; ++j) applied_.tau_nm[j] = j < nj_ ? enc_[j].direction * raw[j] : 0.0;
+  record_applied(applied_);
   return s;
 }
 
-Status RobotBackend::advance(double dt_s) noexcept {
+Status RobotBackend::do_step(double dt_s) noexcept {
   (void)dt_s;
-  if (!ready_) return Status::not_configured;
   // Look at the socket first: the watchdog is about frames received, and the runner may have
   // been busy (e.g. mlockall at start) while they queued up.
   const std::int64_t t = monotonic_ns();
   (void)drain(t);
   (void)watchdog_expired(t);
-  return fault_;
+  return fault();
 }
 
-const char* RobotBackend::fault_message() const noexcept {
-  const char* who = model_ ? "" : "";
-  (void)who;
-  switch (fault_kind_) {
-    case Fault::none:
-      return "";
-    case Fault::watchdog:
-      std::snprintf(fault_message_.data(), fault_message_.size(),
-                    "watchdog: no valid sensor frame from %s for %.1f ms (limit %.1f ms); last good frame #%llu at "
-                    "robot time %.4f s; safe mode commanded",
-                    robot_.text.c_str(), fault_age_s_ * 1e3, params_.watchdog_s * 1e3,
-                    static_cast<unsigned long long>(fault_sequence_), fault_t_s_);
-      break;
-    case Fault::robot_fault_bits:
-      std::snprintf(fault_message_.data(), fault_message_.size(),
-                    "the robot reports fault bits 0x%08x in frame #%llu (bit j: encoder j, 8+k: load cell k, 16: "
-                    "drive, 17: power); safe mode commanded",
-                    fault_bits_, static_cast<unsigned long long>(fault_sequence_));
-      break;
-    case Fault::joint_limit:
-      std::snprintf(fault_message_.data(), fault_message_.size(),
-                    "joint '%s' at %.4f rad outside its limits [%.4g, %.4g] rad; safe mode commanded",
-                    fault_joint_ < nj_ ? model_->joints()[fault_joint_].name.c_str() : "?", fault_value_,
-                    theta_min_[fault_joint_], theta_max_[fault_joint_]);
-      break;
-    case Fault::send:
-      return "cannot send commands";
-  }
-  return fault_message_.data();
-}
-
-BackendInfo RobotBackend::describe() const {
+BackendInfo RobotBackend::do_describe() const {
   BackendInfo info;
   info.name = "robot";
   info.engine = "robot over UDP";
@@ -465,15 +436,14 @@ BackendInfo RobotBackend::describe() const {
   // The environment is the floor the robot stands on (or the world `zmpctl emulate` builds from
   // the same scenario): accepted, never set by this backend, and flagged below when not default.
   info.honoured = {"slope_rad", "gravity_mps2", "external_force_n", "external_force_link", "friction"};
-  info.physics_step_s = 0.0;
-  if (model_) {
-    for (const Link& l : model_->links()) {
+  if (stage() != BackendStage::created) {
+    for (const Link& l : model().links()) {
       info.links.push_back({l.name, l.mass_kg, l.inertia_kgm2, l.com_m});
     }
     summarise_mass(info);
-    for (const LoadCell& c : model_->load_cells()) info.cells.push_back({c.name, c.position_m});
-    if (environment_.slope_rad != 0.0)
-      info.warnings.push_back("environment.slope_rad = " + fmt("%.4g", environment_.slope_rad) +
+    for (const LoadCell& c : model().load_cells()) info.cells.push_back({c.name, c.position_m});
+    if (environment().slope_rad != 0.0)
+      info.warnings.push_back("environment.slope_rad = " + fmt("%.4g", environment().slope_rad) +
                               " is not set by the robot backend: it must be the real floor's");
   }
   const RobotStats& s = stats_;

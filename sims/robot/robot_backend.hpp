@@ -8,7 +8,6 @@
 #include <array>
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
 
 #include "robot_params.hpp"
 #include "zmpctl/backend.hpp"
@@ -47,38 +46,37 @@ class RobotBackend final : public Backend {
   RobotBackend(const RobotBackend&) = delete;
   RobotBackend& operator=(const RobotBackend&) = delete;
 
-  /// Checks the model against the calibration and limits; opens nothing (validate calls it).
-  void load(const RobotModel& model, const Environment& environment) override;
-  /// Binds the UDP socket (params bind).
-  void activate() override;
-  /// The dry read: dry_read_frames plausible frames while sending `disabled`; throws
-  /// std::runtime_error naming the faulty sensor otherwise (the run does not start).
-  void reset(const InitialState& initial) override;
-  Status read(SensorFrame& frame) noexcept override;
-  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
-  /// Never sleeps (the runner paces): checks the watchdog and returns the latched fault.
-  /// The command last sent, in the host's convention: the clamped torques, or in safe mode the
-  /// damping torque −d·θ' the robot applies at the newest measured velocity (what the host can
-  /// know of it), mode safe.
-  bool applied_command(ActuatorCommand& command) const noexcept override;
-  Status advance(double dt_s) noexcept override;
-  /// Hardware has no physics step; the runner's control period is the loop period.
-  double physics_step_s() const noexcept override { return 0.0; }
-  bool realtime() const noexcept override { return true; }
-  BackendInfo describe() const override;
-  const char* fault_message() const noexcept override;
-
   const RobotStats& robot_stats() const noexcept { return stats_; }
   std::uint16_t local_port() const noexcept { return socket_.local_port(); }
 
  private:
-  enum class Fault : std::uint8_t { none, watchdog, robot_fault_bits, joint_limit, send };
+  // Hardware has no physics step (the base's physics_step_s() is 0): the runner's control
+  // period is the loop period, and realtime() is true. Every command sent is recorded
+  // (record_applied) in the host's convention: the clamped torques, or in safe mode the damping
+  // torque −d·θ' the robot applies at the newest measured velocity (what the host can know of
+  // it), mode safe; the runner logs that.
+
+  /// Checks the model against the calibration and limits; opens nothing (validate calls it).
+  void do_load() override;
+  /// Binds the UDP socket (params bind).
+  void do_activate() override;
+  /// The dry read: dry_read_frames plausible frames while sending `disabled`; throws
+  /// std::runtime_error naming the faulty sensor otherwise (the run does not start).
+  void do_reset(const InitialState& initial) override;
+  Status do_read(SensorFrame& frame) noexcept override;
+  Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  /// Never sleeps (the runner paces): drains the socket and checks the watchdog.
+  Status do_step(double dt_s) noexcept override;
+  BackendInfo do_describe() const override;
+
+  enum class Fault : std::uint8_t { watchdog, robot_fault_bits, joint_limit };
   /// Read every waiting datagram; returns true if a new frame was accepted (newest in rx_).
   bool drain(std::int64_t now_ns) noexcept;
   void calibrate(const wire::SensorMessage& m, SensorFrame& out) const noexcept;
   void send_command(wire::CommandMode mode, const std::array<double, kMaxJoints>& tau_raw) noexcept;
   void send_safe() noexcept;
   void note_safe() noexcept;  // applied_ = the safe command at the newest measurement
+  /// Latch the first fault (its message formatted now, in the base's buffer) and send the safe command.
   void trip(Fault f, Status s) noexcept;
   bool watchdog_expired(std::int64_t now_ns) noexcept;
 
@@ -86,8 +84,6 @@ class RobotBackend final : public Backend {
   wire::Endpoint robot_;
   wire::Endpoint bind_;
   wire::UdpSocket socket_;
-  std::optional<RobotModel> model_;
-  Environment environment_;
   std::size_t nj_ = 0, nc_ = 0;
   std::array<EncoderCalibration, kMaxJoints> enc_{};
   std::array<CellCalibration, kMaxCells> cell_{};
@@ -107,21 +103,15 @@ class RobotBackend final : public Backend {
   std::int64_t last_rx_ns_ = 0;   // steady clock at the newest accepted frame
   std::uint32_t tx_sequence_ = 0;
   double safe_damping_nms_ = 0.0;  // gain of the last command written (actuator.safe_mode)
-  ActuatorCommand applied_{};      // the last command sent, host convention
-  bool ready_ = false;
-  bool enabled_once_ = false;  // a torque command was sent
+  ActuatorCommand applied_{};      // the last command sent, host convention (recorded in the base)
+  bool enabled_once_ = false;      // a torque command was sent
   RobotStats stats_{};
 
-  // Latched fault, formatted only in fault_message().
-  Status fault_ = Status::ok;
-  Fault fault_kind_ = Fault::none;
+  // What trip() formats into the fault message (the base latches the fault itself).
   double fault_age_s_ = 0.0;
-  std::uint64_t fault_sequence_ = 0;
-  double fault_t_s_ = 0.0;
   std::uint32_t fault_bits_ = 0;
   std::size_t fault_joint_ = 0;
   double fault_value_ = 0.0;
-  mutable std::array<char, 320> fault_message_{};
 };
 
 }  // namespace zmpctl::robot

@@ -6,7 +6,6 @@
 #include <array>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
-#include <optional>
 
 #include "simbody_params.hpp"
 #include "zmpctl/backend.hpp"
@@ -22,24 +21,20 @@ class SimbodyBackend final : public Backend {
   SimbodyBackend(const SimbodyBackend&) = delete;
   SimbodyBackend& operator=(const SimbodyBackend&) = delete;
 
-  void load(const RobotModel& model, const Environment& environment) override;
-  void reset(const InitialState& initial) override;
-  Status read(SensorFrame& frame) noexcept override;
-  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
-  Status advance(double dt_s) noexcept override;
-  double physics_step_s() const noexcept override { return params_.physics_step_s; }
-  bool ground_truth(LinkPoses& poses) const noexcept override;
-  BackendInfo describe() const override;
-  const char* fault_message() const noexcept override { return fault_message_.data(); }
-
  private:
+  void do_load() override;
+  void do_reset(const InitialState& initial) override;
+  Status do_read(SensorFrame& frame) noexcept override;
+  Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  void do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept override;
+  Status do_step(double h_s) noexcept override;
+  bool do_ground_truth(LinkPoses& poses) const noexcept override;
+  BackendInfo do_describe() const override;
+
   // A fresh engine in the reference pose, placed at @p initial (forward kinematics).
   void build_and_place(const InitialState& initial);
-  void latch(Status s, const char* message) noexcept;
 
   SimbodyParams params_;
-  std::optional<RobotModel> model_;
-  Environment environment_;
   std::size_t external_link_ = RobotModel::npos;
   std::unique_ptr<Engine> engine_;
 
@@ -47,9 +42,6 @@ class SimbodyBackend final : public Backend {
 
   double t_s_ = 0.0;
   std::uint64_t sequence_ = 0;
-  bool ready_ = false;
-  Status fault_ = Status::ok;
-  std::array<char, 256> fault_message_{};
 };
 
 }  // namespace zmpctl::simbody

@@ -9,7 +9,7 @@
 
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
-#include "zmpctl/sim/lockstep.hpp"
+#include "zmpctl/sim/runaway_limits.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
 namespace zmpctl::simbody {

@@ -16,9 +16,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <optional>
 #include <span>
-#include <stdexcept>
 
 #include "zmpctl/backend.hpp"
 #include "zmpctl/plugin.hpp"
@@ -30,20 +28,18 @@ using namespace zmpctl;
 class FakeBackend final : public Backend {
  public:
   explicit FakeBackend(const nlohmann::json& p)
-      : step_s_(p.value("physics_step_s", 1e-3)),
+      : Backend({"fake", false}),
+        step_s_(p.value("physics_step_s", 1e-3)),
         mass_scale_(p.value("mass_scale", 1.0)),
         contact_offset_m_(p.value("contact_offset_m", 0.0)),
         abort_after_s_(p.value("abort_after_s", 0.0)) {}
 
-  void load(const RobotModel& model, const Environment& environment) override {
-    model_.emplace(model);
-    environment_ = environment;
-    ready_ = false;
-  }
+  // The read / write / step hooks run only between a successful reset and the next load (the
+  // base checks the stage); advance(dt) reaches do_step once per physics step.
+  void do_load() override { set_physics_step_s(step_s_); }
 
-  void reset(const InitialState& initial) override {
-    if (!model_) throw std::logic_error("fake: reset() called before load()");
-    const RobotModel& m = *model_;
+  void do_reset(const InitialState& initial) override {
+    const RobotModel& m = model();
     initial_ = initial;
     forward_kinematics(m, initial.base_link, initial.base_pose,
                        std::span<const double>(initial.theta_rad.data(), m.joints().size()), poses_);
@@ -56,7 +52,7 @@ class FakeBackend final : public Backend {
       com = com + mi * poses_[i].apply(m.links()[i].com_m);
     }
     com = (1.0 / mass) * com;
-    const double weight = mass * -environment_.gravity_vector().y;
+    const double weight = mass * -environment().gravity_vector().y;
     const std::size_t n = m.load_cells().size();
     double sx = 0.0, sxx = 0.0;
     for (std::size_t c = 0; c < n; ++c) {
@@ -76,11 +72,9 @@ class FakeBackend final : public Backend {
       force_n_[c] = a + b * cell_position(c).x;
     }
     t_s_ = 0.0;
-    ready_ = true;
   }
 
-  Status read(SensorFrame& frame) noexcept override {
-    if (!ready_) return Status::not_configured;
+  Status do_read(SensorFrame& frame) noexcept override {
     frame.t_s = t_s_;
     ++frame.sequence;
     frame.theta_rad = initial_.theta_rad;
@@ -90,62 +84,56 @@ class FakeBackend final : public Backend {
     return Status::ok;
   }
 
-  Status write(const ActuatorCommand& /*command*/, const ContactRequest& /*contacts*/) noexcept override {
-    return ready_ ? Status::ok : Status::not_configured;
+  Status do_write(const ActuatorCommand& /*command*/, const ContactRequest& /*contacts*/) noexcept override {
+    return Status::ok;
   }
 
-  Status advance(double dt_s) noexcept override {
-    if (!ready_) return Status::not_configured;
-    t_s_ += dt_s;
+  Status do_step(double h_s) noexcept override {
+    t_s_ += h_s;
     if (abort_after_s_ > 0.0 && t_s_ >= abort_after_s_) std::abort();  // a crashing engine, on purpose
     return Status::ok;
   }
 
-  double physics_step_s() const noexcept override { return step_s_; }
-
-  BackendInfo describe() const override {
+  BackendInfo do_describe() const override {
     BackendInfo info;
     info.name = "fake";
     info.engine = "rigid statics (test fixture)";
     info.engine_version = "1";
     info.capabilities = {"unilateral", "welded"};
     info.honoured = {};  // flat ground, default gravity and friction only
-    info.physics_step_s = step_s_;
-    if (!model_) return info;
-    const RobotModel& m = *model_;
+    if (stage() == BackendStage::created) return info;
+    const RobotModel& m = model();
+    const bool ready = stage() == BackendStage::ready;
     for (std::size_t i = 0; i < m.links().size(); ++i) {
       BuiltLink b;
       b.name = m.links()[i].name;
       b.mass_kg = mass_scale_ * m.links()[i].mass_kg;
       b.inertia_kgm2 = m.links()[i].inertia_kgm2;
-      b.com_m = ready_ ? poses_[i].apply(m.links()[i].com_m) : m.links()[i].com_m;
+      b.com_m = ready ? poses_[i].apply(m.links()[i].com_m) : m.links()[i].com_m;
       info.links.push_back(b);
       info.total_mass_kg += b.mass_kg;
       info.com_m = info.com_m + b.mass_kg * b.com_m;
     }
     if (info.total_mass_kg > 0.0) info.com_m = (1.0 / info.total_mass_kg) * info.com_m;
     for (std::size_t c = 0; c < m.load_cells().size(); ++c)
-      info.cells.push_back({m.load_cells()[c].name, ready_ ? cell_position(c) : m.load_cells()[c].position_m});
+      info.cells.push_back({m.load_cells()[c].name, ready ? cell_position(c) : m.load_cells()[c].position_m});
     return info;
   }
 
  private:
   /// Contact point c as built, in the initial posture (the first one moved by contact_offset_m).
   Vec2 cell_position(std::size_t c) const {
-    const LoadCell& cell = model_->load_cells()[c];
+    const LoadCell& cell = model().load_cells()[c];
     Vec2 local = cell.position_m;
     if (c == 0) local.x += contact_offset_m_;
     return poses_[cell.link].apply(local);
   }
 
   double step_s_, mass_scale_, contact_offset_m_, abort_after_s_;
-  std::optional<RobotModel> model_;
-  Environment environment_;
   InitialState initial_{};
   LinkPoses poses_{};
   std::array<double, kMaxCells> force_n_{};
   double t_s_ = 0.0;
-  bool ready_ = false;
 };
 
 zmpctl_plugin_descriptor fake_descriptor() {

@@ -16,24 +16,22 @@ namespace zmpctl::replay {
 class FramePlayer final : public Backend {
  public:
   FramePlayer(std::vector<SensorFrame> frames, std::string source);
-  void load(const RobotModel& model, const Environment& environment) override;
-  void reset(const InitialState& initial) override;
-  Status read(SensorFrame& frame) noexcept override;
-  Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
-  Status advance(double dt_s) noexcept override;
-  double physics_step_s() const noexcept override { return 0.0; }
-  BackendInfo describe() const override;
-  const char* fault_message() const noexcept override;
 
   std::size_t frames_played() const noexcept { return next_; }
 
  private:
+  // No physics step (the base's physics_step_s() stays 0): advance(dt) is one do_step(dt),
+  // which moves to the next frame.
+  void do_load() override;
+  void do_reset(const InitialState& initial) override;
+  Status do_read(SensorFrame& frame) noexcept override;
+  Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
+  Status do_step(double dt_s) noexcept override;
+  BackendInfo do_describe() const override;
+
   std::vector<SensorFrame> frames_;
   std::string source_;
-  std::vector<BuiltLink> links_;
-  std::vector<BuiltCell> cells_;
   std::size_t next_ = 0;
-  bool ended_ = false;
 };
 
 /// A FramePlayer as the Runner takes it (PluginPtr with a deleter that deletes it).
