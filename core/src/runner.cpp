@@ -58,7 +58,13 @@ Runner::Runner(Scenario scenario, const PluginRegistry& registry, PluginPtr<Back
     throw ConfigError(ConfigIssue{scenario_.file, "/sensors", "a real-time backend has real sensors",
                                   "no \"sensors\" block with backend \"" + scenario_.backend_name + "\"",
                                   "a sensor model", "the sensor model is for the simulated backends"});
-  sensors_ = SensorModel(scenario_.sensors, scenario_.robot.joints().size(), scenario_.robot.load_cells().size());
+  // Delays in seconds are resolved on the backend's physics step; the robot's own encoders
+  // (actuator.encoder_counts_per_rev) are modelled on a simulator only: a backend without a
+  // physics step plays back or measures real, already quantised, angles.
+  sensors_ = SensorModel(scenario_.sensors, scenario_.robot, SensorTiming{run.control_period_s, physics_dt_, substeps_},
+                         scenario_.file, !backend_->realtime() && physics_dt_ > 0.0);
+  sample_encoders_after_ = sensors_.encoder_sample_after();
+  sample_cells_after_ = sensors_.cell_sample_after();
 
   // Log tables, sized for the whole run so that recording never allocates.
   max_ticks_ = static_cast<std::uint64_t>(std::llround(run.duration_s / run.control_period_s));
@@ -275,8 +281,17 @@ void Runner::write_and_advance() noexcept {
       cause_.status = s;
       break;
     }
+    // A sensor delay of a whole ticks + r physics steps samples the backend S − r steps into the tick.
+    const std::size_t done = k + 1;
+    if (done == sample_encoders_after_ || done == sample_cells_after_) sample_between_ticks(done);
   }
   pacer_->end_tick(tick_ - 1, state_.t_s, written_ns);  // paced: sleeps to the next deadline here
+}
+
+void Runner::sample_between_ticks(std::size_t steps_done) noexcept {
+  const Status s = backend_->read(sample_frame_);
+  if (s != Status::ok) faults_.count(s);
+  sensors_.sample(sample_frame_, steps_done == sample_encoders_after_, steps_done == sample_cells_after_);
 }
 
 void Runner::finish_result() {

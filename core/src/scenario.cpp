@@ -482,7 +482,42 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
     m.encoder_noise_rad = sn->number("encoder_noise_rad", 0.0, Range::between(0.0, 0.1), "sigma in rad, 0: none");
     m.encoder_quantum_rad =
         sn->number("encoder_quantum_rad", 0.0, Range::between(0.0, 0.1), "rad per count (2 pi / counts), 0: none");
+    m.encoder_counts_per_rev =
+        sn->number("encoder_counts_per_rev", 0.0, Range::between(0.0, 4294967296.0),
+                   "counts per motor revolution (quantum 2 pi / (counts * gear_ratio)), 0: none");
+    if (m.encoder_counts_per_rev > 0.0 && m.encoder_quantum_rad > 0.0)
+      sn->error("encoder_counts_per_rev", "encoder_counts_per_rev and encoder_quantum_rad are both given",
+                "one encoder resolution", "both",
+                "counts per revolution at the motor, or a quantum in rad at the joint: keep one");
     m.cell_noise_n = sn->number("cell_noise_n", 0.0, Range::between(0.0, 1000.0), "sigma in N, 0: none");
+    // The bias: one number for every cell, or {"uniform_n": b}: each cell's drawn once from U(-b, b) with the seed.
+    if (const nlohmann::json* bias = sn->raw("cell_bias_n")) {
+      if (bias->is_object()) {
+        JsonReader br(*bias, file, sn->pointer_of("cell_bias_n"), issues);
+        m.cell_bias_n = br.number("uniform_n", std::nullopt, Range::between(0.0, 1000.0),
+                                  "N: each cell's bias drawn once from U(-uniform_n, +uniform_n) with the seed");
+        m.cell_bias_drawn = true;
+        br.finish();
+      } else {
+        m.cell_bias_n = sn->number("cell_bias_n", 0.0, Range::between(-1000.0, 1000.0),
+                                   "N on every cell, or {\"uniform_n\": b} for a per-cell draw");
+      }
+    }
+    m.cell_drift_n_per_s =
+        sn->number("cell_drift_n_per_s", 0.0, Range::between(-1000.0, 1000.0), "N/s, from the run's start, 0: none");
+    m.cell_filter_hz =
+        sn->number("cell_filter_hz", 0.0, Range::between(0.0, 1e6), "the anti-alias low-pass corner in Hz, 0: none");
+    // Delays in seconds: checked against the backend's physics step when the run is built.
+    if (sn->has("encoder_delay_s"))
+      m.encoder_delay_s = sn->number("encoder_delay_s", 0.0, Range::between(0.0, 10.0),
+                                     "seconds, a multiple of the backend's physics step");
+    if (sn->has("cell_delay_s"))
+      m.cell_delay_s = sn->number("cell_delay_s", 0.0, Range::between(0.0, 10.0),
+                                  "seconds, a multiple of the backend's physics step");
+    const std::string velocity = sn->string("velocity", "engine", {"engine", "difference"});
+    m.velocity = velocity == "difference" ? VelocitySource::difference : VelocitySource::engine;
+    m.velocity_filter_hz = sn->number("velocity_filter_hz", 0.0, Range::between(0.0, 1e6),
+                                      "the difference velocity's low-pass corner in Hz, 0: none");
     // For delay_ticks and seed the fractional part is dropped, so that a sweep's uniform draw
     // gives whole ticks and serves as a per-run seed (core/sweep draws it from (seed, run index)).
     m.delay_ticks = static_cast<std::uint64_t>(

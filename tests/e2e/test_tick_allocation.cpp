@@ -45,6 +45,17 @@ TEST_CASE("a control tick allocates nothing: balance with encoder and cell noise
                                2000) == 0);
 }
 
+TEST_CASE("a control tick allocates nothing: balance with sensors in physical units and reads between ticks") {
+  // Encoder delay 0.7 ms = 7 steps (a read 3 steps into each tick), cells 1.25 ms (a read after
+  // 7 steps), a cell filter, bias, drift, the difference velocity filtered, counts per revolution.
+  CHECK(allocations_over_ticks("balance.json",
+                               {"run.duration_s=5", "sensors.encoder_delay_s=0.0007", "sensors.cell_delay_s=0.0013",
+                                "sensors.cell_filter_hz=200", "sensors.cell_bias_n=0.1",
+                                "sensors.cell_drift_n_per_s=0.01", "sensors.velocity=\"difference\"",
+                                "sensors.velocity_filter_hz=100", "sensors.encoder_counts_per_rev=65536"},
+                               2000) == 0);
+}
+
 #ifdef ZMPCTL_TEST_MUJOCO
 // MuJoCo works in the mjData arena sized at mj_makeData (its stack for the solver's scratch), so
 // its step allocates nothing either; the weld switches of stepping.json (welded feet through

@@ -6,6 +6,8 @@
 /// order it happens:
 ///   read → estimate → fault / fall checks → phase (exits) → laws → actuator limits →
 ///   record → stop conditions → write → advance → pace (host/loop_pacer.hpp)
+/// (a sensor delay of a ticks + r physics steps, r > 0, reads the backend once more S − r steps
+/// into advance: host/sensor_model.hpp).
 /// The log's t is 0 at the first tick on every backend; tau.<joint> is what the backend applied
 /// (Backend::applied_command); the last tick before any stop is logged whatever run.log_every.
 /// and writes log.csv, loop.csv, summary.json (host/run_report.hpp) and config.resolved.json.
@@ -109,9 +111,10 @@ class Runner {
   void record() noexcept;
   bool stop_condition() noexcept;
   void write_and_advance() noexcept;
-  void record_frame(double* row) noexcept;              // frames.csv: the frame read, the command
-  void log_applied(ActuatorCommand& command) noexcept;  // tau.* of the current row = what the backend applied
-  void keep_last_row() noexcept;                        // the last tick is in the log, whatever log_every
+  void record_frame(double* row) noexcept;                     // frames.csv: the frame read, the command
+  void log_applied(ActuatorCommand& command) noexcept;         // tau.* of the current row = what the backend applied
+  void keep_last_row() noexcept;                               // the last tick is in the log, whatever log_every
+  void sample_between_ticks(std::size_t steps_done) noexcept;  // a sensor delay's sub-tick read
   void finish_result();
 
   Scenario scenario_;
@@ -136,7 +139,10 @@ class Runner {
   bool activated_ = false;
   bool first_tick_ = true;  // the first tick resets the estimator and enters the initial phase
   SensorFrame frame_{};
-  SensorModel sensors_;  // the simulated backends' sensor model, between read and estimator
+  SensorModel sensors_;                    // the simulated backends' sensor model, between read and estimator
+  SensorFrame sample_frame_{};             // its reads between ticks (a delay of a ticks + r steps)
+  std::size_t sample_encoders_after_ = 0;  // physics steps into a tick of those reads, 0: none
+  std::size_t sample_cells_after_ = 0;
   State state_{};
   JointTorques torques_{}, previous_{};
   ActuatorCommand command_{};
