@@ -135,7 +135,8 @@ int cmd_analyze(const AnalyzeCliOptions& o) {
       std::cout << "not linearised: " << p.value("reason", std::string()) << '\n';
       continue;
     }
-    std::cout << p["dof"] << " dof, law " << p["primary_law"].get<std::string>() << '\n';
+    std::cout << p["dof"] << " dof, law " << p["primary_law"].get<std::string>() << ", verdict "
+              << p.value("verdict", std::string("n/a")) << '\n';
     for (const auto& op : p["operating_points"]) {
       if (op.contains("error")) {
         std::cout << "  " << op["name"].get<std::string>() << ": " << op["error"].get<std::string>() << '\n';
@@ -153,6 +154,31 @@ int cmd_analyze(const AnalyzeCliOptions& o) {
       if (op.contains("conditions"))
         std::cout << ", paper conditions " << (op["conditions"]["hold"].get<bool>() ? "hold" : "VIOLATED");
       std::cout << '\n';
+      if (op.contains("whole_loop")) {
+        // The sampled whole loop: the verdict that counts (physics steps, actuators, sensor delay).
+        const auto& w = op["whole_loop"];
+        std::cout << "    whole loop (" << w["states"] << " states, physics step " << num(w["physics_step_s"])
+                  << " s): spectral radius " << std::setprecision(8) << w["spectral_radius"].get<double>()
+                  << std::setprecision(5) << ", " << (w["stable"].get<bool>() ? "stable" : "UNSTABLE")
+                  << "; critical added delay " << num(w["critical_delay"]["added_s"]) << " s"
+                  << ", largest stable control period " << num(w["largest_stable_control_period"]["period_s"])
+                  << " s\n";
+        for (const auto& mj : w["margins"]) {
+          std::cout << "    at " << mj["joint"].get<std::string>() << ": ";
+          if (mj["open"].get<bool>()) {
+            std::cout << "no torque (loop open)\n";
+            continue;
+          }
+          std::cout << "gain margin " << (mj["gain_high"].is_null() ? std::string("inf") : num(mj["gain_margin_db"]))
+                    << " dB";
+          if (mj["gain_reduction_margin_db"].is_number())
+            std::cout << " (down " << num(mj["gain_reduction_margin_db"]) << " dB)";
+          if (mj["phase_margin_deg"].is_number())
+            std::cout << ", phase margin " << num(mj["phase_margin_deg"]) << " deg at " << num(mj["crossover_radps"])
+                      << " rad/s, delay margin " << num(mj["delay_margin_s"]) << " s";
+          std::cout << '\n';
+        }
+      }
     }
     if (p.contains("response")) {
       const auto& r = p["response"];

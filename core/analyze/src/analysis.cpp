@@ -83,8 +83,8 @@ Eigen::RowVectorXd signal_row(const ClosedLoop& loop, const std::function<double
   return row;
 }
 
-OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r,
-                                   const std::string& name) {
+OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r, const std::string& name,
+                                   PhaseModel* whole, bool with_whole_loop) {
   OpAnalysis op;
   ClosedLoop& loop = *pm.loop;
   json& j = op.json;
@@ -196,6 +196,27 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
   json margins = json::array();
   for (std::size_t jnt : op.driven) margins.push_back(margins_at(op.blocks, jnt, model.joints()[jnt].name));
   j["margins"] = margins;
+
+  // The sampled whole loop as the runner executes it (physics steps, actuators, sensor delay).
+  if (!with_whole_loop) {
+  } else if (!whole || whole == &pm) {
+    j["whole_loop"] = whole_loop_json(whole_loop_inputs(loop, op, s), model);
+  } else {
+    // Every joint the phase's contacts leave free, the tracking joints under their PD.
+    ClosedLoop& wl = *whole->loop;
+    std::string why2;
+    if (!wl.solve_equilibrium(r, why2)) {
+      j["whole_loop"] = {{"error", why2}, {"stable", false}, {"spectral_radius", nullptr}};
+    } else {
+      OpAnalysis wop;
+      wop.blocks = wl.linearize();
+      wop.driven = wl.driven();
+      j["whole_loop"] = whole_loop_json(whole_loop_inputs(wl, wop, s), model);
+      j["whole_loop"]["dof"] = wl.dof();
+      j["whole_loop"]["locked_joints"] = whole->locked;
+      j["whole_loop"]["assumptions"] = whole->assumptions;
+    }
+  }
   return op;
 }
 
@@ -232,6 +253,18 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
       pm.ok = false;
       pm.reason = e.what();
     }
+    // The whole loop frees the joints the 1-DoF reduction holds for tracking a moving reference.
+    PhaseModel whole;
+    bool use_whole = false;
+    if (pm.ok) {
+      try {
+        whole = build_phase(s, phase, registry, true);
+        use_whole = whole.ok && whole.tracking_freed > 0;
+      } catch (const std::exception&) {
+        use_whole = false;
+      }
+    }
+    PhaseModel* whole_ptr = use_whole ? &whole : nullptr;
     json pj = {{"phase", phase.name}, {"linearised", pm.ok}};
     if (!pm.ok) {
       pj["reason"] = pm.reason;
@@ -265,16 +298,29 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
     const bool two = nr > 0 && pm.initial_phase && (r_end - r_start).norm() > 0.0;
     pj["operating_points"] = json::array();
     if (two) {
-      pj["operating_points"].push_back(analyse_operating_point(pm, s, r_start, "start").json);
+      pj["operating_points"].push_back(analyse_operating_point(pm, s, r_start, "start", whole_ptr).json);
       pm.w_start_eq = pm.loop->w();
     }
-    OpAnalysis end_op = analyse_operating_point(pm, s, r_end, nr > 0 ? "end" : "rest");
+    OpAnalysis end_op = analyse_operating_point(pm, s, r_end, nr > 0 ? "end" : "rest", whole_ptr);
     pj["operating_points"].push_back(end_op.json);
     if (!end_op.ok) {
       pj["linearised"] = false;
       pj["reason"] = end_op.json.value("error", std::string("no equilibrium"));
       j["phases"].push_back(pj);
       continue;
+    }
+
+    // The phase's verdict: its sampled whole loop stable at every operating point.
+    {
+      bool stable = true;
+      double rho = 0.0;
+      for (const auto& o : pj["operating_points"])
+        if (o.contains("whole_loop")) {
+          stable = stable && o["whole_loop"]["stable"].get<bool>();
+          rho = std::max(rho, o["whole_loop"]["spectral_radius"].get<double>());
+        }
+      pj["verdict"] = stable ? "stable" : "unstable";
+      pj["spectral_radius"] = rho;
     }
 
     // Root locus over the primary law's K_p, response of the discrete linear model.

@@ -11,6 +11,7 @@
 #include "zmpctl/analyze/analysis.hpp"
 #include "zmpctl/analyze/closed_loop.hpp"
 #include "zmpctl/analyze/riccati.hpp"
+#include "zmpctl/analyze/whole_loop.hpp"
 
 namespace zmpctl::analyze {
 
@@ -28,13 +29,21 @@ double max_abs(const std::vector<std::complex<double>>& p);
 double settle_estimate(const std::vector<std::complex<double>>& p);
 Eigen::RowVectorXd signal_row(const ClosedLoop& loop, const std::function<double(const Measurement&)>& f);
 
-OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r,
-                                   const std::string& name);
+/// @p whole: the phase with its tracking joints free (build_phase(..., true)) for the whole loop,
+/// nullptr when it is @p pm itself.
+OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r, const std::string& name,
+                                   PhaseModel* whole = nullptr, bool with_whole_loop = true);
 
 /// (5)–(7) with their margins; the parallelogram analogue for eq. (26) (docs/model.md §3.1).
 nlohmann::json conditions_cop_balance(double kd, double kp, double kf, double inertia, double al, double l);
 nlohmann::json conditions_weight_shift(double kd, double kp, double kf, double m_phi, double k_g, double f_all);
 std::vector<std::complex<double>> cubic_roots(const std::array<double, 4>& a);
+
+/// The physics step the runner uses (the backend's physics_step_s, a whole fraction of the period).
+double physics_step_of(const Scenario& s);
+/// The sampled whole loop of an operating point and its report (whole_loop_report.cpp).
+WholeLoopInputs whole_loop_inputs(const ClosedLoop& loop, const OpAnalysis& op, const Scenario& s);
+nlohmann::json whole_loop_json(const WholeLoopInputs& in, const RobotModel& model);
 
 nlohmann::json margins_at(const LinearBlocks& b, std::size_t joint, const std::string& name);
 nlohmann::json root_locus(PhaseModel& pm, const Scenario& s, const Eigen::VectorXd& r, PhaseFigures& fig);

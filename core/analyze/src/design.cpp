@@ -117,7 +117,7 @@ json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& regis
   j["law"] = law_name;
   j["method"] =
       spec.kind == DesignSpec::Kind::poles ? "pole placement (Ackermann)" : "LQR (Riccati by the matrix sign function)";
-  OpAnalysis op = analyse_operating_point(pm, s, r_end, "design");
+  OpAnalysis op = analyse_operating_point(pm, s, r_end, "design", nullptr, false);
   if (!op.ok) {
     j["error"] = "no operating point";
     out.design_ok = false;
@@ -173,7 +173,7 @@ json design_gains(PhaseModel& pm, const Scenario& s, const PluginRegistry& regis
   law.set_gain("kp", kp0);
   law.set_gain("kd", kd0);
   law.set_gain("kf", kf0);
-  analyse_operating_point(pm, s, r_end, "restore");
+  analyse_operating_point(pm, s, r_end, "restore", nullptr, false);
   bool ok = check.ok && check.json.value("stable_continuous", false) && check.json.value("stable_discrete", false);
   if (check.json.contains("conditions")) ok = ok && check.json["conditions"].value("hold", false);
 

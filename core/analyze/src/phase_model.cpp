@@ -84,7 +84,8 @@ Eigen::VectorXd initial_posture(const Scenario& s, std::size_t& base_link) {
   return out;
 }
 
-PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRegistry& registry) {
+PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRegistry& registry,
+                       bool free_tracking_joints) {
   PhaseModel pm;
   pm.phase = phase.name;
   const RobotModel& model = s.robot;
@@ -117,11 +118,17 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
       weight_shift = true;
       modelled.push_back(&law);
     } else if (plugin == "joint_pd" || plugin == "joint_position") {
-      if (moving_reference(law)) {
+      if (moving_reference(law) && !free_tracking_joints) {
         for (std::size_t j : joints) locked.push_back(j);
         pm.assumptions.push_back("law \"" + law.name + "\" (" + plugin +
                                  ") tracks a moving reference: its joint is held at the entry angle");
       } else {
+        if (moving_reference(law)) {
+          ++pm.tracking_freed;
+          pm.assumptions.push_back("law \"" + law.name + "\" (" + plugin +
+                                   ") tracks a moving reference: linearised as its PD about the operating point, the "
+                                   "reference's rate an input (it does not change stability)");
+        }
         if (plugin == "joint_pd" && law.plugin.params.contains("gravity_compensation") &&
             law.plugin.params.at("gravity_compensation").value("enabled", false))
           return fail("law \"" + law.name + "\" (joint_pd) compensates gravity: not modelled");

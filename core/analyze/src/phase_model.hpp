@@ -32,12 +32,17 @@ struct PhaseModel {
   std::vector<std::string> locked, held_feet;
   std::string base_foot;
   nlohmann::json assumptions = nlohmann::json::array();
-  double half_length_m = 0.0;     // cop_balance: ℓ (toe–heel half distance)
-  std::size_t balance_joint = 0;  // cop_balance joint
-  Eigen::VectorXd w_start_eq;     // law states at the reference's start equilibrium (first phase)
+  double half_length_m = 0.0;      // cop_balance: ℓ (toe–heel half distance)
+  std::size_t balance_joint = 0;   // cop_balance joint
+  std::size_t tracking_freed = 0;  // tracking joints modelled as PD (free_tracking_joints)
+  Eigen::VectorXd w_start_eq;      // law states at the reference's start equilibrium (first phase)
 };
 
-PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry);
+/// @p free_tracking_joints: a joint law tracking a moving reference is modelled as its PD about the
+/// operating point (the whole loop; the reference's rate is an input and does not change stability)
+/// instead of holding its joint at the entry angle (the one-degree-of-freedom reduction).
+PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry,
+                       bool free_tracking_joints = false);
 
 /// The scenario's initial posture (as the runner computes it).
 Eigen::VectorXd initial_posture(const Scenario& scenario, std::size_t& base_link);
