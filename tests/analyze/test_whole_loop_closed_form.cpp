@@ -80,7 +80,7 @@ TEST_CASE("whole loop: inertia under D, exact ZOH gives the eigenvalue 1 - Kd T/
     const WholeLoop w = in.build(in.spec);
     INFO("substeps " << m);
     CHECK(has_eigenvalue(w.closed(), 1.0 - kd * 1e-4 / inertia, 1e-9));  // −0.2195: |.| < 1
-    CHECK(has_eigenvalue(w.closed(), 1.0, 1e-9));                       // θ itself (no K_p)
+    CHECK(has_eigenvalue(w.closed(), 1.0, 1e-9));                        // θ itself (no K_p)
   }
   // K_d T/I = 2.45 (stepping.json's stance hip at Kd 100 on the 0.0041 kg m^2 body, docs/notes.md).
   WholeLoopInputs in = inertia_pd(inertia, 0.0, 100.0);

@@ -18,7 +18,8 @@ std::vector<std::complex<double>> whole_loop_poles(const nlohmann::json& op) {
 
 TEST_CASE("whole loop, balance.json: poles -> the 1-DoF poles as the period shrinks; radius = 1-DoF discrete radius") {
   {
-    const auto a = analyse(scenario("balance.json", {"run.control_period_s=1e-6", "backends.ode.physics_step_s=1e-6", "run.duration_s=1"}));
+    const auto a = analyse(scenario(
+        "balance.json", {"run.control_period_s=1e-6", "backends.ode.physics_step_s=1e-6", "run.duration_s=1"}));
     const auto op = op_of(phase_of(a, "balance"), "rest");
     // model.md 1.3: −196.07, −18.829, −0.099647 1/s (paper gains, ℓ = 0.10 m).
     check_poles(whole_loop_poles(op), {{-196.07, 0.0}, {-18.829, 0.0}, {-0.099647, 0.0}}, 2e-3);
@@ -41,13 +42,16 @@ TEST_CASE("whole loop, balance.json: poles -> the 1-DoF poles as the period shri
   CHECK(m.at("gain_margin_db").get<double>() > 0.0);
   CHECK(m.at("phase_margin_deg").get<double>() > 0.0);
   CHECK(w.at("critical_delay").at("found").get<bool>());
+  // The delay-line search and the unit-circle crossing agree within one tick (1 ms).
+  CHECK(std::abs(w.at("critical_delay").at("added_s").get<double>() -
+                 w.at("critical_delay").at("crossing_estimate_s").get<double>()) <= 1e-3);
   CHECK(w.at("largest_stable_control_period").at("found").get<bool>());
   CHECK(w.at("largest_stable_control_period").at("period_s").get<double>() >= 1e-3);
 }
 
 TEST_CASE("whole loop, weight_shift.json: poles -> the 1-DoF poles as the period shrinks") {
-  const auto a =
-      analyse(scenario("weight_shift.json", {"run.control_period_s=1e-6", "backends.ode.physics_step_s=1e-6", "run.duration_s=1"}));
+  const auto a = analyse(scenario(
+      "weight_shift.json", {"run.control_period_s=1e-6", "backends.ode.physics_step_s=1e-6", "run.duration_s=1"}));
   const auto ph = phase_of(a, "shift");
   for (const auto& op : ph.at("operating_points")) {
     INFO(op.at("name").get<std::string>());

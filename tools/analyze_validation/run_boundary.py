@@ -23,8 +23,9 @@ import sys
 import tempfile
 
 
-def envelope_growth(log_csv, t_skip, window_s):
-    """Ratio of the high-passed rate envelope in the last three windows to the first three."""
+def envelope_growth(log_csv, t_skip, window_s, measure):
+    """Ratio of the rate envelope (measure "rate": max |qd|; "rate_change": max |qd(k) - qd(k-1)|, a
+    high-pass for fast oscillations) in the last three windows to that in the first three."""
     with open(log_csv, newline="") as f:
         rows = list(csv.DictReader(f))
     if len(rows) < 3:
@@ -33,7 +34,10 @@ def envelope_growth(log_csv, t_skip, window_s):
     t = [float(r["t"]) for r in rows]
     diff = [0.0]
     for i in range(1, len(rows)):
-        diff.append(max(abs(float(rows[i][c]) - float(rows[i - 1][c])) for c in cols))
+        if measure == "rate":
+            diff.append(max(abs(float(rows[i][c])) for c in cols))
+        else:
+            diff.append(max(abs(float(rows[i][c]) - float(rows[i - 1][c])) for c in cols))
     end = t[-1]
     edges = []
     w0 = t_skip
@@ -72,7 +76,7 @@ def run_once(args, value, physics_step_s):
         growth, last = (float("nan"), 0.0)
         if os.path.exists(os.path.join(out, "log.csv")):
             try:
-                growth, last = envelope_growth(os.path.join(out, "log.csv"), args.skip, args.window)
+                growth, last = envelope_growth(os.path.join(out, "log.csv"), args.skip, args.window, args.measure)
             except SystemExit:
                 if not fell:
                     raise
@@ -98,6 +102,8 @@ def main():
     ap.add_argument("--window", type=float, default=0.25, help="envelope window, s")
     ap.add_argument("--growth", type=float, default=1.5, help="envelope ratio that counts as growing")
     ap.add_argument("--floor", type=float, default=1e-7, help="rad/s per tick below which nothing grows")
+    ap.add_argument("--measure", choices=["rate_change", "rate"], default="rate_change",
+                    help="rate_change: max |qd(k) - qd(k-1)| (fast oscillations); rate: max |qd| (slow ones)")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--out", required=True)
     args = ap.parse_args()
@@ -132,8 +138,10 @@ def main():
         "last_stable_s": lo * unit if unit else None,
         "first_unstable_s": hi * unit if unit else None,
         "halved_physics_step_same_verdicts": (not halved[0]["growing"]) and halved[1]["growing"],
-        "criterion": "fell, or the envelope of max |qd(k) - qd(k-1)| over windows of %g s from %g s grew by more "
-                     "than %g from the first three windows to the last three" % (args.window, args.skip, args.growth),
+        "criterion": "fell, or the envelope of %s over windows of %g s from %g s grew by more than %g from the "
+                     "first three windows to the last three" % (
+                         "max |qd(k) - qd(k-1)|" if args.measure == "rate_change" else "max |qd|",
+                         args.window, args.skip, args.growth),
         "runs": runs,
         "halved_runs": halved,
         "command": " ".join(shlex.quote(a) for a in ["python3", "tools/analyze_validation/run_boundary.py"] + sys.argv[1:]),

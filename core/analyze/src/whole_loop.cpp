@@ -205,6 +205,7 @@ WholeLoop build_whole_loop(const LinearBlocks& b, const Eigen::MatrixXd& basis, 
   out.phi = MatrixXd::Zero(dim, dim);
   out.gamma = MatrixXd::Zero(dim, n);
   MatrixXd used = MatrixXd::Zero(nq, dim);  // q as the laws see it at this tick, in terms of ξ
+  std::vector<MatrixXd> sels, ws;           // per channel: used = Σ W_c sel_c ξ
   // Plant and the last physics step's torque.
   out.phi.block(0, 0, nX, nX) = fpow[m];
   out.gamma.topRows(nX) = gsum[m];
@@ -224,21 +225,44 @@ WholeLoop build_whole_loop(const LinearBlocks& b, const Eigen::MatrixXd& basis, 
       src.leftCols(nX) = q * cyx;
       src.middleCols(op, n) = q * dy;
     }
+    MatrixXd sel = src;
     if (lay[c].line >= 0) {
       const Index ticks = idx(channels[c].delay.ticks);
       out.phi.middleRows(lay[c].line, r) += src;
       for (Index i = 1; i < ticks; ++i)
         out.phi.block(lay[c].line + i * r, lay[c].line + (i - 1) * r, r, r) = MatrixXd::Identity(r, r);
-      used.middleCols(lay[c].line + (ticks - 1) * r, r) += lay[c].w;
-    } else {
-      used += lay[c].w * src;
+      sel = MatrixXd::Zero(r, dim);
+      sel.middleCols(lay[c].line + (ticks - 1) * r, r) = MatrixXd::Identity(r, r);
     }
+    used += lay[c].w * sel;
+    sels.push_back(sel);
+    ws.push_back(lay[c].w);
   }
   // Laws: u = Cw w + Dw y_used; w⁺ = w + T (Aw w + Bw y_used) (the plugins' forward Euler).
   out.k = used.topRows(n);
   out.k.middleCols(ow, nw) += b.Cw;
   out.phi.block(ow, ow, nw, nw) += MatrixXd::Identity(nw, nw) + period * b.Aw;
   out.phi.middleRows(ow, nw) += period * used.bottomRows(nw);
+  // The loop cut where the laws read the measurement: closed = Φ_ol + B_ν C_ν (uniform-delay crossing).
+  {
+    Index rt = 0;
+    for (const auto& m2 : sels) rt += m2.rows();
+    out.nu_c = MatrixXd::Zero(rt, dim);
+    MatrixXd wst = MatrixXd::Zero(nq, rt);
+    Index at = 0;
+    for (std::size_t c = 0; c < sels.size(); ++c) {
+      out.nu_c.middleRows(at, sels[c].rows()) = sels[c];
+      wst.middleCols(at, sels[c].rows()) = ws[c];
+      at += sels[c].rows();
+    }
+    MatrixXd bq = MatrixXd::Zero(dim, nq);
+    bq.leftCols(n) = out.gamma;
+    bq.block(ow, n, nw, nw) = period * MatrixXd::Identity(nw, nw);
+    out.nu_b = bq * wst;
+    out.phi_ol = out.phi;
+    out.phi_ol.middleRows(ow, nw) -= period * used.bottomRows(nw);
+    out.phi_ol += out.gamma * (out.k - used.topRows(n));
+  }
   return out;
 }
 
@@ -406,6 +430,62 @@ LargestPeriod largest_stable_period(const WholeLoopInputs& in, std::size_t max_s
   out.found = lo > 0 || out.nominal_stable;
   out.last_stable_substeps = lo;
   out.first_unstable_substeps = hi;
+  return out;
+}
+
+}  // namespace zmpctl::analyze
+
+namespace zmpctl::analyze {
+
+DelayCrossing uniform_delay_crossing(const WholeLoop& w) {
+  DelayCrossing out;
+  const Index dim = w.phi_ol.rows(), r = w.nu_c.rows();
+  if (r == 0) return out;
+  const Eigen::MatrixXcd a = w.phi_ol.cast<std::complex<double>>(), b = w.nu_b.cast<std::complex<double>>(),
+                         c = w.nu_c.cast<std::complex<double>>();
+  auto mu = [&](double th) {
+    const Eigen::MatrixXcd lhs = std::polar(1.0, th) * Eigen::MatrixXcd::Identity(dim, dim) - a;
+    const Eigen::MatrixXcd g = c * lhs.partialPivLu().solve(b);
+    Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(g, false);
+    return Eigen::VectorXcd(es.eigenvalues());
+  };
+  auto outside = [&](double th) {
+    const Eigen::VectorXcd m = mu(th);
+    int k = 0;
+    for (Index i = 0; i < m.size(); ++i) k += std::abs(m[i]) > 1.0 ? 1 : 0;
+    return k;
+  };
+  const int points = 3000;
+  const double th_min = 1e-8, th_max = std::numbers::pi;
+  double prev_th = th_min;
+  int prev = outside(prev_th);
+  for (int i = 1; i < points; ++i) {
+    const double th = th_min * std::pow(th_max / th_min, static_cast<double>(i) / (points - 1));
+    const int now = outside(th);
+    if (now != prev) {
+      double lo = prev_th, hi = th;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (outside(mid) == prev ? lo : hi) = mid;
+      }
+      const double tc = 0.5 * (lo + hi);
+      const Eigen::VectorXcd m = mu(tc);
+      Index best = 0;
+      for (Index k = 1; k < m.size(); ++k)
+        if (std::abs(std::abs(m[k]) - 1.0) < std::abs(std::abs(m[best]) - 1.0)) best = k;
+      // e^{−iNθ} μ = 1: N θ = arg μ (mod 2π), the smallest N ≥ 0.
+      double ang = std::arg(m[best]);
+      if (ang < 0.0) ang += 2.0 * std::numbers::pi;
+      const double ticks = ang / tc;
+      if (!out.found || ticks < out.ticks) {
+        out.found = true;
+        out.ticks = ticks;
+        out.theta = tc;
+      }
+    }
+    prev = now;
+    prev_th = th;
+  }
   return out;
 }
 

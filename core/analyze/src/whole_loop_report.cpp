@@ -16,7 +16,7 @@ double physics_step_of(const Scenario& s) {
   const double period = s.run.control_period_s;
   const json& p = s.backend.params;
   double h = p.contains("physics_step_s") && p.at("physics_step_s").is_number() ? p.at("physics_step_s").get<double>()
-                                                                                 : period;
+                                                                                : period;
   if (!(h > 0.0) || h > period) h = period;
   // The runner steps a whole number of physics steps per tick: the period is kept exact.
   const double m = std::max(1.0, std::round(period / h));
@@ -126,17 +126,32 @@ json whole_loop_json(const WholeLoopInputs& in, const RobotModel& model) {
 
   // Searches: up to 1 s of added delay or 400 ticks; control periods up to 0.5 s.
   {
-    const std::size_t max_steps = std::min<std::size_t>(static_cast<std::size_t>(std::round(1.0 / h)), 400 * m);
+    // The delay line grows by rank(C_ν) states a tick: at most about 600 states in all.
+    const auto per_tick = static_cast<std::size_t>(std::max<Eigen::Index>(1, w.nu_c.rows()));
+    const auto base = static_cast<std::size_t>(cl.rows());
+    const std::size_t ticks = std::clamp<std::size_t>(base < 600 ? (600 - base) / per_tick : 1, 1, 400);
+    const std::size_t max_steps = std::min<std::size_t>(static_cast<std::size_t>(std::round(1.0 / h)), ticks * m);
     const CriticalDelay cd = critical_delay(in, max_steps);
     json c = {{"found", cd.found}, {"searched_up_to_s", static_cast<double>(max_steps) * h}};
     c["added_s"] = cd.found ? json(static_cast<double>(cd.first_unstable_steps) * h) : json(nullptr);
-    c["last_stable_added_s"] =
-        cd.nominal_stable ? json(static_cast<double>(cd.last_stable_steps) * h) : json(nullptr);
-    c["added_ticks"] = cd.found ? json(static_cast<double>(cd.first_unstable_steps) / static_cast<double>(m))
-                                : json(nullptr);
+    c["last_stable_added_s"] = cd.nominal_stable ? json(static_cast<double>(cd.last_stable_steps) * h) : json(nullptr);
+    c["added_ticks"] =
+        cd.found ? json(static_cast<double>(cd.first_unstable_steps) / static_cast<double>(m)) : json(nullptr);
     c["method"] =
         "added to the encoders and the load cells alike; whole ticks as a delay line, the fraction of a tick in "
         "whole physics steps (the measurement sampled inside the previous tick)";
+    // Cross-check and fall-back for delays beyond the delay line: the unit-circle crossing.
+    const DelayCrossing dc = uniform_delay_crossing(w);
+    c["crossing_estimate_s"] = dc.found ? json(dc.ticks * period) : json(nullptr);
+    c["crossing_radps"] = dc.found ? json(dc.theta / period) : json(nullptr);
+    if (!cd.found && cd.nominal_stable && dc.found) {
+      c["found"] = true;
+      c["added_s"] = dc.ticks * period;
+      c["added_ticks"] = dc.ticks;
+      c["method"] =
+          "beyond the delay line searched: the unit-circle crossing det(I - z^-N G(z)) = 0 of the loop cut where "
+          "the laws read the measurement (whole ticks exact, the fraction interpolated)";
+    }
     j["critical_delay"] = c;
   }
   {

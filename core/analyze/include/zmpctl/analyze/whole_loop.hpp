@@ -55,6 +55,8 @@ struct WholeLoop {
   std::vector<std::size_t> driven;
   double period_s = 0.0;
   Eigen::Index plant_states = 0;  ///< rows of X
+  /// The loop cut where the laws read their (delayed) measurement: closed() = Φ_ol + B_ν C_ν.
+  Eigen::MatrixXd phi_ol, nu_b, nu_c;
   Eigen::MatrixXd closed() const { return phi + gamma * k; }
 };
 
@@ -64,6 +66,17 @@ WholeLoop build_whole_loop(const LinearBlocks& b, const Eigen::MatrixXd& basis,
                            const WholeLoopSpec& spec);
 
 double spectral_radius(const Eigen::MatrixXd& m);
+
+/// The smallest uniform delay of N control ticks (N real) added where the laws read the
+/// measurement that puts a closed-loop root on the unit circle: with G(z) = C_ν (zI − Φ_ol)⁻¹ B_ν,
+/// det(I − z^{−N} G(z)) = 0 at z = e^{iθ} needs an eigenvalue μ of G with |μ| = 1 and
+/// N θ = arg μ (mod 2π). For delays too long for a delay line of states; fractions of a tick are
+/// interpolated (exact in whole ticks).
+struct DelayCrossing {
+  bool found = false;
+  double ticks = 0.0, theta = 0.0;  ///< N, and ωT at the crossing
+};
+DelayCrossing uniform_delay_crossing(const WholeLoop& w);
 
 /// Loop broken at joint @p joint's actuator input, the other joints closed:
 /// L(z) = −K_j (zI − Φ − Γ S_j K)⁻¹ Γ e_j (negative feedback: closed by v = K_j ξ).
