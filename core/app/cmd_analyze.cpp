@@ -96,6 +96,7 @@ int cmd_analyze(const AnalyzeCliOptions& o) {
     lo.set = o.set;
     scenario = load_scenario(o.config, lo);
     ao.phase = o.phase;
+    ao.from_run = o.from;
     if (!o.design.empty()) ao.design = analyze::parse_design(o.design, o.q, o.r);
     else if (!o.q.empty() || !o.r.empty())
       throw ConfigError(ConfigIssue{"<--q>", "", "--q/--r need --design lqr", "", "", "add --design lqr"});

@@ -75,6 +75,7 @@ struct AnalyzeCliOptions {
   std::string out;
   std::string design;  ///< "poles=..." or "lqr"
   std::string q, r;    ///< LQR weights
+  std::string from;    ///< --from RUN_DIR: operating points of the phases entered from a motion
 };
 /// Linear analysis of each phase, figures, optional gain design (0 ok, 1 design fails its checks, 2 bad input).
 int cmd_analyze(const AnalyzeCliOptions& options);

@@ -86,6 +86,7 @@ int main(int argc, char** argv) {
   analyze->add_option("--design", an.design, "gain design for each phase's balance law: poles=P1,P2,P3 (1/s) or lqr");
   analyze->add_option("--q", an.q, "LQR state weights on [theta or phi, its rate, tau_f], e.g. 100,1,1");
   analyze->add_option("--r", an.r, "LQR input weight, e.g. 1");
+  analyze->add_option("--from", an.from, "a zmpctl run output directory: linearise the holds at its recorded entries");
 
   zmpctl::app::ViewOptions view_opts;
   auto* view = app.add_subcommand("view",

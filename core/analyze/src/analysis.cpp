@@ -239,13 +239,26 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
       "the analytic stability boundary over a cop_balance gain on the simulated fall map: zmpctl sweep with a "
       "K_p, K_d or K_f grid axis (sweep.json analytic_boundary, report.md, the fall heatmap)";
   j["phases"] = json::array();
+  std::map<std::string, RunEntry> entries;
+  if (!options.from_run.empty()) {
+    entries = run_entries(s, options.from_run);
+    j["from_run"] = options.from_run;
+  }
   bool found = options.phase.empty();
   for (const PhaseSpec& phase : s.phases) {
     if (!options.phase.empty() && phase.name != options.phase) continue;
     found = true;
     PhaseModel pm;
+    Eigen::VectorXd entry_theta;
+    std::string entry_source;
     try {
-      pm = build_phase(s, phase, registry);
+      const auto it = entries.find(phase.name);
+      if (it != entries.end()) {
+        entry_theta = it->second.theta;
+        entry_source = "the posture at the phase's first logged tick (t = " + std::to_string(it->second.t_s) +
+                       " s) of the run " + options.from_run;
+      }
+      pm = build_phase(s, phase, registry, false, entry_theta.size() ? &entry_theta : nullptr, entry_source);
     } catch (const ConfigError&) {
       throw;
     } catch (const std::exception& e) {
@@ -258,7 +271,7 @@ AnalyzeResult analyze_scenario(const Scenario& s, const PluginRegistry& registry
     bool use_whole = false;
     if (pm.ok) {
       try {
-        whole = build_phase(s, phase, registry, true);
+        whole = build_phase(s, phase, registry, true, entry_theta.size() ? &entry_theta : nullptr, entry_source);
         use_whole = whole.ok && whole.tracking_freed > 0;
       } catch (const std::exception&) {
         use_whole = false;

@@ -5,6 +5,8 @@
 #include <array>
 #include <complex>
 #include <functional>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "phase_model.hpp"
@@ -38,6 +40,14 @@ OpAnalysis analyse_operating_point(PhaseModel& pm, const Scenario& s, const Eige
 nlohmann::json conditions_cop_balance(double kd, double kp, double kf, double inertia, double al, double l);
 nlohmann::json conditions_weight_shift(double kd, double kp, double kf, double m_phi, double k_g, double f_all);
 std::vector<std::complex<double>> cubic_roots(const std::array<double, 4>& a);
+
+/// The posture at a phase's first logged tick in a recorded run (log.csv: "phase", "t", "q.<joint>").
+struct RunEntry {
+  Eigen::VectorXd theta;
+  double t_s = 0.0;
+};
+/// Every phase's first entry in DIR/log.csv. Throws ConfigError naming the file.
+std::map<std::string, RunEntry> run_entries(const Scenario& s, const std::string& dir);
 
 /// The physics step the runner uses (the backend's physics_step_s, a whole fraction of the period).
 double physics_step_of(const Scenario& s);

@@ -121,7 +121,37 @@ class JointPd final : public LawModel {
   double ref_ = 0.0;
 };
 
+class LandedLoad final : public LawModel {
+ public:
+  explicit LandedLoad(const LandedLoadParams& p) : p_(p) {}
+  std::size_t states() const override { return 1; }
+  void output(const double* w, const double*, const Measurement& y, Eigen::VectorXd& tau) const override {
+    const auto j = static_cast<Eigen::Index>(p_.joint);
+    tau[j] += -p_.kd * y.theta_dot[j] + p_.kp * (theta_0_ - y.theta[j]) + w[0];
+  }
+  void rate(const double*, const double*, const Measurement& y, double* w_rate) const override {
+    const double f = p_.landed_foot < y.foot_force.size() ? y.foot_force[p_.landed_foot] : 0.0;
+    w_rate[0] = -p_.side * p_.ki * (f - p_.target_n);  // τ_I' = −s K_i (F_L − F_d)
+  }
+  void latch(const Measurement& entry) override { theta_0_ = entry.theta[static_cast<Eigen::Index>(p_.joint)]; }
+  double gain(const std::string& n) const override {
+    return n == "kp" ? p_.kp : n == "kd" ? p_.kd : n == "ki" ? p_.ki : 0.0;
+  }
+  void set_gain(const std::string& n, double v) override {
+    if (n == "kp") p_.kp = v;
+    if (n == "kd") p_.kd = v;
+    if (n == "ki") p_.ki = v;
+  }
+  std::vector<std::size_t> joints() const override { return {p_.joint}; }
+
+ private:
+  LandedLoadParams p_;
+  double theta_0_ = 0.0;
+};
+
 }  // namespace
+
+std::unique_ptr<LawModel> make_landed_load(const LandedLoadParams& p) { return std::make_unique<LandedLoad>(p); }
 
 std::unique_ptr<LawModel> make_cop_balance(const CopBalanceParams& p) { return std::make_unique<CopBalance>(p); }
 std::unique_ptr<LawModel> make_weight_shift(const WeightShiftParams& p) { return std::make_unique<WeightShift>(p); }

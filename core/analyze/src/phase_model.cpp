@@ -85,7 +85,8 @@ Eigen::VectorXd initial_posture(const Scenario& s, std::size_t& base_link) {
 }
 
 PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRegistry& registry,
-                       bool free_tracking_joints) {
+                       bool free_tracking_joints, const Eigen::VectorXd* entry_from_run,
+                       const std::string& entry_source) {
   PhaseModel pm;
   pm.phase = phase.name;
   const RobotModel& model = s.robot;
@@ -117,6 +118,8 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
     } else if (plugin == "cop_weight_shift") {
       weight_shift = true;
       modelled.push_back(&law);
+    } else if (plugin == "landed_load") {
+      modelled.push_back(&law);  // both feet held: the closed chain of the hold after touchdown
     } else if (plugin == "joint_pd" || plugin == "joint_position") {
       if (moving_reference(law) && !free_tracking_joints) {
         for (std::size_t j : joints) locked.push_back(j);
@@ -169,6 +172,11 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
           blocking = "entered from phase \"" + other.name + "\" on " + guard_kind(e.when);
         }
       }
+    if (!found && entry_from_run && entry_from_run->size() == entry.size()) {
+      entry = *entry_from_run;
+      found = true;
+      pm.assumptions.push_back("entry posture: " + entry_source);
+    }
     if (!found) {
       if (weight_shift) {
         pm.assumptions.push_back(
@@ -323,6 +331,32 @@ PhaseModel build_phase(const Scenario& s, const PhaseSpec& phase, const PluginRe
         rc.interpolator = std::shared_ptr<Interpolator>(ip.release(), ip.get_deleter());
       }
       pm.refs.push_back(rc);
+    } else if (plugin == "landed_load") {
+      LandedLoadParams lp;
+      lp.joint = joints.at(0);
+      std::size_t stance = npos;
+      for (std::size_t f = 0; f < model.feet().size(); ++f)
+        if (model.feet()[f].ankle_joint == lp.joint) stance = f;
+      if (stance == npos) return fail("law \"" + law->name + "\": its joint attaches no foot");
+      const std::string landed = str(p, "landed_foot");
+      lp.landed_foot = landed.empty() ? (model.feet().size() == 2 ? 1 - stance : npos) : model.foot_index(landed);
+      if (lp.landed_foot == npos || lp.landed_foot == stance) return fail("law \"" + law->name + "\": no landed foot");
+      const Foot& sf = model.feet()[stance];
+      const std::string toe = str(p, "toe_cell"), heel = str(p, "heel_cell");
+      const std::size_t ti = toe.empty() ? sf.inner_cell : model.cell_index(toe);
+      const std::size_t hi = heel.empty() ? sf.outer_cell : model.cell_index(heel);
+      if (ti == npos || hi == npos) return fail("law \"" + law->name + "\": unknown load cell");
+      // s as the plugin computes it (reference pose: cell positions are world positions there).
+      const auto& cells = model.load_cells();
+      const Foot& lf = model.feet()[lp.landed_foot];
+      const double x_landed = 0.5 * (cells[lf.inner_cell].position_m.x + cells[lf.outer_cell].position_m.x);
+      const double x_mid = 0.5 * (cells[ti].position_m.x + cells[hi].position_m.x);
+      lp.side = (x_landed - x_mid) * (cells[ti].position_m.x - cells[hi].position_m.x) >= 0.0 ? 1.0 : -1.0;
+      lp.kd = num(p, "kd", 30.0);
+      lp.kp = num(p, "kp", 500.0);
+      lp.ki = num(p, "ki", 1.0);
+      lp.target_n = num(p, "target_n", 2.0);
+      laws.push_back(make_landed_load(lp));
     } else {
       JointPdParams jp;
       jp.joint = joints.at(0);

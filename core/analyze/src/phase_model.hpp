@@ -42,7 +42,8 @@ struct PhaseModel {
 /// operating point (the whole loop; the reference's rate is an input and does not change stability)
 /// instead of holding its joint at the entry angle (the one-degree-of-freedom reduction).
 PhaseModel build_phase(const Scenario& scenario, const PhaseSpec& phase, const PluginRegistry& registry,
-                       bool free_tracking_joints = false);
+                       bool free_tracking_joints = false, const Eigen::VectorXd* entry_from_run = nullptr,
+                       const std::string& entry_source = "");
 
 /// The scenario's initial posture (as the runner computes it).
 Eigen::VectorXd initial_posture(const Scenario& scenario, std::size_t& base_link);

@@ -34,6 +34,9 @@ DesignSpec parse_design(const std::string& design, const std::string& q, const s
 struct AnalyzeOptions {
   std::string phase;                 ///< "" = every phase
   std::optional<DesignSpec> design;  ///< gain design for the primary law of each analysed phase
+  /// A recorded run (zmpctl run's output directory): the phases entered from a motion are
+  /// linearised at the posture of their first logged tick there.
+  std::string from_run;
 };
 
 /// Data behind a phase's figures.

@@ -76,4 +76,13 @@ struct JointPdParams {
 };
 std::unique_ptr<LawModel> make_joint_pd(const JointPdParams& p);
 
+/// landed_load (the stance ankle in the HOLD after touchdown): τ = −K_d θ' + K_p(θ_0 − θ) + τ_I,
+/// τ_I' = −s K_i (F_L − F_d), F_L the landed foot's load (the clamp ±e_max is inactive at rest).
+struct LandedLoadParams {
+  std::size_t joint = 0, landed_foot = 1;
+  double side = 1.0;  ///< s: +1 if the landed foot lies on the T side of the stance foot
+  double kd = 30.0, kp = 500.0, ki = 1.0, target_n = 2.0;
+};
+std::unique_ptr<LawModel> make_landed_load(const LandedLoadParams& p);
+
 }  // namespace zmpctl::analyze
