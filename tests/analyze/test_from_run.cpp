@@ -40,7 +40,8 @@ TEST_CASE("analyze --from: the hold after touchdown gets an operating point and 
   const auto ph = phase_of(analyse_from(s, dir.string(), "hold_left"), "hold_left");
   REQUIRE(ph.at("linearised").get<bool>());
   bool from_run = false;
-  for (const auto& a : ph.at("assumptions")) from_run = from_run || a.get<std::string>().find("t = 1.1") != std::string::npos;
+  for (const auto& a : ph.at("assumptions"))
+    from_run = from_run || a.get<std::string>().find("t = 1.1") != std::string::npos;
   CHECK(from_run);
   CHECK(ph.at("held_feet").size() == 2);  // the closed chain of the hold
   REQUIRE(ph.contains("verdict"));

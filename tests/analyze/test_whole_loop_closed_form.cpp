@@ -196,3 +196,20 @@ TEST_CASE("whole loop: margins at the actuator of PD on an inertia (discrete L o
   CHECK(dm.phase_margin_deg == doctest::Approx(pm_zoh).epsilon(0.02));
   CHECK(dm.delay_margin_s == doctest::Approx(dm.phase_margin_deg * 3.14159265358979 / 180.0 / wc));
 }
+
+TEST_CASE("whole loop: a drive's first-order torque lag, exact over the physics step (inertia under D)") {
+  // a' = (u − a)/τ, v' = a/I with u held over h: a⁺ = e a + (1 − e) u,
+  // v⁺ = v + (u h + (a − u) τ (1 − e))/I, e = e^{−h/τ}; u = −K_d v.
+  const double inertia = 0.0041, kd = 20.0, h = 1e-4, lag = 3e-4;
+  WholeLoopInputs in = inertia_pd(inertia, 0.0, kd);
+  in.spec.physics_step_s = h;
+  in.spec.drives.resize(1);
+  in.spec.drives[0].lag_s = lag;
+  const double e = std::exp(-h / lag), g = lag * (1.0 - e);
+  Eigen::Matrix2d m;
+  m << 1.0 - kd * (h - g) / inertia, g / inertia, -kd * (1.0 - e), e;
+  const Eigen::Vector2cd want = m.eigenvalues();
+  const WholeLoop w = in.build(in.spec);
+  CHECK(has_eigenvalue(w.closed(), want[0], 1e-9));
+  CHECK(has_eigenvalue(w.closed(), want[1], 1e-9));
+}
