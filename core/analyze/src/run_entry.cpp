@@ -33,11 +33,12 @@ std::map<std::string, RunEntry> run_entries(const Scenario& s, const std::string
   for (const auto& j : s.robot.joints()) q_cols.push_back(column("q." + j.name));
   for (std::size_t k = 0; k < q_cols.size(); ++k)
     if (q_cols[k] < 0 || phase_col < 0 || t_col < 0)
-      throw ConfigError(ConfigIssue{file, "", "the log has no column \"" +
-                                                  (phase_col < 0 ? std::string("phase")
-                                                   : t_col < 0   ? std::string("t")
-                                                                 : "q." + s.robot.joints()[k].name) +
-                                                  "\"",
+      throw ConfigError(ConfigIssue{file, "",
+                                    "the log has no column \"" +
+                                        (phase_col < 0 ? std::string("phase")
+                                         : t_col < 0   ? std::string("t")
+                                                       : "q." + s.robot.joints()[k].name) +
+                                        "\"",
                                     "a log of a run of this scenario's robot", "columns " + line,
                                     "record the run with the same robot file"});
   std::map<std::string, RunEntry> out;
