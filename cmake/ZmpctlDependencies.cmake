@@ -12,6 +12,9 @@ if(NOT TARGET ode::ode)
   add_library(ode::ode ALIAS PkgConfig::ODE)
 endif()
 
+# zstd (Debian: libzstd-dev): the compression of log.mcap's chunks (core/src/mcap_writer.cpp).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+
 # valijson (JSON Schema validator) is header-only, in /usr/include/valijson.
 find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
 add_library(zmpctl_valijson INTERFACE)

@@ -10,7 +10,7 @@ target_include_directories(zmpctl_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(zmpctl_core
   PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen
-  PRIVATE Boost::boost zmpctl_valijson ${CMAKE_DL_LIBS} Threads::Threads)
+  PRIVATE Boost::boost zmpctl_valijson PkgConfig::ZSTD ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_definitions(zmpctl_core PRIVATE BOOST_DLL_USE_STD_FS
   ZMPCTL_INSTALL_PLUGIN_RELDIR="${CMAKE_INSTALL_LIBDIR}/zmpctl")
 set_target_properties(zmpctl_core PROPERTIES OUTPUT_NAME zmpctl_core EXPORT_NAME core

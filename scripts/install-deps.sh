@@ -13,6 +13,7 @@ packages=(
   clang libclang-rt-14-dev clang-format
   nodejs chromium
   libopenmpi-dev openmpi-bin libboost-mpi-dev
+  libzstd-dev
 )
 missing=()
 for p in "${packages[@]}"; do
@@ -39,4 +40,13 @@ if [ ! -f "$web/node_modules/uplot/dist/uPlot.iife.min.js" ]; then
   (cd "$web" && npm ci --no-audit --no-fund)
 else
   echo "install-deps: uPlot present in core/view/web/node_modules"
+fi
+# The independent MCAP reader of the e2e tests (@mcap/core, @mcap/support's zstd decoder, a
+# WebAssembly build shipped inside the npm package), pinned by tests/mcap_reader/package-lock.json.
+reader="$(dirname "$0")/../tests/mcap_reader"
+if [ ! -f "$reader/node_modules/@mcap/core/package.json" ] || [ ! -f "$reader/node_modules/@mcap/support/package.json" ]; then
+  echo "install-deps: npm ci in tests/mcap_reader (@mcap/core, @mcap/support, pinned by package-lock.json)"
+  (cd "$reader" && npm ci --no-audit --no-fund --ignore-scripts)
+else
+  echo "install-deps: @mcap/core present in tests/mcap_reader/node_modules"
 fi

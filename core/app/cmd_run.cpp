@@ -22,6 +22,8 @@ namespace {
 Scenario load(const RunOptions& o) {
   LoadOptions lo;
   lo.set = o.set;
+  // --log-format is run.log_format, checked (and recorded in config.resolved.json) with it.
+  if (!o.log_format.empty()) lo.set.push_back("run.log_format=" + o.log_format);
   lo.backend = o.backend;
   return load_scenario(o.config, lo);
 }

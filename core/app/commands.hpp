@@ -33,6 +33,7 @@ struct RunOptions {
   std::string backend;
   std::vector<std::string> set;
   std::string out;
+  std::string log_format;  ///< --log-format: "" (the scenario's run.log_format), csv or mcap
 };
 
 struct CompareOptions {

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   run->add_option("--backend", run_opts.backend, "pick another parameter block of backends.<name>");
   run->add_option("--set", run_opts.set, "override a value: KEY=VALUE, e.g. environment.slope_rad=0.2")->take_all();
   run->add_option("--out", run_opts.out, "output directory (default out/<scenario name>)");
+  run->add_option("--log-format", run_opts.log_format,
+                  "csv (log.csv, the default) or mcap (log.mcap beside log.csv; docs/logs.md): run.log_format");
 
   auto* validate = app.add_subcommand("validate", "check a scenario and report every error at once");
   validate->add_option("config", validate_opts.config, "scenario file")->required();

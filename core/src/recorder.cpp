@@ -1,5 +1,7 @@
 #include "zmpctl/host/recorder.hpp"
 
+#include "mcap_log.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -42,6 +44,18 @@ Recorder::~Recorder() {
     close();
   } catch (...) {
   }
+  if (mcap_) mcap_->abandon();
+}
+
+void Recorder::also_mcap(const std::filesystem::path& path, const RobotModel& model, double chunk_period_s) {
+  mcap_ = std::make_unique<McapLog>(model, names_, labels_);
+  mcap_->open(path.string());
+  mcap_period_s_ = chunk_period_s;
+}
+
+void Recorder::finish_mcap(const std::string& summary_json) {
+  if (!mcap_ || !mcap_->is_open()) return;
+  mcap_->finish(summary_json);
 }
 
 void Recorder::allocate() {
@@ -116,6 +130,7 @@ void Recorder::stream_to(const std::filesystem::path& path, double flush_period_
   }
   buffer_.assign(std::max(kBatchBytes, 2 * line_bytes()), '\0');
   written_.store(0);
+  mcap_next_ = 0;
   stop_ = false;
   writer_ = std::thread([this] { writer_loop(); });
 }
@@ -124,6 +139,7 @@ void Recorder::writer_loop() {
   const auto period = std::chrono::duration<double>(flush_period_s_);
   const std::size_t line = line_bytes();
   bool stopping = false;
+  auto last_chunk = std::chrono::steady_clock::now();
   while (true) {
     {
       std::unique_lock<std::mutex> lock(mutex_);
@@ -139,6 +155,17 @@ void Recorder::writer_loop() {
       while (next < published && static_cast<std::size_t>(end - p) >= line) p = format_row(next++, p);
       if (!write_all(fd_, buffer_.data(), static_cast<std::size_t>(p - buffer_.data()), path_, error_)) break;
       written_.store(next, std::memory_order_release);
+    }
+    if (mcap_ && error_.empty()) {
+      // The same rows as MCAP messages; a chunk goes to the file whole once it is full
+      // (McapWriter) or chunk_period_s of wall time has passed: the crash-safety bound.
+      const std::size_t done = written_.load(std::memory_order_relaxed);
+      for (; mcap_next_ < done; ++mcap_next_) mcap_->write_row(row(mcap_next_));
+      const auto now = std::chrono::steady_clock::now();
+      if (stopping || now - last_chunk >= std::chrono::duration<double>(mcap_period_s_)) {
+        if (!mcap_->flush()) error_ = mcap_->error();
+        last_chunk = now;
+      }
     }
     if (stopping) return;
   }

@@ -317,6 +317,7 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
               {"message",
                "the run started and did not finish: it was interrupted (killed, or it crashed); "
                "log.csv and loop.csv hold the ticks up to shortly before"}});
+  if (scenario_.run.log_format == "mcap") recorder_->also_mcap(out_dir / "log.mcap", scenario_.robot);
   recorder_->stream_to(out_dir / "log.csv");
   if (frames_) frames_->stream_to(out_dir / "frames.csv");
   pacer_->stream_to(out_dir / "loop.csv");
@@ -339,7 +340,9 @@ RunResult Runner::run(const std::filesystem::path& out_dir) {
   recorder_->close();
   if (frames_) frames_->close();
   pacer_->close();
-  write_json(out_dir / "summary.json", summary());
+  const nlohmann::json final_summary = summary();
+  write_json(out_dir / "summary.json", final_summary);
+  recorder_->finish_mcap(final_summary.dump(2));
   return result_;
 }
 

@@ -401,6 +401,7 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
       r->error("log_every", "not an integer", "a positive integer", std::to_string(every));
     s.run.log_every = static_cast<std::size_t>(every);
     s.run.initial_phase = r->string("initial_phase", std::nullopt);
+    s.run.log_format = r->string("log_format", std::string("csv"), {"csv", "mcap"});  // docs/logs.md
     r->finish();
     if (s.run.duration_s / s.run.control_period_s > 5e7)
       r->error("duration_s", "too many ticks", "at most 5e7 ticks (duration_s / control_period_s)",

@@ -10,12 +10,16 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
 namespace zmpctl {
+
+class McapLog;
+class RobotModel;
 
 class Recorder {
  public:
@@ -75,6 +79,15 @@ class Recorder {
   /// Publish every row, let the writer write them, stop it and close the file. Throws
   /// std::runtime_error naming the file if a write failed (disk full ...). No-op if not streaming.
   void close();
+  /// Also write every streamed row to an MCAP file at @p path (docs/logs.md), from the same
+  /// writer thread, in zstd chunks written whole at least every @p chunk_period_s of wall time
+  /// (a killed run loses at most that much). Before stream_to(); the model must outlive the
+  /// recorder. Throws std::runtime_error if the file cannot be created.
+  void also_mcap(const std::filesystem::path& path, const RobotModel& model, double chunk_period_s = 0.1);
+  /// After close(): end the MCAP file with its summary section, @p summary_json as its
+  /// "summary" metadata. Without it (a killed run, a destroyed recorder) the file ends after its
+  /// last chunk. No-op without also_mcap(). Throws std::runtime_error naming the file.
+  void finish_mcap(const std::string& summary_json);
   /// Rows written to the stream so far.
   std::size_t rows_written() const noexcept { return written_.load(std::memory_order_acquire); }
 
@@ -108,8 +121,11 @@ class Recorder {
   int fd_ = -1;
   std::string path_;
   double flush_period_s_ = 0.01;
-  std::vector<char> buffer_;  // the writer's batch of whole lines
-  std::string error_;         // first write error (writer thread; read after join)
+  std::vector<char> buffer_;       // the writer's batch of whole lines
+  std::string error_;              // first write error (writer thread; read after join)
+  std::unique_ptr<McapLog> mcap_;  // also_mcap(): written by the writer thread
+  double mcap_period_s_ = 0.1;
+  std::size_t mcap_next_ = 0;  // next row to encode (writer thread)
 };
 
 }  // namespace zmpctl

@@ -113,6 +113,8 @@ struct RunSpec {
   double duration_s = 10.0;
   double control_period_s = 1e-3;
   std::size_t log_every = 1;  ///< write every n-th tick to log.csv
+  /// "csv": log.csv (the default); "mcap": log.csv and, beside it, log.mcap (docs/logs.md).
+  std::string log_format = "csv";
   std::string initial_phase;
 };
 
