@@ -43,6 +43,8 @@ add_subdirectory(replay)
 file(GLOB ZMPCTL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 list(REMOVE_ITEM ZMPCTL_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/app/child_process.cpp ${CMAKE_CURRENT_SOURCE_DIR}/app/gnuplot.cpp)
 add_executable(zmpctl ${ZMPCTL_APP_SOURCES})
+# cmd_convert: the core's MCAP log writer and reader (core/src/mcap_log.hpp, mcap_reader.hpp).
+target_include_directories(zmpctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(zmpctl PRIVATE zmpctl::core zmpctl_compare zmpctl_view zmpctl_replay zmpctl_emulator zmpctl::analyze zmpctl_sweep zmpctl_app_support CLI11::CLI11)
 # (sims/robot/CMakeLists.txt adds the emulate subcommand's source.)
 set_target_properties(zmpctl PROPERTIES BUILD_RPATH "$ORIGIN/../lib"

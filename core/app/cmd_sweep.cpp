@@ -6,6 +6,7 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "zmpctl/error.hpp"
 #include "zmpctl/sweep/sweep.hpp"
 
 namespace zmpctl::app {
@@ -22,6 +23,14 @@ int cmd_sweep(const sweep::Options& options) {
   std::cout << "zmpctl sweep: " << sw->plan().runs.size() << " runs of " << sw->spec().scenario << " ("
             << sw->todo().size() << " to do), " << jobs << " at a time, into " << sw->out().string() << std::endl;
   return sweep::run_with_jobs(*sw, jobs);
+}
+
+int cmd_sweep_merge(const std::vector<std::string>& dirs, const std::string& out) {
+  try {
+    return sweep::merge_shards(dirs, out, self_executable());
+  } catch (const ConfigError& e) {
+    return report_setup_error(e);
+  }
 }
 
 }  // namespace zmpctl::app

@@ -91,6 +91,14 @@ struct ViewOptions {
 int cmd_view(const ViewOptions& options);
 /// Many runs over a grid and random perturbations, child processes (0 all ran, 1 some failed, 2 bad spec, 130 stopped).
 int cmd_sweep(const sweep::Options& options);
+int cmd_sweep_merge(const std::vector<std::string>& dirs, const std::string& out);
+
+struct ConvertOptions {
+  std::string dir;  ///< the run's output directory
+  std::string to;   ///< "mcap" or "csv"
+  std::string out;  ///< "" : RUN/log.mcap or RUN/log.csv
+};
+int cmd_convert(const ConvertOptions& options);
 
 /// Print set-up errors (ConfigError / PluginError / others) and return 2.
 int report_setup_error(const std::exception& e);

@@ -107,6 +107,23 @@ int main(int argc, char** argv) {
   sweep->add_flag("--resume", sw.resume, "go on with the sweep in --out: skip the runs already in results.csv");
   sweep->add_flag("--keep-runs", sw.keep_runs, "keep every run's folder under runs/ (default: only the failed ones)");
   sweep->add_option("--set", sw.set, "override a value in every run: KEY=VALUE")->take_all();
+  std::string shard;
+  sweep->add_option("--shard", shard,
+                    "run only shard i of N (0 <= i < N: the runs whose index is i mod N); merge with sweep-merge");
+  sweep->add_option("--log-format", sw.log_format, "every run's --log-format (mcap: kept runs have log.mcap)");
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* merge = app.add_subcommand(
+      "sweep-merge",
+      "merge the folders of `zmpctl sweep --shard i/N` (i = 0..N-1) into one results.csv, sweep.json, "
+      "report.md, as one unsharded sweep writes them");
+  merge->add_option("dirs", merge_dirs, "the shards' --out folders")->required();
+  merge->add_option("--out", merge_out, "output directory of the merged sweep")->required();
+  zmpctl::app::ConvertOptions conv;
+  auto* convert = app.add_subcommand("convert", "convert a run's log: log.csv to log.mcap, or log.mcap to log.csv");
+  convert->add_option("run", conv.dir, "output directory of `zmpctl run`")->required();
+  convert->add_option("--to", conv.to, "mcap or csv")->required();
+  convert->add_option("--out", conv.out, "the file to write (default RUN/log.mcap or RUN/log.csv; never overwritten)");
 
   // Defined beside the emulator (sims/robot/emulator/cmd_emulate.cpp), linked into this executable.
   const zmpctl::app::Subcommand emulate = zmpctl::app::add_emulate(app);
@@ -139,7 +156,12 @@ int main(int argc, char** argv) {
     if (*plugins) return zmpctl::app::cmd_plugins(plugins_json, schemas_dir);
     if (*describe) return zmpctl::app::cmd_describe(describe_opts);
     if (*compare) return zmpctl::app::cmd_compare(cmp);
-    if (*sweep) return zmpctl::app::cmd_sweep(sw);
+    if (*sweep) {
+      if (!shard.empty()) zmpctl::sweep::parse_shard(shard, sw);
+      return zmpctl::app::cmd_sweep(sw);
+    }
+    if (*merge) return zmpctl::app::cmd_sweep_merge(merge_dirs, merge_out);
+    if (*convert) return zmpctl::app::cmd_convert(conv);
     if (*analyze) return zmpctl::app::cmd_analyze(an);
     if (*emulate.cli) return emulate.run();
     if (*view) return zmpctl::app::cmd_view(view_opts);

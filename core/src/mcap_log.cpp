@@ -34,6 +34,7 @@ struct Json {
   // As log.csv prints it ("%.10g"); NaN and infinities, which JSON has not, as null.
   void num(double v) noexcept {
     if (!std::isfinite(v)) return lit("null");
+    if (v == 0.0 && std::signbit(v)) return lit("-0.0");  // "-0" would read back as the integer 0
     if (end - p < 26) return;
     p += std::snprintf(p, 26, "%.10g", v);
   }
@@ -90,7 +91,8 @@ std::string number_map(const char* key, const std::vector<std::string>& names) {
 
 // Foxglove's schemas (foxglove.FrameTransforms, foxglove.SceneUpdate), the parts zmpctl writes.
 const char* kTime = R"({"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}})";
-const char* kVec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+const char* kVec3 =
+    R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
 const char* kQuat =
     R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}})";
 const char* kColor =
@@ -105,22 +107,22 @@ std::string frame_transforms_schema() {
 }
 
 std::string scene_update_schema() {
-  const std::string pose = std::string(R"({"type":"object","properties":{"position":)") + kVec3 +
-                           R"(,"orientation":)" + kQuat + "}}";
-  const std::string sphere = R"({"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + kVec3 +
-                             R"(,"color":)" + kColor + "}}";
-  const std::string line = R"({"type":"object","properties":{"type":{"type":"integer"},"pose":)" + pose +
-                           R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
-                           kVec3 + R"(},"color":)" + kColor +
-                           R"(,"colors":{"type":"array"},"indices":{"type":"array","items":{"type":"integer"}}}})";
+  const std::string pose =
+      std::string(R"({"type":"object","properties":{"position":)") + kVec3 + R"(,"orientation":)" + kQuat + "}}";
+  const std::string sphere =
+      R"({"type":"object","properties":{"pose":)" + pose + R"(,"size":)" + kVec3 + R"(,"color":)" + kColor + "}}";
+  const std::string line =
+      R"({"type":"object","properties":{"type":{"type":"integer"},"pose":)" + pose +
+      R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" +
+      kVec3 + R"(},"color":)" + kColor +
+      R"(,"colors":{"type":"array"},"indices":{"type":"array","items":{"type":"integer"}}}})";
   const std::string empty = R"({"type":"array"})";
-  const std::string entity =
-      std::string(R"({"type":"object","properties":{"timestamp":)") + kTime +
-      R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTime +
-      R"(,"frame_locked":{"type":"boolean"},"metadata":)" + empty + R"(,"arrows":)" + empty + R"(,"cubes":)" + empty +
-      R"(,"spheres":{"type":"array","items":)" + sphere + R"(},"cylinders":)" + empty +
-      R"(,"lines":{"type":"array","items":)" + line + R"(},"triangles":)" + empty + R"(,"texts":)" + empty +
-      R"(,"models":)" + empty + "}}";
+  const std::string entity = std::string(R"({"type":"object","properties":{"timestamp":)") + kTime +
+                             R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + kTime +
+                             R"(,"frame_locked":{"type":"boolean"},"metadata":)" + empty + R"(,"arrows":)" + empty +
+                             R"(,"cubes":)" + empty + R"(,"spheres":{"type":"array","items":)" + sphere +
+                             R"(},"cylinders":)" + empty + R"(,"lines":{"type":"array","items":)" + line +
+                             R"(},"triangles":)" + empty + R"(,"texts":)" + empty + R"(,"models":)" + empty + "}}";
   return R"({"title":"foxglove.SceneUpdate","type":"object","properties":{"deletions":{"type":"array"},"entities":{"type":"array","items":)" +
          entity + "}}}";
 }
@@ -195,8 +197,8 @@ void McapLog::open(const std::string& path) {
   const std::string t = R"("t_s":)" + num;
   const auto joints = joint_names(model_), cells = cell_names(model_);
   ch_joints_ = w.add_channel(w.add_schema("zmpctl.JointStates", kObject + t + "," + number_map("position_rad", joints) +
-                                                                     "," + number_map("velocity_radps", joints) + "," +
-                                                                     number_map("effort_nm", joints) + "}}"),
+                                                                    "," + number_map("velocity_radps", joints) + "," +
+                                                                    number_map("effort_nm", joints) + "}}"),
                              "/joint_states");
   ch_cop_ = w.add_channel(w.add_schema("zmpctl.Cop", kObject + t + R"(,"cop_m":)" + num + R"(,"cop_ref_m":)" + num +
                                                          R"(,"support":{"type":"string"}}})"),
@@ -412,6 +414,9 @@ void McapLog::write_row(const double* row) noexcept {
   first_row_ = false;
 }
 
-void McapLog::finish(const std::string& summary_json) { writer_.finish("summary", {{"json", summary_json}}); }
+void McapLog::finish(const std::string& summary_json) {
+  if (summary_json.empty()) writer_.finish("summary", {});
+  else writer_.finish("summary", {{"json", summary_json}});
+}
 
 }  // namespace zmpctl

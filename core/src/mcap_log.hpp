@@ -40,7 +40,8 @@ class McapLog {
   /// Write the open chunk (false on a write error: error()).
   bool flush() { return writer_.flush_chunk(); }
   std::size_t pending_bytes() const noexcept { return writer_.chunk_bytes_pending(); }
-  /// The summary section, with @p summary_json as the metadata record "summary" (key "json").
+  /// The summary section, with @p summary_json as the metadata record "summary" (key "json";
+  /// none when empty).
   void finish(const std::string& summary_json);
   /// Close after the last chunk, without a summary (the file a killed run leaves).
   void abandon() noexcept { writer_.abandon(); }

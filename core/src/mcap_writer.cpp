@@ -201,8 +201,8 @@ void McapWriter::commit(std::size_t size) noexcept {
 
 bool McapWriter::flush_chunk() {
   if (entries_.empty() || fd_ < 0) return error_.empty();
-  const std::size_t n = ZSTD_compressCCtx(zstd_, compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(),
-                                          kZstdLevel);
+  const std::size_t n =
+      ZSTD_compressCCtx(zstd_, compressed_.data(), compressed_.size(), chunk_.data(), chunk_.size(), kZstdLevel);
   if (ZSTD_isError(n)) {
     if (error_.empty()) error_ = "error writing " + path_ + ": zstd: " + ZSTD_getErrorName(n);
     return false;

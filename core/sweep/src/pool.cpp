@@ -34,6 +34,7 @@ void Pool::start(const RunPoint& run) {
   app::ChildCommand cmd;
   cmd.args = {"run", ctx_.scenario, "--backend", run.backend};
   for (const auto& s : run.set) cmd.args.insert(cmd.args.end(), {"--set", s});
+  if (!ctx_.log_format.empty()) cmd.args.insert(cmd.args.end(), {"--log-format", ctx_.log_format});
   cmd.args.insert(cmd.args.end(), {"--out", dir.string()});
   cmd.stdout_path = dir / "run.log";
   cmd.stderr_path = cmd.stdout_path;

@@ -107,6 +107,7 @@ Sweep::Sweep(const Options& options, fs::path zmpctl) : options_(options) {
                                  : fs::path(options.out);
   ctx_.wall_time_s = spec_.wall_time_s;
   ctx_.keep_runs = options.keep_runs;
+  ctx_.log_format = options.log_format;
   ctx_.metrics = spec_.metrics;
 
   // Every run's scenario is loaded here, before any starts: a key the scenario does not have, a
@@ -158,7 +159,32 @@ Sweep::Sweep(const Options& options, fs::path zmpctl) : options_(options) {
     if (issues.issues().size() > 20) break;  // enough to fix first
   }
   issues.throw_if_any();
-  for (const auto& r : plan_.runs) todo_.push_back(r.index);
+  // A shard's share: the run indices are deterministic (expand.hpp), so i modulo N splits the
+  // same plan the same way on every node.
+  for (const auto& r : plan_.runs)
+    if (options.shard_count == 0 || r.index % options.shard_count == options.shard_index) todo_.push_back(r.index);
+}
+
+void parse_shard(const std::string& text, Options& o) {
+  const auto slash = text.find('/');
+  std::size_t i = 0, n = 0;
+  bool ok = slash != std::string::npos && slash > 0 && slash + 1 < text.size() &&
+            text.find_first_not_of("0123456789/") == std::string::npos &&
+            text.find('/', slash + 1) == std::string::npos;
+  if (ok) {
+    try {
+      i = std::stoul(text.substr(0, slash));
+      n = std::stoul(text.substr(slash + 1));
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok || n == 0 || i >= n)
+    throw ConfigError(ConfigIssue{"--shard", "", "not a shard of a sweep", "i/N with 0 <= i < N, e.g. 0/4",
+                                  "\"" + text + "\"",
+                                  "in a Slurm array (--array=0-(N-1)): --shard $SLURM_ARRAY_TASK_ID/N"});
+  o.shard_index = i;
+  o.shard_count = n;
 }
 
 std::vector<std::string> Sweep::header() const {
@@ -343,6 +369,12 @@ int Sweep::finish(bool interrupted, const std::string& workers) {
                  {"wall_time_s", wall}};
   j["interrupted"] = interrupted;
   j["failures"] = failures;
+  if (options_.shard_count != 0)  // what sweep-merge checks and needs to load the same spec again
+    j["shard"] = {{"index", options_.shard_index},
+                  {"count", options_.shard_count},
+                  {"spec", options_.spec},
+                  {"spec_absolute", fs::absolute(options_.spec).string()},
+                  {"set", options_.set}};
   j["analytic_boundary"] = analytic_boundary(spec_, plan_, csv);  // null unless a grid axis is a cop_balance gain
   {
     std::ofstream o(ctx_.out / "sweep.json");

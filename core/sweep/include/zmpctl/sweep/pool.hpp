@@ -22,6 +22,7 @@ struct RunContext {
   std::filesystem::path out;     ///< the sweep's output directory (runs go to out/runs/<id>)
   double wall_time_s = 600.0;
   bool keep_runs = false;
+  std::string log_format;           ///< "" or "mcap": --log-format of each run (kept runs keep log.mcap)
   std::vector<std::string> joints;  ///< for the metric columns
   std::vector<MetricSpec> metrics;  ///< the spec's extra metrics
 };

@@ -26,7 +26,19 @@ struct Options {
   bool keep_runs = false;
   std::vector<std::string> set;
   std::string executor = "jobs";  ///< how the runs are executed, for sweep.json ("jobs", "mpi")
+  std::string log_format;         ///< --log-format of every run ("" the scenario's; mcap: kept runs have log.mcap)
+  /// --shard i/N: only the runs whose index is i modulo N (0 ≤ i < N); count 0: all of them.
+  std::size_t shard_index = 0, shard_count = 0;
 };
+
+/// Parse "i/N" (0 ≤ i < N) into @p o's shard fields; throws ConfigError naming --shard.
+void parse_shard(const std::string& text, Options& o);
+
+/// `zmpctl sweep-merge DIR... --out OUT`: the shards of one sweep (each `zmpctl sweep --shard i/N`)
+/// merged into OUT's results.csv, sweep.json and report.md, as one unsharded sweep writes them
+/// (sweep.json's executor and wall time aside). A missing, duplicated or foreign shard (another
+/// spec, another N), or a shard whose runs are not all done, is a ConfigError naming it.
+int merge_shards(const std::vector<std::string>& dirs, const std::string& out, std::filesystem::path zmpctl);
 
 /// Quote a CSV cell when it holds a comma, a quote or a line break.
 std::string csv_cell(const std::string& s);
@@ -61,6 +73,7 @@ class Sweep {
   int finish(bool interrupted, const std::string& workers);
 
  private:
+  friend int merge_shards(const std::vector<std::string>&, const std::string&, std::filesystem::path);
   void progress(bool final);
   Options options_;
   Spec spec_;
