@@ -81,8 +81,7 @@ int to_mcap(const fs::path& dir, const fs::path& out) {
   log.open(out.string());
   std::vector<double> row(names.size());
   for (std::size_t r = 0; r < table.rows(); ++r) {
-    for (std::size_t c = 0; c < names.size(); ++c)
-      row[c] = index[c].empty() ? table.values(names[c])[r] : index[c][r];
+    for (std::size_t c = 0; c < names.size(); ++c) row[c] = index[c].empty() ? table.values(names[c])[r] : index[c][r];
     log.write_row(row.data());
   }
   // A finished run's summary; an interrupted one's (complete: false) too, as it says so itself.
@@ -122,7 +121,8 @@ int to_csv(const fs::path& dir, const fs::path& out) {
   const auto& phases = topic("/phase");
   const auto& robot = topic("/robot_frame");
   const std::size_t n = joints.size();
-  if (cop.size() != n || phi.size() != n || com.size() != n || cells.size() != n || (!robot.empty() && robot.size() != n))
+  if (cop.size() != n || phi.size() != n || com.size() != n || cells.size() != n ||
+      (!robot.empty() && robot.size() != n))
     throw user_error(dir / "log.mcap", "channels of unequal length", "one message per row on every channel",
                      std::to_string(n) + " joint states, " + std::to_string(cop.size()) + " CoP messages", "");
   std::vector<std::string> names = LogSchema::names(model);

@@ -86,7 +86,8 @@ bool records(const char* p, const char* end, const std::string& file, State& st,
         } else if (compression == "zstd") {
           std::string raw(static_cast<std::size_t>(size), '\0');
           const std::size_t got = ZSTD_decompress(raw.data(), raw.size(), c.p, static_cast<std::size_t>(clen));
-          if (ZSTD_isError(got) || got != size) throw std::runtime_error(file + ": a chunk that zstd cannot decompress");
+          if (ZSTD_isError(got) || got != size)
+            throw std::runtime_error(file + ": a chunk that zstd cannot decompress");
           records(raw.data(), raw.data() + raw.size(), file, st, true);
         } else {
           throw std::runtime_error(file + ": chunks compressed with \"" + compression +

@@ -16,9 +16,9 @@ struct ReadMessage {
 };
 
 struct ReadFile {
-  std::map<std::string, std::vector<ReadMessage>> by_topic;  ///< messages in file order
+  std::map<std::string, std::vector<ReadMessage>> by_topic;            ///< messages in file order
   std::map<std::string, std::map<std::string, std::string>> metadata;  ///< name → key → value
-  bool complete = false;  ///< the footer was reached
+  bool complete = false;                                               ///< the footer was reached
 };
 
 /// Read @p path. Throws std::runtime_error naming the file and the offset of a malformed record.

@@ -39,7 +39,7 @@ nlohmann::json read_back(const fs::path& dir, bool partial) {
   const int rc = run_argv(argv, &out);
   INFO(out);
   REQUIRE(rc == 0);
-  const auto nl = out.rfind('{');
+  const auto nl = out.rfind("{\"rows\"");
   REQUIRE(nl != std::string::npos);
   return nlohmann::json::parse(out.substr(nl));
 }
@@ -51,11 +51,14 @@ TEST_CASE("log.mcap of a stepping run: every message equals log.csv, and log.csv
   // 7 s of stepping.json: the weight shift and the first lift-off (phase events), 5-link FK.
   const std::string scenario = zmpctl::test::scenario_path("stepping.json");
   std::string out;
-  REQUIRE(run_argv({zmpctl_bin(), "run", scenario, "--set", "run.duration_s=7", "--log-format", "mcap", "--out",
-                    (dir / "mcap").string()},
-                   &out) == 0);
-  REQUIRE(run_argv({zmpctl_bin(), "run", scenario, "--set", "run.duration_s=7", "--out", (dir / "csv").string()},
-                   &out) == 0);
+  // Cut to 7 s the run misses stepping.json's success checks (exit 4): still a whole run.
+  const int rc_mcap = run_argv({zmpctl_bin(), "run", scenario, "--set", "run.duration_s=7", "--log-format", "mcap",
+                                "--out", (dir / "mcap").string()},
+                               &out);
+  REQUIRE((rc_mcap == 0 || rc_mcap == 4));
+  const int rc_csv =
+      run_argv({zmpctl_bin(), "run", scenario, "--set", "run.duration_s=7", "--out", (dir / "csv").string()}, &out);
+  REQUIRE(rc_csv == rc_mcap);
   CHECK_FALSE(fs::exists(dir / "csv" / "log.mcap"));
   // The CSV log is the same bytes with and without the MCAP beside it.
   CHECK(read_text(dir / "mcap" / "log.csv") == read_text(dir / "csv" / "log.csv"));
@@ -65,17 +68,18 @@ TEST_CASE("log.mcap of a stepping run: every message equals log.csv, and log.csv
   CHECK(counts["rows"] == counts["csv_rows"]);
   CHECK(counts["phase_events"].get<int>() >= 2);
   CHECK(counts["indexed"]["chunks"].get<int>() >= 1);
-  // 5 joints (q, qd, tau), cop, cop_ref, phi, com_x, force_total and 4 cells per row.
-  CHECK(counts["values"].get<int>() == counts["rows"].get<int>() * (3 * 5 + 5 + 1 + 4));
+  // 4 joints (two ankles, two hips: q, qd, tau), cop, cop_ref, phi, com_x, force_total, 4 cells per row.
+  CHECK(counts["values"].get<int>() == counts["rows"].get<int>() * (3 * 4 + 5 + 1 + 4));
 
   // convert: log.mcap back to the very bytes of log.csv; log.csv (+ summary.json) to a log.mcap
   // that the independent reader finds equal to it; an existing file is never overwritten (exit 2).
-  REQUIRE(run_argv({zmpctl_bin(), "convert", (dir / "mcap").string(), "--to", "csv", "--out",
-                    (dir / "back.csv").string()},
-                   &out) == 0);
+  REQUIRE(
+      run_argv({zmpctl_bin(), "convert", (dir / "mcap").string(), "--to", "csv", "--out", (dir / "back.csv").string()},
+               &out) == 0);
   CHECK(read_text(dir / "back.csv") == read_text(dir / "mcap" / "log.csv"));
   fs::create_directories(dir / "conv");
-  for (const char* f : {"log.csv", "summary.json", "config.resolved.json"}) fs::copy_file(dir / "csv" / f, dir / "conv" / f);
+  for (const char* f : {"log.csv", "summary.json", "config.resolved.json"})
+    fs::copy_file(dir / "csv" / f, dir / "conv" / f);
   REQUIRE(run_argv({zmpctl_bin(), "convert", (dir / "conv").string(), "--to", "mcap"}, &out) == 0);
   const auto converted = read_back(dir / "conv", false);
   CHECK(converted["rows"] == counts["rows"]);

@@ -3,7 +3,13 @@
 // laws, interpolators, actuator output, recorder and the backend's read/write/advance.
 #include <doctest/doctest.h>
 
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
 #include "test_support.hpp"
+#include "zmpctl/host/recorder.hpp"
+#include "zmpctl/host/run_setup.hpp"
 #include "zmpctl/host/runner.hpp"
 
 using namespace zmpctl;
@@ -70,3 +76,45 @@ TEST_CASE("a control tick allocates nothing: MuJoCo, stepping with real contacts
   CHECK(counter.count() == 0);
 }
 #endif
+
+// The MCAP path (run.log_format mcap, docs/logs.md): the writer thread encodes every row as JSON
+// messages, computes the links' poses, compresses and writes chunks, all in buffers sized before
+// the run. Counted over every thread while ticks append rows and the writer writes chunks (a
+// chunk every 5 ms of wall time here, so that many are written inside the count).
+TEST_CASE("a control tick allocates nothing with log.mcap streaming: the writer thread's MCAP path neither") {
+  LoadOptions o;
+  o.set = {"run.duration_s=8"};
+  const Scenario sc = load_scenario(test::source_path("configs/scenarios/stepping.json").string(), o);
+  Runner runner(sc, test::registry());
+  runner.start();
+  // 5.5 s of 0.1 ms ticks: past the first lift-off (phases, support changes).
+  for (int i = 0; i < 55000; ++i) REQUIRE(runner.tick());
+  const Recorder& from = runner.recorder();
+  REQUIRE(from.rows() > 500);
+  const auto dir = test::temp_dir("alloc-mcap");
+  Recorder rec(from.names(), from.rows());
+  std::vector<std::string> phases;
+  for (const auto& p : sc.phases) phases.push_back(p.name);
+  rec.set_labels(LogSchema::kPhase, phases);
+  rec.set_labels(LogSchema::kSupport, LogSchema::support_labels());
+  rec.allocate();
+  rec.also_mcap(dir / "log.mcap", sc.robot, 0.005);
+  rec.stream_to(dir / "log.csv", 0.001);
+  long n = 0;
+  {
+    const test::AllocationCounter counter;
+    for (std::size_t i = 0; i < from.rows(); ++i) {
+      double* row = rec.next_row();
+      REQUIRE(row != nullptr);
+      std::copy(from.row(i), from.row(i) + from.columns(), row);
+      if (i % 50 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));  // the writer runs
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    n = counter.count();
+  }
+  CHECK(n == 0);
+  CHECK(rec.rows_written() > from.rows() / 2);  // the writer did write while counted
+  rec.close();
+  rec.finish_mcap("{}");
+  CHECK(std::filesystem::file_size(dir / "log.mcap") > 10000);
+}

@@ -64,7 +64,8 @@ int merge_shards(const std::vector<std::string>& dirs, const std::string& out, f
   }
   issues.throw_if_any();
   if (shards.empty())
-    throw ConfigError(ConfigIssue{"sweep-merge", "", "no shards given", "DIR... of `zmpctl sweep --shard i/N`", "", ""});
+    throw ConfigError(
+        ConfigIssue{"sweep-merge", "", "no shards given", "DIR... of `zmpctl sweep --shard i/N`", "", ""});
 
   // One spec, one N: a shard of another sweep (another spec, other --set, another N) is foreign.
   const Shard& first = shards.front();
@@ -88,15 +89,14 @@ int merge_shards(const std::vector<std::string>& dirs, const std::string& out, f
   for (const Shard& s : shards) {
     const auto [it, fresh] = by_index.emplace(s.index, s.dir);
     if (!fresh)
-      issues.add({(fs::path(s.dir) / "sweep.json").string(), "/shard/index", "a duplicated shard",
-                  "each shard once", std::to_string(s.index) + "/" + std::to_string(s.count) + " twice: " + it->second +
-                                         " and " + s.dir,
+      issues.add({(fs::path(s.dir) / "sweep.json").string(), "/shard/index", "a duplicated shard", "each shard once",
+                  std::to_string(s.index) + "/" + std::to_string(s.count) + " twice: " + it->second + " and " + s.dir,
                   "give each shard's folder once"});
   }
   for (std::size_t i = 0; i < first.count; ++i)
     if (!by_index.count(i))
-      issues.add({"sweep-merge", "", "a missing shard", std::to_string(first.count) + " shards (0.." +
-                                                            std::to_string(first.count - 1) + ")",
+      issues.add({"sweep-merge", "", "a missing shard",
+                  std::to_string(first.count) + " shards (0.." + std::to_string(first.count - 1) + ")",
                   "no shard " + std::to_string(i) + "/" + std::to_string(first.count),
                   "run `zmpctl sweep SPEC --shard " + std::to_string(i) + "/" + std::to_string(first.count) +
                       "` and merge its folder too"});
@@ -141,9 +141,8 @@ int merge_shards(const std::vector<std::string>& dirs, const std::string& out, f
       }
       if (index >= sweep.plan().runs.size() || sweep.plan().runs[index].id != cells.at(0) ||
           index % first.count != s.index) {
-        issues.add({csv.string(), "", "a row that is not this shard's run", "runs with index " +
-                                                                                std::to_string(s.index) + " mod " +
-                                                                                std::to_string(first.count),
+        issues.add({csv.string(), "", "a row that is not this shard's run",
+                    "runs with index " + std::to_string(s.index) + " mod " + std::to_string(first.count),
                     cells.at(0) + " (index " + (cells.size() > 1 ? cells[1] : "?") + ")", ""});
         continue;
       }
@@ -167,9 +166,9 @@ int merge_shards(const std::vector<std::string>& dirs, const std::string& out, f
     for (const auto& run : sweep.plan().runs) owed += run.index % first.count == s.index;
     if (mine != owed)
       issues.add({csv.string(), "", "an unfinished shard", std::to_string(owed) + " runs",
-                  std::to_string(mine) + " runs", "finish it with `zmpctl sweep SPEC --shard " +
-                                                      std::to_string(s.index) + "/" + std::to_string(first.count) +
-                                                      " --resume --out " + s.dir + "`"});
+                  std::to_string(mine) + " runs",
+                  "finish it with `zmpctl sweep SPEC --shard " + std::to_string(s.index) + "/" +
+                      std::to_string(first.count) + " --resume --out " + s.dir + "`"});
   }
   issues.throw_if_any();
 
