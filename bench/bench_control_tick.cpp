@@ -3,12 +3,15 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 
 #include "zmpctl/host/actuator.hpp"
 #include "zmpctl/estimator.hpp"
 #include "zmpctl/law.hpp"
 #include "zmpctl/model.hpp"
 #include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/host/recorder.hpp"
+#include "zmpctl/host/run_setup.hpp"
 
 namespace {
 
@@ -17,7 +20,9 @@ const zmpctl::PluginRegistry& registry() {
   return r;
 }
 
-void BM_ControlTick(benchmark::State& st) {
+// The tick, and with log_format (1: csv, 2: csv + mcap) its row appended to a recorder that
+// streams it from its writer thread meanwhile (docs/logs.md), as Runner::tick() does.
+void control_tick(benchmark::State& st, int log_format) {
   using namespace zmpctl;
   const RobotModel model = RobotModel::from_file(ZMPCTL_SOURCE_DIR "/configs/robots/single_link_l010.json");
   const Environment env;
@@ -46,6 +51,15 @@ void BM_ControlTick(benchmark::State& st) {
   law->start(state, torques);
   ActuatorCommand command;
   double t = 0.0;
+  const auto columns = LogSchema::names(model);
+  Recorder rec(columns, 1000000);
+  rec.set_labels(LogSchema::kPhase, {"balance"});
+  rec.set_labels(LogSchema::kSupport, LogSchema::support_labels());
+  rec.allocate();
+  const auto dir = std::filesystem::temp_directory_path() / "zmpctl-bench-log";
+  std::filesystem::create_directories(dir);
+  if (log_format == 2) rec.also_mcap(dir / "log.mcap", model);
+  if (log_format >= 1) rec.stream_to(dir / "log.csv");
   for (auto _ : st) {
     t += 1e-3;
     frame.t_s = t;
@@ -54,9 +68,26 @@ void BM_ControlTick(benchmark::State& st) {
     (void)law->update(state, {}, torques);
     (void)actuator.apply(t, torques, command);
     benchmark::DoNotOptimize(command);
+    if (log_format >= 1) {
+      if (double* row = rec.next_row()) {
+        for (std::size_t c = 0; c < columns.size(); ++c) row[c] = t + static_cast<double>(c);
+        row[LogSchema::kPhase] = 0.0;
+        row[LogSchema::kSupport] = 4.0;
+        row[LogSchema::kCop] = state.cop_m;
+      }
+    }
   }
+  rec.close();
+  rec.finish_mcap("{}");
 }
+void BM_ControlTick(benchmark::State& st) { control_tick(st, 0); }
+void BM_ControlTickLogCsv(benchmark::State& st) { control_tick(st, 1); }
+void BM_ControlTickLogMcap(benchmark::State& st) { control_tick(st, 2); }
+
 BENCHMARK(BM_ControlTick);
+// A recorder of 10^6 rows: as many iterations, so that no row is dropped.
+BENCHMARK(BM_ControlTickLogCsv)->Iterations(1000000);
+BENCHMARK(BM_ControlTickLogMcap)->Iterations(1000000);
 
 }  // namespace
 

@@ -65,14 +65,14 @@ TEST_SUITE("sweep") {
     CHECK_FALSE(b.contains("shard"));
 
     // A missing shard: named with the command that makes it.
-    CHECK(run_command(zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + shard_dirs[1] + " --out " +
-                          (dir / "m2").string(),
-                      &out) == 2);
+    CHECK(run_command(
+              zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + shard_dirs[1] + " --out " + (dir / "m2").string(),
+              &out) == 2);
     CHECK(c_str_contains(out, "missing shard"));
     CHECK(c_str_contains(out, "2/3"));
     // A duplicated one: both folders named.
-    CHECK(run_command(zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + shard_dirs[1] + " " + shard_dirs[1] +
-                          " " + shard_dirs[2] + " --out " + (dir / "m3").string(),
+    CHECK(run_command(zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + shard_dirs[1] + " " + shard_dirs[1] + " " +
+                          shard_dirs[2] + " --out " + (dir / "m3").string(),
                       &out) == 2);
     CHECK(c_str_contains(out, "duplicated shard"));
     CHECK(c_str_contains(out, shard_dirs[1]));
@@ -80,8 +80,8 @@ TEST_SUITE("sweep") {
     const auto other = write_spec(dir, small_spec(12), "other.json").string();
     const auto foreign = (dir / "foreign1").string();
     REQUIRE(run_command(zmpctl_bin() + " sweep " + other + " --jobs 2 --shard 1/3 --out " + foreign, &out) == 0);
-    CHECK(run_command(zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + foreign + " " + shard_dirs[2] +
-                          " --out " + (dir / "m4").string(),
+    CHECK(run_command(zmpctl_bin() + " sweep-merge " + shard_dirs[0] + " " + foreign + " " + shard_dirs[2] + " --out " +
+                          (dir / "m4").string(),
                       &out) == 2);
     CHECK(c_str_contains(out, "another sweep"));
     CHECK(c_str_contains(out, foreign));
