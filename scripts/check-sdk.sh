@@ -30,6 +30,8 @@ grep -q "uPlot" "$work/view-run/view.html" \
 echo "check-sdk: the installed zmpctl view writes a self-contained page"
 for example in examples/*/; do
   name=$(basename "$example")
+  # Plugin projects only (examples/slurm holds a job script, not a plugin).
+  [ -f "$example/CMakeLists.txt" ] || continue
   cp -r "$example" "$work/$name"
   echo "check-sdk: building $name against the installed SDK"
   cmake -S "$work/$name" -B "$work/$name/build" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$work/$name.configure.log"
