@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "zmpctl/host/actuator_chain.hpp"
 #include "zmpctl/host/lockstep_split.hpp"
 
 namespace zmpctl {
@@ -45,6 +46,18 @@ void Backend::load(const RobotModel& model, const Environment& environment) {
     throw std::logic_error(std::string(traits_.name) + ": load() set physics_step_s " + std::to_string(h) +
                            " s; expected a finite step > 0 (a simulator) or 0 (hardware, recorded frames)");
   }
+  // The drives' signal chain runs in the host for a simulated robot only: a real robot's drives
+  // are real. Built here (it allocates its delay line) and checked against the physics step
+  // (throws ConfigError for a delay that is not a whole number of steps).
+  chain_.reset();
+  if (h > 0.0 && model_->has_actuators()) {
+    try {
+      chain_ = std::make_unique<ActuatorChain>(*model_, h, "the robot file of \"" + model_->name() + "\"");
+    } catch (...) {
+      model_.reset();
+      throw;
+    }
+  }
   stage_ = BackendStage::loaded;
 }
 
@@ -62,14 +75,20 @@ void Backend::reset(const InitialState& initial) {
                                 " out of range (the robot has " + std::to_string(m.links().size()) + " links)");
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     if (!std::isfinite(initial.theta_rad[j]) || !std::isfinite(initial.theta_dot_radps[j]))
-      throw std::invalid_argument(who + "initial angle or rate of joint \"" + m.joints()[j].name +
-                                  "\" is not finite");
+      throw std::invalid_argument(who + "initial angle or rate of joint \"" + m.joints()[j].name + "\" is not finite");
   stage_ = BackendStage::loaded;  // not ready until the engine has placed the robot
   fault_ = Status::ok;
   fault_message_[0] = '\0';
   applied_recorded_ = false;
   tau_cmd_nm_.fill(0.0);
   do_reset(initial);
+  if (chain_) {
+    chain_->reset();
+    if (!do_joint_rates(rate_radps_))
+      throw std::logic_error(std::string(traits_.name) +
+                             ": the robot has actuators, and this backend gives no joint rates for the actuator "
+                             "chain (do_joint_rates)");
+  }
   stage_ = BackendStage::ready;
 }
 
@@ -112,7 +131,15 @@ Status Backend::advance(double dt_s) noexcept {
   if (dt_s == 0.0) return Status::ok;
   const LockstepSplit split = lockstep_split(dt_s, physics_step_s_);
   for (std::uint64_t i = 0; i < split.n; ++i) {
-    do_apply_torques(tau_cmd_nm_);
+    if (chain_) {
+      // The torque each drive delivers during this step (delay, lag, D/A, limits: model.hpp
+      // Actuator), from the command held since the last write and the joint rates now.
+      if (!do_joint_rates(rate_radps_)) return latch_fault(Status::engine_error, nullptr);
+      chain_->step(tau_cmd_nm_, rate_radps_, tau_step_nm_);
+      do_apply_torques(tau_step_nm_);
+    } else {
+      do_apply_torques(tau_cmd_nm_);
+    }
     const Status s = do_step(split.step_s);
     if (s != Status::ok) return latch_fault(s, nullptr);  // kept if the engine latched with its message
   }

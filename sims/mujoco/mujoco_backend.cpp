@@ -367,6 +367,13 @@ Status MujocoBackend::do_write(const ActuatorCommand& command, const ContactRequ
   return Status::ok;
 }
 
+bool MujocoBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
+  if (!d_) return false;
+  const auto& joints = model().joints();
+  for (std::size_t j = 0; j < joints.size(); ++j) rate_radps[j] = joints[j].angle_sign * d_->qvel[dof_adr_[j]];
+  return true;
+}
+
 bool MujocoBackend::do_ground_truth(LinkPoses& poses) const noexcept {
   if (!d_) return false;
   const RobotModel& m = model();

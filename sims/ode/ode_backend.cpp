@@ -378,6 +378,17 @@ Status OdeBackend::do_write(const ActuatorCommand& command, const ContactRequest
   return Status::ok;
 }
 
+bool OdeBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
+  try {
+    const auto& joints = model().joints();
+    for (std::size_t j = 0; j < joints.size(); ++j)
+      rate_radps[j] = joints[j].angle_sign * dJointGetHingeAngleRate(hinges_[j]);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
 bool OdeBackend::do_ground_truth(LinkPoses& poses) const noexcept {
   try {
     for (std::size_t i = 0; i < model().links().size(); ++i) poses[i] = body_pose(i);

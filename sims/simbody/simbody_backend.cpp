@@ -125,6 +125,17 @@ Status SimbodyBackend::do_write(const ActuatorCommand& command, const ContactReq
   return Status::ok;
 }
 
+bool SimbodyBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
+  if (!engine_) return false;
+  try {  // u(j) may throw a SimTK exception
+    const auto& joints = model().joints();
+    for (std::size_t j = 0; j < joints.size(); ++j) rate_radps[j] = joints[j].angle_sign * engine_->u(j);
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
 bool SimbodyBackend::do_ground_truth(LinkPoses& poses) const noexcept {
   if (!engine_) return false;
   try {

@@ -28,6 +28,7 @@ class SimbodyBackend final : public Backend {
   Status do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept override;
   void do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept override;
   Status do_step(double h_s) noexcept override;
+  bool do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept override;
   bool do_ground_truth(LinkPoses& poses) const noexcept override;
   BackendInfo do_describe() const override;
 

@@ -94,6 +94,11 @@ class FakeBackend final : public Backend {
     return Status::ok;
   }
 
+  bool do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept override {
+    rate_radps.fill(0.0);  // it stands rigidly
+    return true;
+  }
+
   BackendInfo do_describe() const override {
     BackendInfo info;
     info.name = "fake";

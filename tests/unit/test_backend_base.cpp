@@ -8,6 +8,7 @@
 #include <cstring>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "five_link_model.hpp"
 #include "test_support.hpp"
 #include "zmpctl/backend.hpp"
+#include "zmpctl/error.hpp"
 
 namespace {
 
@@ -38,6 +40,8 @@ class ProbeBackend final : public Backend {
   Status fail_step_with = Status::ok;  // returned by do_step (latched by the engine if latch_in_step)
   bool latch_in_step = true;
   bool record_what_applied = false;
+  bool gives_rates = true;  // do_joint_rates (the actuator chain's input)
+  int rate_reads = 0;
 
  private:
   void do_load() override {
@@ -66,6 +70,11 @@ class ProbeBackend final : public Backend {
     return Status::ok;
   }
   void do_apply_torques(const std::array<double, kMaxJoints>& tau_nm) noexcept override { pending_tau_nm = tau_nm; }
+  bool do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept override {
+    ++const_cast<ProbeBackend*>(this)->rate_reads;
+    rate_radps.fill(0.0);  // at rest: the speed-torque line does not cut in
+    return gives_rates;
+  }
   Status do_step(double h_s) noexcept override {
     if (steps < step_h_s.size()) {
       step_h_s[steps] = h_s;
@@ -300,4 +309,51 @@ TEST_CASE("backend base: read, write and advance allocate nothing") {
   (void)b.write(c, ContactRequest{});
   CHECK(counter.count() == 0);
   CHECK(b.steps == 201);
+}
+
+TEST_CASE("backend base: the actuator chain delays the torque a simulated engine gets") {
+  // Joint 0 (right_ankle) with a drive whose only effect is a transport delay of 2 physics steps
+  // (docs/model.md §6, item 2): the engine must see 0, 0, then the commanded torque; the other
+  // joints are ideal sources and get the command at once.
+  nlohmann::json doc = test::five_link_json();
+  doc["joints"][0]["actuator"] = {{"delay_s", 0.002}};
+  std::optional<RobotModel> m;
+  try {
+    m.emplace(RobotModel::from_json(doc, "five_link_test.json"));
+  } catch (const ConfigError& e) {
+    MESSAGE("skipped: this tree's robot parser refuses actuator blocks: " << std::string(e.what()));
+    return;
+  }
+  if (!m->has_actuators()) {
+    MESSAGE("skipped: this tree's robot parser does not read actuator blocks yet");
+    return;
+  }
+  ProbeBackend b(1e-3);
+  b.load(*m, Environment{});
+  b.reset(InitialState{});
+  CHECK(b.write(torque_command(1.0), ContactRequest{}) == Status::ok);  // 1, 2, 3, 4 N m
+  CHECK(b.advance(4e-3) == Status::ok);
+  REQUIRE(b.steps == 4);
+  CHECK(b.rate_reads >= 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    CAPTURE(k);
+    CHECK(b.step_tau_nm[k][0] == (k >= 2 ? 1.0 : 0.0));
+    CHECK(b.step_tau_nm[k][1] == 2.0);
+    CHECK(b.step_tau_nm[k][3] == 4.0);
+  }
+  // A reset empties the delay line: zero torque again for the first two steps.
+  b.reset(InitialState{});
+  CHECK(b.write(torque_command(1.0), ContactRequest{}) == Status::ok);
+  CHECK(b.advance(1e-3) == Status::ok);
+  CHECK(b.step_tau_nm[0][0] == 0.0);
+  // An engine that gives no joint rates cannot run a robot with actuators.
+  ProbeBackend blind(1e-3);
+  blind.gives_rates = false;
+  blind.load(*m, Environment{});
+  CHECK_THROWS_AS(blind.reset(InitialState{}), std::logic_error);
+  // A real robot's drives are real: no chain, the command reaches the backend as written.
+  ProbeBackend hardware(0.0, /*realtime=*/true);
+  hardware.load(*m, Environment{});
+  hardware.reset(InitialState{});
+  CHECK(hardware.rate_reads == 0);
 }

@@ -10,6 +10,7 @@
 /// protected do_* hooks (docs/sdk.md, "Writing a backend").
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -99,6 +100,8 @@ constexpr const char* to_string(BackendStage s) noexcept {
   return "?";
 }
 
+class ActuatorChain;  // the host's actuator signal chain (host/actuator_chain.hpp, libzmpctl_core)
+
 /// What a backend declares about itself when it is constructed (before load()).
 struct BackendTraits {
   const char* name = "";  ///< plugin name, for messages ("ode")
@@ -136,8 +139,9 @@ class Backend {
   /// Status::not_finite. Status::not_configured before reset(); the latched fault if any.
   Status write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept;
   /// Advance by @p dt_s: a simulator in ceil(dt/h) equal physics steps h (normally dt == h),
-  /// each with the joint torques of the last write (through the actuator chain when the model
-  /// has actuators); a backend without a physics step once. Status::not_configured before
+  /// each with the joint torques of the last write, passed through the host's actuator chain
+  /// when the model has actuators (RobotModel::has_actuators()); a backend without a physics
+  /// step once. Status::not_configured before
   /// reset() or for a negative or non-finite dt, the latched fault if any (a simulator then does
   /// not step). No allocation, no throw.
   Status advance(double dt_s) noexcept;
@@ -206,6 +210,13 @@ class Backend {
   /// (latch_fault) and return it. May assume do_reset succeeded and, for a simulator, no fault
   /// is latched.
   virtual Status do_step(double h_s) noexcept = 0;
+  /// The joints' rates θ' now (paper convention, rad/s), which the actuator chain's
+  /// speed–torque line needs before each physics step; false if the engine cannot give them
+  /// (the default): then a model with actuators is refused at reset. May assume do_reset ran.
+  virtual bool do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
+    (void)rate_radps;
+    return false;
+  }
   /// Link poses in the ground frame; may assume do_reset succeeded and no engine_error.
   virtual bool do_ground_truth(LinkPoses& poses) const noexcept {
     (void)poses;
@@ -225,7 +236,11 @@ class Backend {
   std::array<char, 512> fault_message_{};
   bool applied_recorded_ = false;
   ActuatorCommand applied_{};
-  std::array<double, kMaxJoints> tau_cmd_nm_{};  // the last write's torques, as the engine gets them
+  std::array<double, kMaxJoints> tau_cmd_nm_{};  // the last write's torques (0 outside torque mode)
+  // Simulated backends of a model with actuators only (null otherwise: torques pass untouched).
+  std::unique_ptr<ActuatorChain> chain_;
+  std::array<double, kMaxJoints> rate_radps_{};   // the engine's joint rates before a step
+  std::array<double, kMaxJoints> tau_step_nm_{};  // the chain's output for that step
 };
 
 }  // namespace zmpctl
