@@ -119,10 +119,10 @@ TEST_CASE("conformance: actuator viscous friction: amplitude decays as exp(-b t 
     rig.reset(zc::initial(0.05, {0.0, 1.0}));
     const double i_total = kLight.pivot_inertia() + n * n * j_r;
     const double sigma = b / (2.0 * i_total);  // 0.3 1/s
-    // Peaks of θ over 6 s, then a least-squares line through (t, ln peak).
+    // Peaks of θ over 9 s (the period is 1.295 s: 6 peaks), then a least-squares line through (t, ln peak).
     std::vector<double> tp, lp;
     double prev2 = rig.frame.theta_rad[0], prev1 = prev2, t1 = 0.0;
-    const auto steps = static_cast<long>(6.0 / rig.h);
+    const auto steps = static_cast<long>(9.0 / rig.h);
     for (long i = 0; i < steps; ++i) {
       rig.step_ok(0.0);
       const double th = rig.frame.theta_rad[0];
