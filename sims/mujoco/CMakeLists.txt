@@ -8,6 +8,7 @@ endif()
 zmpctl_add_plugin(mujoco KIND backend
   SOURCES
     mujoco_backend.cpp
+    mujoco_drives.cpp
     mujoco_guard.cpp
     mujoco_mjcf.cpp
     mujoco_params.cpp

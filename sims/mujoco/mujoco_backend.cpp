@@ -66,6 +66,9 @@ void MujocoBackend::load(const RobotModel& model, const Environment& environment
   try {
     compile();
     place(reference);
+  } catch (const ConfigError&) {  // a drive MuJoCo cannot honour (mujoco_drives.hpp): the user's to fix
+    free_engine();
+    throw;
   } catch (const std::exception& e) {
     free_engine();
     throw std::runtime_error(std::string("mujoco: building the model failed: ") + e.what());
@@ -110,6 +113,7 @@ void MujocoBackend::compile() {
     geom_cell_[static_cast<std::size_t>(cell_geom_[c])] = static_cast<int>(c);
   }
   for (std::size_t f = 0; f < m.feet().size(); ++f) weld_eq_[f] = find(m_, mjOBJ_EQUALITY, weld_name(f));
+  drives_.bind(m_, m, params_, qpos_adr_, dof_adr_);
 }
 
 Pose2 MujocoBackend::root_pose() const noexcept {
@@ -150,6 +154,7 @@ void MujocoBackend::place(const InitialState& initial) {
   d_->qvel[root_dof_ + 2] = rates[root].omega_radps;
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     d_->qvel[dof_adr_[j]] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
+  drives_.place(m_, d_);  // rotors with their links, stick/slip state
   // Contacts of every cell on, every weld off (a previous run may have left them switched).
   for (std::size_t c = 0; c < m.load_cells().size(); ++c) m_->geom_conaffinity[cell_geom_[c]] = 1;
   for (std::size_t f = 0; f < m.feet().size(); ++f) m_->eq_active[weld_eq_[f]] = 0;
@@ -309,7 +314,9 @@ void MujocoBackend::latch(Status s, const char* message) noexcept {
 
 Status MujocoBackend::step_once(double t_before_s) noexcept {
   const RobotModel& m = *model_;
-  for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
+  if (drives_.active()) drives_.apply(d_, hinge_torque_nm_);
+  else
+    for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
   const double engine_time_before = d_->time;
   if (!guarded([this] { mj_step(m_, d_); })) {
     char msg[640];
@@ -356,6 +363,7 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
   for (std::size_t c = 0; c < m.load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c]))
       return latch(Status::not_finite, "mujoco: a cell force is not finite"), fault_;
+  if (drives_.active()) drives_.after_step(m_, d_);
   return Status::ok;
 }
 
@@ -375,8 +383,8 @@ Status MujocoBackend::advance(double dt_s) noexcept {
 Status MujocoBackend::read(SensorFrame& frame) noexcept {
   if (!ready_) return Status::not_configured;
   return fill_sim_frame(
-      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[qpos_adr_[j]]; },
-      [this](std::size_t j) { return d_->qvel[dof_adr_[j]]; }, cell_force_n_, frame);
+      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[drives_.encoder_qpos(j)]; },
+      [this](std::size_t j) { return d_->qvel[drives_.encoder_dof(j)]; }, cell_force_n_, frame);
 }
 
 Status MujocoBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
@@ -415,6 +423,8 @@ BackendInfo MujocoBackend::describe() const {
     if (w > 0)
       info.warnings.push_back(std::to_string(w) +
                               " MuJoCo warnings since the last reset; last: " + guard_state().warning);
+    if (drives_.active())
+      info.counters.emplace_back("mujoco.stiction_breakaways", static_cast<std::uint64_t>(drives_.breakaways()));
     if (d_->warning[mjWARN_INERTIA].number > 0)
       info.warnings.push_back(std::to_string(d_->warning[mjWARN_INERTIA].number) +
                               " steps with a (near) singular inertia matrix");

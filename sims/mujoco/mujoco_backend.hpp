@@ -7,6 +7,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 
+#include "mujoco_drives.hpp"
 #include "mujoco_params.hpp"
 #include "zmpctl/backend.hpp"
 
@@ -61,6 +62,7 @@ class MujocoBackend final : public Backend {
   int ground_geom_ = 0;
   std::array<int, 64> geom_cell_{};  // geom id -> cell index or -1 (sized at compile)
 
+  MujocoDrives drives_;  // the mechanics of the joints' actuator blocks (mujoco_drives.hpp)
   std::array<double, kMaxJoints> hinge_torque_nm_{};
   std::array<double, kMaxCells> cell_force_n_{};
   std::array<bool, kMaxFeet> welded_{};

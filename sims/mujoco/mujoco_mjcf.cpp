@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <vector>
 
+#include "mujoco_drives.hpp"
+
 namespace zmpctl::mujoco {
 
 namespace {
@@ -18,6 +20,18 @@ std::string vec3(double x, double y, double z) { return num(x) + " " + num(y) + 
 std::string soft(const SoftConstraint& s) {
   return " solref=\"" + num(s.time_constant_s) + " " + num(s.damping_ratio) + "\" solimp=\"" + num(s.impedance_min) +
          " " + num(s.impedance_max) + " " + num(s.impedance_width_m) + " 0.5 2\"";
+}
+
+/// The drive's mechanics on a hinge (README "Drives"): the reflected rotor inertia as armature
+/// (kinetic energy N² J_r q'² / 2 on the hinge's coordinate), the viscous friction as joint
+/// damping (MuJoCo's Euler integrates it implicitly) and the breakaway / Coulomb bound as friction
+/// loss with the stiffest solver parameters MuJoCo admits (the bound is switched per step,
+/// mujoco_drives.cpp). Written on the link's hinge when rigid, on the rotor's when compliant.
+std::string drive_attributes(const Actuator& a, const MujocoParams& p) {
+  const FrictionLossSoftness s = friction_loss_softness(p);
+  return " armature=\"" + num(a.reflected_inertia_kgm2()) + "\" damping=\"" + num(a.viscous_nms_per_rad) +
+         "\" frictionloss=\"" + num(breakaway_nm(a)) + "\" solreffriction=\"" + num(s.time_constant_s) +
+         " 1\" solimpfriction=\"" + num(s.impedance) + " " + num(s.impedance) + " 0.001 0.5 2\"";
 }
 
 struct Writer {
@@ -41,8 +55,10 @@ struct Writer {
       out += pad + "  <joint name=\"" + kRootHinge + "\" type=\"hinge\" axis=\"0 0 1\" pos=\"0 0 0\"/>\n";
     } else {
       const Vec2 a = m.joints()[joint].anchor_m - l.com_m;
+      const Joint& jt = m.joints()[joint];
+      const bool rigid_drive = jt.has_actuator && !jt.actuator.compliant();
       out += pad + "  <joint name=\"" + joint_name(joint) + "\" type=\"hinge\" axis=\"0 0 1\" pos=\"" +
-             vec3(a.x, a.y, 0.0) + "\"/>\n";
+             vec3(a.x, a.y, 0.0) + "\"" + (rigid_drive ? drive_attributes(jt.actuator, p) : std::string()) + "/>\n";
     }
     const double r = p.contact_sphere_radius_m;
     for (std::size_t c = 0; c < m.load_cells().size(); ++c) {
@@ -55,6 +71,22 @@ struct Writer {
       out += pad + "  <geom name=\"" + cell_geom_name(c) + "\" type=\"sphere\" size=\"" + num(r) + "\" pos=\"" +
              vec3(at.x, at.y, 0.0) + "\" contype=\"0\" conaffinity=\"1\" condim=\"3\" friction=\"" + num(env.friction) +
              " 0 0\"" + soft(p.contact) + " mass=\"0\"/>\n";
+    }
+    for (const std::size_t j : children[link]) {
+      const Joint& jt = m.joints()[j];
+      if (!jt.has_actuator || !jt.actuator.compliant()) continue;
+      // The rotor of a compliant drive (model.hpp item 7): a hinge of its own on this (the parent)
+      // link at the joint's anchor, carrying the drive's mechanics; its body is a placeholder of
+      // kRotorBodyMass_kg (MuJoCo refuses a moving body below mjMINVAL), so the rotor's inertia is
+      // exactly the armature N² J_r, as for a rigid drive.
+      const Vec2 at = jt.anchor_m - l.com_m;
+      const std::string tiny = num(kRotorBodyMass_kg);
+      out += pad + "  <body name=\"" + rotor_name(j) + "\" pos=\"" + vec3(at.x, at.y, 0.0) + "\">\n";
+      out += pad + "    <inertial pos=\"0 0 0\" mass=\"" + tiny + "\" diaginertia=\"" + tiny + " " + tiny + " " + tiny +
+             "\"/>\n";
+      out += pad + "    <joint name=\"" + rotor_name(j) + "\" type=\"hinge\" axis=\"0 0 1\" pos=\"0 0 0\"" +
+             drive_attributes(jt.actuator, p) + "/>\n";
+      out += pad + "  </body>\n";
     }
     for (const std::size_t j : children[link]) body(m.joints()[j].child, l.com_m, j, depth + 1);
     out += pad + "</body>\n";
@@ -78,12 +110,12 @@ std::string make_mjcf(const RobotModel& model, const Environment& environment, c
        "\" integrator=\"" + integrator + "\" iterations=\"" + std::to_string(params.solver_iterations) +
        "\" tolerance=\"" + num(params.solver_tolerance) + "\" impratio=\"" + num(params.impratio) + "\" cone=\"" +
        (params.elliptic_cone ? "elliptic" : "pyramidal") + "\" jacobian=\"dense\">\n";
-  // No joint limits, no damping, no armature: the robot model has none. Warm starts stay on
+  // No joint limits; damping, armature and friction loss only on the hinges of drives. Warm starts stay on
   // (deterministic: they depend only on the previous step).
   o += "    <flag energy=\"disable\"/>\n";
   o += "  </option>\n";
   o += "  <size nconmax=\"" + std::to_string(4 * model.load_cells().size() + 8) + "\" njmax=\"" +
-       std::to_string(12 * model.load_cells().size() + 6 * model.feet().size() + 32) + "\"/>\n";
+       std::to_string(12 * model.load_cells().size() + 6 * model.feet().size() + 32 + friction_rows(model)) + "\"/>\n";
   o += "  <worldbody>\n";
   // Ground plane y = 0 with normal +y; contype 1, conaffinity 0 (touched by the cells only).
   o += std::string("    <geom name=\"") + kGroundGeom +

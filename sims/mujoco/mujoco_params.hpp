@@ -45,7 +45,8 @@ struct MujocoParams {
 MujocoParams parse_params(const nlohmann::json& params);
 
 /// Capabilities (descriptor and describe() read this one constant).
-inline constexpr const char* kCapabilities = R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])";
+inline constexpr const char* kCapabilities =
+    R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "actuators"])";
 
 /// Draft-07 JSON Schema of the parameters (additionalProperties false at every level).
 extern const char* const kParamsSchema;
