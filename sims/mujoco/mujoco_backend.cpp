@@ -303,8 +303,7 @@ void MujocoBackend::do_apply_torques(const std::array<double, kMaxJoints>& tau_n
 
 Status MujocoBackend::step_once(double t_before_s) noexcept {
   const RobotModel& m = model();
-  if (drives_.active())
-    drives_.apply(d_, hinge_torque_nm_);
+  if (drives_.active()) drives_.apply(d_, hinge_torque_nm_);
   else
     for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
   const double engine_time_before = d_->time;
