@@ -377,8 +377,11 @@ Status MujocoBackend::do_write(const ActuatorCommand& command, const ContactRequ
 
 bool MujocoBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
   if (!d_) return false;
+  // The motor's speed in joint units (the rotor's hinge when compliant, else the link's): the
+  // speed-torque line of the drive is the motor's.
   const auto& joints = model().joints();
-  for (std::size_t j = 0; j < joints.size(); ++j) rate_radps[j] = joints[j].angle_sign * d_->qvel[dof_adr_[j]];
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    rate_radps[j] = joints[j].angle_sign * d_->qvel[drives_.encoder_dof(j)];
   return true;
 }
 
