@@ -68,6 +68,9 @@ void MujocoBackend::do_load() {
   try {
     compile();
     place(reference);
+  } catch (const ConfigError&) {  // a drive MuJoCo cannot honour (mujoco_drives.hpp): the user's to fix
+    free_engine();
+    throw;
   } catch (const std::exception& e) {
     free_engine();
     throw std::runtime_error(std::string("mujoco: building the model failed: ") + e.what());
@@ -112,6 +115,7 @@ void MujocoBackend::compile() {
     geom_cell_[static_cast<std::size_t>(cell_geom_[c])] = static_cast<int>(c);
   }
   for (std::size_t f = 0; f < m.feet().size(); ++f) weld_eq_[f] = find(m_, mjOBJ_EQUALITY, weld_name(f));
+  drives_.bind(m_, m, params_, qpos_adr_, dof_adr_);
 }
 
 Pose2 MujocoBackend::root_pose() const noexcept {
@@ -152,6 +156,7 @@ void MujocoBackend::place(const InitialState& initial) {
   d_->qvel[root_dof_ + 2] = rates[root].omega_radps;
   for (std::size_t j = 0; j < m.joints().size(); ++j)
     d_->qvel[dof_adr_[j]] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
+  drives_.place(m_, d_);  // rotors with their links, stick/slip state
   // Contacts of every cell on, every weld off (a previous run may have left them switched).
   for (std::size_t c = 0; c < m.load_cells().size(); ++c) m_->geom_conaffinity[cell_geom_[c]] = 1;
   for (std::size_t f = 0; f < m.feet().size(); ++f) m_->eq_active[weld_eq_[f]] = 0;
@@ -298,7 +303,9 @@ void MujocoBackend::do_apply_torques(const std::array<double, kMaxJoints>& tau_n
 
 Status MujocoBackend::step_once(double t_before_s) noexcept {
   const RobotModel& m = model();
-  for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
+  if (drives_.active()) drives_.apply(d_, hinge_torque_nm_);
+  else
+    for (std::size_t j = 0; j < m.joints().size(); ++j) d_->qfrc_applied[dof_adr_[j]] = hinge_torque_nm_[j];
   const double engine_time_before = d_->time;
   if (!guarded([this] { mj_step(m_, d_); })) {
     char msg[640];
@@ -341,6 +348,7 @@ Status MujocoBackend::step_once(double t_before_s) noexcept {
   }
   for (std::size_t c = 0; c < m.load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c])) return latch_fault(Status::not_finite, "mujoco: a cell force is not finite");
+  if (drives_.active()) drives_.after_step(m_, d_);
   return Status::ok;
 }
 
@@ -354,8 +362,8 @@ Status MujocoBackend::do_step(double h_s) noexcept {
 
 Status MujocoBackend::do_read(SensorFrame& frame) noexcept {
   return fill_sim_frame(
-      model(), t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[qpos_adr_[j]]; },
-      [this](std::size_t j) { return d_->qvel[dof_adr_[j]]; }, cell_force_n_, frame);
+      model(), t_s_, ++sequence_, [this](std::size_t j) { return d_->qpos[drives_.encoder_qpos(j)]; },
+      [this](std::size_t j) { return d_->qvel[drives_.encoder_dof(j)]; }, cell_force_n_, frame);
 }
 
 Status MujocoBackend::do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
@@ -369,8 +377,11 @@ Status MujocoBackend::do_write(const ActuatorCommand& command, const ContactRequ
 
 bool MujocoBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
   if (!d_) return false;
+  // The motor's speed in joint units (the rotor's hinge when compliant, else the link's): the
+  // speed-torque line of the drive is the motor's.
   const auto& joints = model().joints();
-  for (std::size_t j = 0; j < joints.size(); ++j) rate_radps[j] = joints[j].angle_sign * d_->qvel[dof_adr_[j]];
+  for (std::size_t j = 0; j < joints.size(); ++j)
+    rate_radps[j] = joints[j].angle_sign * d_->qvel[drives_.encoder_dof(j)];
   return true;
 }
 
@@ -399,6 +410,8 @@ BackendInfo MujocoBackend::do_describe() const {
     if (w > 0)
       info.warnings.push_back(std::to_string(w) +
                               " MuJoCo warnings since the last reset; last: " + guard_state().warning);
+    if (drives_.active())
+      info.counters.emplace_back("mujoco.stiction_breakaways", static_cast<std::uint64_t>(drives_.breakaways()));
     if (d_->warning[mjWARN_INERTIA].number > 0)
       info.warnings.push_back(std::to_string(d_->warning[mjWARN_INERTIA].number) +
                               " steps with a (near) singular inertia matrix");
