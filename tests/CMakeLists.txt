@@ -108,6 +108,7 @@ endif()
 find_program(ZMPCTL_CHROMIUM chromium)
 if(ZMPCTL_CHROMIUM)
   zmpctl_test_suite(zmpctl-browser-tests browser)
+  add_dependencies(zmpctl-browser-tests zmpctl_fake_backend)  # the agreement map's crashing backend
   zmpctl_discover_tests(zmpctl-browser-tests LABEL browser ENVIRONMENT ${ZMPCTL_TEST_ENV} "ZMPCTL_CHROMIUM=${ZMPCTL_CHROMIUM}")
 else()
   set(reason "browser: skipped: chromium not found (scripts/install-deps.sh installs it)")

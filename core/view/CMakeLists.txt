@@ -2,8 +2,8 @@
 # the self-contained HTML page). A tool, like core/compare: only the command line and the tests link it.
 #
 # The page inlines uPlot (npm, pinned by web/package-lock.json, installed by scripts/install-deps.sh
-# with `npm ci` in web/) and the project's own web/viewer.js, web/sweep.js (the sweep page) and
-# web/viewer.css. All of them are
+# with `npm ci` in web/) and the project's own web/viewer.js, web/sweep.js (the sweep page),
+# web/axes.js (the charts' y axes) and web/viewer.css. All of them are
 # embedded into the library at build time (cmake/ZmpctlEmbedFiles.cmake), so the installed zmpctl
 # carries them with no share files to find.
 set(ZMPCTL_VIEW_WEB ${CMAKE_CURRENT_SOURCE_DIR}/web)
@@ -30,16 +30,16 @@ else()
 endif()
 
 set(assets_cpp ${CMAKE_CURRENT_BINARY_DIR}/view_assets.cpp)
-set(asset_names uplot_js uplot_css viewer_js viewer_css sweep_js)
+set(asset_names uplot_js uplot_css viewer_js viewer_css sweep_js axes_js)
 set(asset_files ${uplot_js} ${uplot_css} ${ZMPCTL_VIEW_WEB}/viewer.js ${ZMPCTL_VIEW_WEB}/viewer.css
-                ${ZMPCTL_VIEW_WEB}/sweep.js)
+                ${ZMPCTL_VIEW_WEB}/sweep.js ${ZMPCTL_VIEW_WEB}/axes.js)
 string(REPLACE ";" "|" asset_names_arg "${asset_names}")  # a ';' would split the command's arguments
 string(REPLACE ";" "|" asset_files_arg "${asset_files}")
 add_custom_command(OUTPUT ${assets_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUT=${assets_cpp} -DNAMES=${asset_names_arg} -DFILES=${asset_files_arg}
           -P ${PROJECT_SOURCE_DIR}/cmake/ZmpctlEmbedFiles.cmake
   DEPENDS ${asset_files} ${PROJECT_SOURCE_DIR}/cmake/ZmpctlEmbedFiles.cmake
-  COMMENT "Embedding the viewer's web assets (uPlot, viewer.js, viewer.css, sweep.js)" VERBATIM)
+  COMMENT "Embedding the viewer's web assets (uPlot, viewer.js, viewer.css, sweep.js, axes.js)" VERBATIM)
 
 file(GLOB ZMPCTL_VIEW_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(zmpctl_view STATIC ${ZMPCTL_VIEW_SOURCES} ${assets_cpp})

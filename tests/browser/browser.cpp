@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "test_support.hpp"
 
 namespace zmpctl::test::browser {
@@ -92,6 +94,20 @@ void screenshot(const fs::path& page, const std::string& fragment, const fs::pat
   const int rc = run_command(cmd, &output);
   if (rc != 0 || !fs::exists(png))
     throw std::runtime_error("chromium --screenshot failed (exit " + std::to_string(rc) + ")");
+}
+
+int run_in(const fs::path& cwd, const std::vector<std::string>& argv, std::string* output) {
+  std::string cmd = "cd " + quote(cwd.string()) + " &&";
+  for (const auto& a : argv) cmd += " " + quote(a);
+  return run_command(cmd, output);
+}
+
+std::vector<std::string> y_tick_labels(const Element& chart) {
+  const nlohmann::json ticks = nlohmann::json::parse(chart.at("data-y-ticks"));
+  if (!ticks.is_array()) throw std::runtime_error("data-y-ticks is not an array: " + chart.at("data-y-ticks"));
+  std::vector<std::string> out;
+  for (const auto& t : ticks) out.push_back(t.get<std::string>());
+  return out;
 }
 
 const std::string& Element::at(const std::string& a) const {

@@ -17,6 +17,11 @@ std::string dump_dom(const std::filesystem::path& page, const std::string& fragm
 void screenshot(const std::filesystem::path& page, const std::string& fragment, const std::filesystem::path& png,
                 int width, int height);
 
+/// Run @p argv (argv[0] a path) in the directory @p cwd (through the shell, every word quoted), its
+/// stdout and stderr to @p output; returns its exit code. For the paths a page shows, which are
+/// relative to where zmpctl ran.
+int run_in(const std::filesystem::path& cwd, const std::vector<std::string>& argv, std::string* output);
+
 /// One element of serialized HTML: its tag and attributes (entities decoded), and where it starts.
 struct Element {
   std::string tag;
@@ -28,6 +33,9 @@ struct Element {
 };
 /// Every start tag <@p tag ...> in @p html (in document order).
 std::vector<Element> elements(const std::string& html, const std::string& tag);
+/// The labels uPlot drew on a chart's y axis, as the chart's holder states them (data-y-ticks, a JSON
+/// array; web/axes.js). Throws when the attribute is missing or not an array of strings.
+std::vector<std::string> y_tick_labels(const Element& chart);
 /// The text between <@p tag id="@p id"...> and its end tag, entities decoded ("" if absent).
 std::string element_text(const std::string& html, const std::string& tag, const std::string& id);
 

@@ -3,7 +3,9 @@
 // the DOM it built read back. The drawn robot is checked against the project's C++ kinematics
 // (zmpctl::forward_kinematics) applied to the log's q.* at the shown sample and the robot of
 // config.resolved.json — not against the page's own JavaScript. Screenshots of a run page and a
-// compare page are written to the build tree (tests/browser/screenshots/).
+// compare page are written to the build tree (tests/browser/screenshots/). Every time plot's y axis
+// is checked for readable ticks against the data of log.csv, and the paths a page shows against
+// where zmpctl ran (never an absolute path of this machine).
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -196,6 +198,106 @@ void check_robot(const RobotGroup& rg, const fs::path& dir, double t_requested) 
   }
 }
 
+/// The text of the first <@p tag> element (entities decoded as the DOM serialises them: only &lt; &gt; &amp;).
+std::string first_text(const std::string& dom, const std::string& tag) {
+  const auto all = elements(dom, tag);
+  REQUIRE(!all.empty());
+  const std::size_t start = dom.find('>', all[0].offset) + 1;
+  std::string t = dom.substr(start, dom.find("</" + tag + ">", start) - start);
+  for (const auto& [ent, ch] : {std::pair<std::string, std::string>{"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}})
+    for (std::size_t p = t.find(ent); p != std::string::npos; p = t.find(ent, p + 1)) t.replace(p, ent.size(), ch);
+  return t;
+}
+
+/// The page data a page embeds (its <script type="application/json" id="zmpctl-data">).
+nlohmann::json page_data_of(const fs::path& page) {
+  const std::string html = read_file(page);
+  const std::string open = "<script type=\"application/json\" id=\"zmpctl-data\">";
+  const std::size_t a = html.find(open);
+  REQUIRE(a != std::string::npos);
+  const std::size_t b = html.find("</script>", a);
+  return nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+}
+
+/// No absolute path of this machine (the source tree, the build tree) is shown by the page.
+void check_no_absolute_paths(const std::string& dom_without_scripts) {
+  for (const fs::path& root : {zmpctl::test::source_path(""), zmpctl::test::binary_path("")}) {
+    const std::string r = fs::weakly_canonical(root).string();
+    INFO("absolute path shown: " << r);
+    CHECK(dom_without_scripts.find(r) == std::string::npos);
+    CHECK(dom_without_scripts.find(root.lexically_normal().string()) == std::string::npos);
+  }
+}
+
+/// How a page run in @p cwd shows @p file (view_io.hpp shown_path): relative to @p cwd when that
+/// climbs at most two directories up, else "…/" and the last two components. Here by
+/// std::filesystem::relative on canonical paths.
+std::string expected_shown(const fs::path& file, const fs::path& cwd) {
+  const fs::path rel = fs::relative(fs::canonical(file), fs::canonical(cwd));
+  int up = 0;
+  for (const auto& part : rel) up += part == ".." ? 1 : 0;
+  if (up <= 2) return rel.string();
+  return "\u2026/" + file.parent_path().filename().string() + "/" + file.filename().string();
+}
+
+/// Every time plot of a run or compare page has a readable y axis (web/axes.js): the label names
+/// the unit; at least 3 labelled ticks, numbers, equally spaced, inside the axis' range; the range
+/// holds the data of log.csv (every run's columns of that plot, read here from the files); one
+/// tick step is at most half of the data's range, so a value can be read off against the ticks.
+/// uPlot's own ticks on the 150 px plots before this gave 1 or 2 labels ("0", "0.05").
+void check_y_axes(const std::string& dom, const std::vector<fs::path>& dirs) {
+  struct Panel {
+    std::string title, unit;
+    std::vector<std::string> columns;  // a name ending in '.' is a prefix (tau., f.)
+  };
+  const std::vector<Panel> panels = {{"CoP and its reference", "(m)", {"cop", "cop_ref"}},
+                                     {"sway angle \xCF\x86", "(rad)", {"phi"}},
+                                     {"CoM x", "(m)", {"com_x"}},
+                                     {"joint torques \xCF\x84", "(N\xC2\xB7m)", {"tau."}},
+                                     {"load-cell forces f", "(N)", {"f."}}};
+  std::vector<zmpctl::LogTable> logs;
+  for (const auto& d : dirs) logs.push_back(zmpctl::LogTable::read_csv(d / "log.csv"));
+  for (const auto& panel : panels) {
+    CAPTURE(panel.title);
+    const Element* chart = nullptr;
+    const auto divs = elements(dom, "div");
+    for (const auto& d : divs)
+      if (d.has("data-chart") && d.at("data-chart") == panel.title) chart = &d;
+    REQUIRE(chart != nullptr);
+    CHECK(chart->at("data-y-label").find(panel.unit) != std::string::npos);
+    const std::vector<std::string> labels = zmpctl::test::browser::y_tick_labels(*chart);
+    CAPTURE(chart->at("data-y-ticks"));
+    REQUIRE(labels.size() >= 3);
+    std::vector<double> ticks;
+    for (const auto& l : labels) {
+      char* end = nullptr;
+      ticks.push_back(std::strtod(l.c_str(), &end));
+      CHECK(end == l.c_str() + l.size());  // a number, nothing else
+    }
+    const double y_min = chart->num("data-y-min"), y_max = chart->num("data-y-max");
+    const double step = ticks[1] - ticks[0];
+    CHECK(step > 0.0);
+    for (std::size_t i = 0; i < ticks.size(); ++i) {
+      CHECK(ticks[i] >= y_min);
+      CHECK(ticks[i] <= y_max);
+      if (i > 0) CHECK(std::abs((ticks[i] - ticks[i - 1]) - step) <= 1e-9 * step);
+    }
+    double d_min = INFINITY, d_max = -INFINITY;
+    for (const auto& log : logs)
+      for (const auto& name : log.names()) {
+        bool in = false;
+        for (const auto& c : panel.columns) in = in || (c.back() == '.' ? name.rfind(c, 0) == 0 : name == c);
+        if (!in) continue;
+        for (const double v : log.values(name))
+          if (std::isfinite(v)) d_min = std::min(d_min, v), d_max = std::max(d_max, v);
+      }
+    REQUIRE(d_max > d_min);
+    CHECK(y_min <= d_min);
+    CHECK(y_max >= d_max);
+    CHECK(step <= 0.5 * (d_max - d_min));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("view: stepping flat and on 0.2 rad overlaid; at #t=T both robots drawn where the C++ kinematics puts them") {
@@ -225,8 +327,12 @@ TEST_CASE("view: stepping flat and on 0.2 rad overlaid; at #t=T both robots draw
     for (const auto& d : elements(dom, "div"))
       if (d.has("class") && d.at("class") == "chart") ++charts;
     CHECK(charts == 5);
+    check_y_axes(dom, {dir / "flat", dir / "slope0.2"});
+    // The title: the runs' folder names.
+    CHECK(first_text(dom, "h1") == "flat, slope0.2");
+    check_no_absolute_paths(dom);
   }
-  zmpctl::test::browser::screenshot(page, "#t=7.2", screenshot_dir() / "view-run.png", 1300, 1060);
+  zmpctl::test::browser::screenshot(page, "#t=7.2", screenshot_dir() / "view-run.png", 1300, 1400);
   CHECK(fs::file_size(screenshot_dir() / "view-run.png") > 10000);
 }
 
@@ -247,8 +353,14 @@ TEST_CASE("view: the single-link robot on 0.2 rad, one run dir, default --out DI
 TEST_CASE(
     "view: a comparison page: engines ghosted, each drawn by the C++ kinematics; difference plots; verdict links") {
   const fs::path dir = zmpctl::test::temp_dir("view-compare") / "cmp";
-  run_zmpctl({"compare", scenario("balance.json"), "--backends", "ode,simbody", "--set", "run.duration_s=1", "--out",
-              dir.string()});
+  // Run where a user would, in the source tree: the page then shows configs/scenarios/balance.json.
+  std::string output;
+  const int rc = zmpctl::test::browser::run_in(zmpctl::test::source_path(""),
+                                               {zmpctl_bin(), "compare", scenario("balance.json"), "--backends",
+                                                "ode,simbody", "--set", "run.duration_s=1", "--out", dir.string()},
+                                               &output);
+  INFO(output);
+  REQUIRE(rc == 0);
   // compare wrote its report.html through the viewer
   REQUIRE(fs::exists(dir / "report.html"));
   run_zmpctl({"view", dir.string(), "--out", (dir / "view.html").string()});
@@ -279,6 +391,33 @@ TEST_CASE(
     for (const auto& d : elements(dom, "div"))
       if (d.has("data-pair") && d.at("data-signal") == "cop") ++diff_plots;
     CHECK(diff_plots == 1);
+    check_y_axes(dom, {dir / "ode", dir / "simbody"});
+    for (const auto& d : elements(dom, "div"))
+      if (d.has("data-pair")) {
+        CHECK(zmpctl::test::browser::y_tick_labels(d).size() >= 3);
+        CHECK(d.at("data-y-label") == "A \xE2\x88\x92 B (m)");
+      }
+    // The scenario as it is from where the page was written: compare ran in the source tree, view here.
+    const std::string shown = std::string(name) == "report.html"
+                                  ? std::string("configs/scenarios/balance.json")
+                                  : expected_shown(scenario("balance.json"), fs::current_path());
+    CHECK(first_text(dom, "h1") == "comparison: " + shown);
+    CHECK(dom.find("Scenario " + shown + ", --set run.duration_s=1.") != std::string::npos);
+    check_no_absolute_paths(dom);
+  }
+  // Run in a folder one level down from the scenarios, the page shows ../scenarios/balance.json; in one
+  // five levels down, the last two components.
+  const fs::path deep = dir.parent_path() / "a" / "b" / "c" / "d" / "e";
+  fs::create_directories(deep);
+  for (const fs::path& cwd : {zmpctl::test::source_path("configs/robots"), deep}) {
+    CAPTURE(cwd);
+    std::string out;
+    REQUIRE(zmpctl::test::browser::run_in(cwd, {zmpctl_bin(), "view", dir.string(), "--out", (dir / "p.html").string()},
+                                          &out) == 0);
+    const std::string shown = page_data_of(dir / "p.html")["title"].get<std::string>();
+    CHECK(shown == "comparison: " + expected_shown(scenario("balance.json"), cwd));
+    CHECK(shown ==
+          (cwd == deep ? "comparison: \u2026/scenarios/balance.json" : "comparison: ../scenarios/balance.json"));
   }
   // A verdict link (#t=<first exit>&signal=<signal>) opens the page at that time with that signal's differences.
   const nlohmann::json* first_disagree = nullptr;

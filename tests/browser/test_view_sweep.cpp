@@ -49,14 +49,46 @@ void run_zmpctl(std::vector<std::string> args) {
   REQUIRE(rc == 0);
 }
 
-/// `zmpctl sweep` of @p spec (written to DIR/spec.json) into DIR/sweep.
+/// `zmpctl sweep` of @p spec (written to DIR/spec.json) into DIR/sweep, run in DIR as a user would
+/// (`zmpctl sweep spec.json --out sweep`): the page shows the spec as spec.json.
 fs::path sweep(const fs::path& dir, const nlohmann::json& spec, bool keep_runs) {
   std::ofstream(dir / "spec.json") << spec.dump(2);
-  std::vector<std::string> args = {"sweep", (dir / "spec.json").string(), "--jobs", "2",
-                                   "--out", (dir / "sweep").string()};
+  std::vector<std::string> args = {zmpctl_bin(), "sweep", "spec.json", "--jobs", "2", "--out", "sweep"};
   if (keep_runs) args.push_back("--keep-runs");
-  run_zmpctl(args);
+  std::string output;
+  const int rc = zmpctl::test::browser::run_in(dir, args, &output);
+  INFO(output);
+  REQUIRE(rc == 0);
   return dir / "sweep";
+}
+
+/// How a page written in @p cwd shows @p file (view_io.hpp shown_path): relative to @p cwd when that
+/// climbs at most two directories up, else "…/" and the last two components.
+std::string expected_shown(const fs::path& file, const fs::path& cwd) {
+  const fs::path rel = fs::relative(fs::canonical(file), fs::canonical(cwd));
+  int up = 0;
+  for (const auto& part : rel) up += part == ".." ? 1 : 0;
+  if (up <= 2) return rel.string();
+  return "\u2026/" + file.parent_path().filename().string() + "/" + file.filename().string();
+}
+
+/// The significant digits of a number's text (sign, point, exponent and leading zeros not counted).
+int significant_digits(const std::string& text) {
+  std::string m = text.substr(0, text.find_first_of("eE"));
+  std::string digits;
+  for (const char c : m)
+    if (c >= '0' && c <= '9') digits += c;
+  const std::size_t first = digits.find_first_not_of('0');
+  return first == std::string::npos ? 1 : static_cast<int>(digits.size() - first);
+}
+
+/// A cell of results.csv with a fractional part or an exponent (what the table rounds).
+bool is_fractional_number(const std::string& cell) {
+  if (cell.empty() || cell.find_first_not_of("+-0123456789.eE") != std::string::npos) return false;
+  if (cell.find_first_of(".eE") == std::string::npos) return false;
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  return end == cell.c_str() + cell.size() && std::isfinite(v);
 }
 
 /// A CSV line → cells, quoted cells as zmpctl sweep writes them (an independent reader).
@@ -172,6 +204,55 @@ TEST_CASE(
   for (const std::string name : {"report.html", "view.html"}) {
     CAPTURE(name);
     const std::string dom = dom_of(out / name, dir / "chromium.log");
+    // Paths as they are from where the page was written, never an absolute path of this machine: the
+    // spec as the sweep was given it (spec.json, relative: kept as typed), the scenario's absolute path
+    // relative to where the page was written (the sweep ran in DIR; view here). The header only: a
+    // run's first error line is shown as results.csv has it.
+    const fs::path wrote_in = name == "report.html" ? dir : fs::current_path();
+    const std::size_t h0 = dom.find("<header>"), h1 = dom.find("</header>");
+    REQUIRE(h1 != std::string::npos);
+    const std::string header = dom.substr(h0, h1 - h0);
+    CHECK(header.find("<h1>sweep: spec.json</h1>") != std::string::npos);
+    CHECK(header.find("Scenario " + expected_shown(scenario("balance.json"), wrote_in) + " on ode;") !=
+          std::string::npos);
+    for (const fs::path& root : {zmpctl::test::source_path(""), zmpctl::test::binary_path("")})
+      CHECK(header.find(fs::weakly_canonical(root).string()) == std::string::npos);
+    // The table of runs: a metric to 4 significant digits, a swept value to 6, each within half a unit of
+    // its last digit of results.csv's cell, which is the cell's title; integers and text as written.
+    std::size_t rounded = 0, cells = 0;
+    for (const auto& td : elements(dom, "td")) {
+      if (!td.has("data-col") || td.at("data-col") == "error") continue;
+      std::size_t row_at = 0;
+      for (const auto& tr : elements(dom, "tr"))
+        if (tr.offset < td.offset && tr.has("data-run"))
+          row_at = static_cast<std::size_t>(std::stoul(tr.at("data-run")));
+      REQUIRE(row_at < res.rows.size());
+      const std::size_t col = res.col(td.at("data-col"));
+      REQUIRE(col < res.header.size());
+      const std::string raw = res.rows[row_at][col];
+      REQUIRE(res.rows[row_at][res.col("index")] == std::to_string(row_at));
+      const std::size_t t0 = dom.find('>', td.offset) + 1;
+      const std::string shown = dom.substr(t0, dom.find("</td>", t0) - t0);
+      CAPTURE(raw);
+      CAPTURE(shown);
+      ++cells;
+      if (!is_fractional_number(raw)) {
+        CHECK(shown == raw);
+        continue;
+      }
+      const bool swept =
+          td.at("data-col") == "environment.slope_rad" || td.at("data-col") == "phases.balance.laws.ankle.params.kp";
+      const int digits = swept ? 6 : 4;
+      CHECK(significant_digits(shown) <= digits);
+      const double v = std::stod(raw), unit = std::pow(10.0, std::floor(std::log10(std::abs(v))) - (digits - 1));
+      CHECK(std::abs(std::stod(shown) - v) <= 0.5 * unit * (1 + 1e-9));
+      if (shown != raw) {
+        ++rounded;
+        CHECK(td.at("title") == raw);
+      }
+    }
+    CHECK(cells == res.rows.size() * 9);  // index, backend, 2 swept values, status, exit code, 3 metrics
+    CHECK(rounded > 0);                   // min_margin_single_m has 16 digits in results.csv
     std::vector<Element> svgs;
     for (const auto& s : elements(dom, "svg"))
       if (has_class(s, "heatmap")) svgs.push_back(s);
@@ -278,7 +359,12 @@ TEST_CASE(
   const fs::path out1 = sweep(dir1, spec1, false);
   const std::string dom1 = dom_of(out1 / "report.html", dir1 / "chromium.log");
   std::size_t charts = 0, links = 0, not_kept = 0;
-  for (const auto& d : elements(dom1, "div")) charts += has_class(d, "sweep-chart") ? 1 : 0;
+  for (const auto& d : elements(dom1, "div"))
+    if (has_class(d, "sweep-chart")) {
+      ++charts;
+      CAPTURE(d.at("data-chart"));
+      CHECK(zmpctl::test::browser::y_tick_labels(d).size() >= 3);  // web/axes.js: 3 to 7 labelled ticks
+    }
   for (const auto& a : elements(dom1, "a")) links += has_class(a, "run-link") ? 1 : 0;
   for (std::size_t p = dom1.find(">not kept<"); p != std::string::npos; p = dom1.find(">not kept<", p + 1)) ++not_kept;
   CHECK(charts >= 2);  // fell and min_margin at least: every metric with a finite value

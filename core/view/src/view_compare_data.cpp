@@ -103,9 +103,10 @@ json compare_page_data(const fs::path& dir, const Limits& limits) {
 
   json out;
   // comparison.json is read leniently where the page only shows a field (lenient_field).
-  out["scenario"] = lenient_field(c, "scenario", "");
+  // Paths as the page shows them (shown_path): relative to where this runs, never this machine's absolute paths.
+  out["scenario"] = shown_path(lenient_field(c, "scenario", "").get<std::string>());
   out["overrides"] = lenient_field(c, "overrides", json::array());
-  out["dir"] = dir.string();
+  out["dir"] = shown_path(dir.string());
   out["band_factor"] = opt.band_factor;
   out["runs"] = json::array();
   std::vector<compare::RunData> runs;

@@ -1,4 +1,5 @@
 // Which kind of directory was given, and the page data of one or more of them (view.hpp).
+#include "view_io.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/version.hpp"
 #include "zmpctl/view/view.hpp"
@@ -47,7 +48,9 @@ nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits
     page["compare"] = compare_page_data(dirs.front(), limits);
     page["runs"] = page["compare"]["runs"];
     page["compare"].erase("runs");
-    page["title"] = "comparison: " + page["compare"].value("scenario", dirs.front().string());
+    // compare_page_data's scenario is already a shown path (view_io.hpp); without one, the folder's.
+    const std::string scenario = page["compare"].value("scenario", "");
+    page["title"] = "comparison: " + (scenario.empty() ? shown_path(dirs.front().string()) : scenario);
     return page;
   }
   if (kinds.front() == DirKind::sweep) {
@@ -58,7 +61,8 @@ nlohmann::json page_data(const std::vector<fs::path>& dirs, const Limits& limits
     page["kind"] = "sweep";
     page["sweep"] = sweep_page_data(dirs.front(), limits);
     page["runs"] = nlohmann::json::array();
-    page["title"] = "sweep: " + page["sweep"].value("spec_file", dirs.front().string());
+    const std::string spec = page["sweep"].value("spec_file", "");
+    page["title"] = "sweep: " + (spec.empty() ? shown_path(dirs.front().string()) : spec);
     return page;
   }
   page["kind"] = "runs";

@@ -15,6 +15,15 @@ nlohmann::json read_json_file(const std::filesystem::path& file, const std::stri
 /// is not an object or has no such key). Never throws.
 nlohmann::json lenient_field(const nlohmann::json& object, const char* key, const nlohmann::json& fallback);
 
+/// @p path as a page shows it (titles, the scenario of a comparison or sweep): never an absolute path
+/// of the machine that wrote the page. Relative to the working directory (where `zmpctl view`,
+/// compare or sweep was run) when that climbs out of it by at most kMaxShownUpLevels ".."; else
+/// "…/" and its last two components (a file name alone is not enough to tell
+/// configs/scenarios/balance.json from another balance.json). A relative path (as a user typed it)
+/// is kept, by the same rule on its "..". "" stays "".
+std::string shown_path(const std::string& path);
+inline constexpr int kMaxShownUpLevels = 2;
+
 /// A value for the page, rounded to @p digits significant digits (a run's signals carry 7, well below a
 /// pixel; a difference curve 6); NaN and infinities as null.
 nlohmann::json page_number(double v, int digits);

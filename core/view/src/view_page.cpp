@@ -11,8 +11,8 @@
 namespace zmpctl::view {
 
 namespace assets {
-extern const unsigned char uplot_js[], uplot_css[], viewer_js[], viewer_css[], sweep_js[];
-extern const std::size_t uplot_js_size, uplot_css_size, viewer_js_size, viewer_css_size, sweep_js_size;
+extern const unsigned char uplot_js[], uplot_css[], viewer_js[], viewer_css[], sweep_js[], axes_js[];
+extern const std::size_t uplot_js_size, uplot_css_size, viewer_js_size, viewer_css_size, sweep_js_size, axes_js_size;
 }  // namespace assets
 
 namespace {
@@ -113,6 +113,7 @@ std::string render_html(const nlohmann::json& data) {
   h += "<script>" + std::string(kErrorCapture) + "</script>\n";
   h += "<script type=\"application/json\" id=\"zmpctl-data\">" + json_safe(data) + "</script>\n";
   h += "<script>\n" + script_safe(asset(assets::uplot_js, assets::uplot_js_size)) + "\n</script>\n";
+  h += "<script>\n" + script_safe(asset(assets::axes_js, assets::axes_js_size)) + "\n</script>\n";
   h += "<script>\n" + script_safe(asset(assets::sweep_js, assets::sweep_js_size)) + "\n</script>\n";
   h += "<script>\n" + script_safe(asset(assets::viewer_js, assets::viewer_js_size)) + "\n</script>\n";
   h += "</body>\n</html>\n";

@@ -124,7 +124,7 @@ json run_data(const fs::path& dir, const std::string& label, const Limits& limit
 
   json r;
   r["label"] = label;
-  r["dir"] = dir.string();
+  r["dir"] = shown_path(dir.string());  // never an absolute path of this machine (view_io.hpp)
   r["description"] = resolved.value("description", "");
   r["backend"] =
       resolved.contains("backend") && resolved["backend"].is_string() ? resolved["backend"].get<std::string>() : "";

@@ -110,9 +110,10 @@ json sweep_page_data(const fs::path& dir, const Limits& limits) {
   const json resolved = lenient_field(sj, "resolved", json::object());
   const json spec = lenient_field(sj, "spec", json::object());
   json s;
-  s["spec_file"] = lenient_field(sj, "spec_file", "");
+  // Paths as the page shows them (shown_path): relative to where this runs, never this machine's absolute paths.
+  s["spec_file"] = shown_path(lenient_field(sj, "spec_file", "").get<std::string>());
   s["description"] = lenient_field(spec, "description", "");
-  s["scenario"] = lenient_field(resolved, "scenario", "");
+  s["scenario"] = shown_path(lenient_field(resolved, "scenario", "").get<std::string>());
   s["backends"] = lenient_field(resolved, "backends", json::array());
   s["value_columns"] = lenient_field(resolved, "value_columns", json::array());
   // results.csv's value columns start with the grid axes, in the spec's order (sweep.json's "grid" is

@@ -41,6 +41,17 @@
   function fmt(v, digits) {
     return isFinite(v) ? Number(v).toPrecision(digits || 4) : '—';
   }
+  // A results.csv cell for the table: a number with a fractional part or an exponent to @p digits
+  // significant digits, trailing zeros dropped (0.0014276891600000091 as 0.001428, 2.0 as 2); an
+  // integer (index, exit code, fell, a count) and any text (nan, a status, an error line) as written.
+  function cellText(cell, digits) {
+    if (typeof cell !== 'string' || !/^[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$/.test(cell) || /^[-+]?\d+$/.test(cell)) return cell;
+    var v = Number(cell);
+    if (!isFinite(v)) return cell;
+    var p = v.toPrecision(digits);
+    if (p.indexOf('e') >= 0) return p.replace(/\.?0+e/, 'e');  // 1.250e-7 as 1.25e-7
+    return p.indexOf('.') >= 0 ? p.replace(/0+$/, '').replace(/\.$/, '') : p;
+  }
   // Linear interpolation between colour stops [[r,g,b],...] at u in [0, 1].
   function ramp(stops, u) {
     u = Math.max(0, Math.min(1, u));
@@ -312,8 +323,9 @@
       var holder = el('div', { 'class': 'chart sweep-chart', 'data-chart': title });
       parent.appendChild(holder);
       var joined = uPlot.join(tables.map(function (t) { return [t.x, t.y]; }));
-      return new uPlot({ title: title, width: 620, height: 220, scales: { x: { time: false } },
-        axes: [{ label: xlabel }, { label: ylabel, size: 60 }], series: series }, joined, holder);
+      return new uPlot({ title: title, width: 620, height: 220, scales: { x: { time: false }, y: window.zmpctlAxes.yScale() },
+        axes: [{ label: xlabel }, window.zmpctlAxes.yAxis(ylabel)], series: series,
+        hooks: { draw: [window.zmpctlAxes.expose] } }, joined, holder);
     }
     // x ascending, one y per x (several runs at one x: their mean; uPlot needs increasing x).
     function table(b, xc, yc) {
@@ -416,8 +428,13 @@
       rows.slice(0, limit).forEach(function (r, i) {
         var tr = el('tr', { 'class': 'run-row ' + outcome(r), 'data-run': r[C.index] });
         show.forEach(function (x) {
-          var td = el('td', null, ci(x) >= 0 ? r[ci(x)] : '');
+          // Metrics to 4 significant digits; the swept and sampled values (the runs' inputs) to 6, so
+          // that neighbouring grid values stay apart. The cell as written is the title (and in the details).
+          var raw = ci(x) >= 0 ? r[ci(x)] : '', shown = cellText(raw, s.value_columns.indexOf(x) >= 0 ? 6 : 4);
+          var td = el('td', { 'data-col': x }, shown);
           if (x === 'error') { td.setAttribute('class', 'error'); td.setAttribute('title', r[C.error]); }
+          else if (shown !== raw) { td.setAttribute('class', 'num'); td.setAttribute('title', raw); }
+          else if (raw !== '' && isFinite(Number(raw))) td.setAttribute('class', 'num');
           tr.appendChild(td);
         });
         var td = el('td');

@@ -395,19 +395,23 @@
     syncing = false;
     charts.forEach(placeCursor);
   }
-  function chartOpts(title, unit, series, width, height, extra) {
+  // yLabel: the quantity and its unit, "CoP (m)"; the y axis is axes.js's (3 to 7 labelled ticks over the data).
+  function chartOpts(title, yLabel, series, width, height, extra) {
     var o = {
       title: title, width: width, height: height,
       cursor: { sync: { key: 'zmpctl' }, drag: { x: true, y: false } },
-      scales: { x: { time: false } },
-      axes: [{ label: 't (s)' }, { label: unit, size: 60 }],
+      scales: { x: { time: false }, y: window.zmpctlAxes.yScale() },
+      axes: [{ label: 't (s)' }, window.zmpctlAxes.yAxis(yLabel)],
       series: [{ label: 't (s)' }].concat(series),
-      hooks: { drawClear: [shadePhases], init: [cursorLine, interactions], setScale: [syncScales], draw: [placeCursor] }
+      hooks: { drawClear: [shadePhases], init: [cursorLine, interactions], setScale: [syncScales],
+        draw: [placeCursor, window.zmpctlAxes.expose] }
     };
     if (extra) for (var k in extra) o[k] = extra[k];
     return o;
   }
-  function addChart(parent, title, unit, pick, width) {
+  // The plots' size: 220 px of canvas (some 170 px of plot between the title and the time axis).
+  var CHART_HEIGHT = 220;
+  function addChart(parent, title, yLabel, pick, width) {
     // pick(run) -> [{label, values, dash}] ; one table per run, joined on time
     var tables = [], series = [];
     runs.forEach(function (r, i) {
@@ -425,7 +429,7 @@
     if (!tables.length) return null;
     var holder = el('div', { 'class': 'chart', 'data-chart': title });
     parent.appendChild(holder);
-    var u = new uPlot(chartOpts(title, unit, series, width || 620, 150), uPlot.join(tables), holder);
+    var u = new uPlot(chartOpts(title, yLabel, series, width || 620, CHART_HEIGHT), uPlot.join(tables), holder);
     charts.push(u);
     return u;
   }
@@ -441,14 +445,14 @@
       return out;
     };
   }
-  addChart(right, 'CoP and its reference', 'm', function (r) {
+  addChart(right, 'CoP and its reference', 'CoP (m)', function (r) {
     var c = COLORS[runs.indexOf(r) % COLORS.length];
     return [{ label: 'cop', values: r.columns.cop, color: c }, { label: 'cop_ref', values: r.columns.cop_ref, color: c, dash: [6, 4], width: 1 }];
   });
-  addChart(right, 'sway angle φ', 'rad', function (r) { return [{ label: 'phi', values: r.columns.phi }]; });
-  addChart(right, 'CoM x', 'm', function (r) { return [{ label: 'com_x', values: r.columns.com_x }]; });
-  addChart(right, 'joint torques τ', 'N·m', perJoint('tau.'));
-  addChart(right, 'load-cell forces f', 'N', perJoint('f.'));
+  addChart(right, 'sway angle φ', 'φ (rad)', function (r) { return [{ label: 'phi', values: r.columns.phi }]; });
+  addChart(right, 'CoM x', 'CoM x (m)', function (r) { return [{ label: 'com_x', values: r.columns.com_x }]; });
+  addChart(right, 'joint torques τ', 'τ (N·m)', perJoint('tau.'));
+  addChart(right, 'load-cell forces f', 'f (N)', perJoint('f.'));
 
   // ---------------------------------------------------------------- kind-specific parts
   var pages = {
@@ -483,11 +487,11 @@
         plots.appendChild(holder);
         var lo = d.band.map(function (b) { return b === null ? null : -b; });
         var title = d.a + ' − ' + d.b + ': ' + d.signal + (d.first_exit_t_s === null ? ' (inside the band)' : ' (leaves the band at t = ' + fmt(d.first_exit_t_s, 5) + ' s)');
-        var u = new uPlot(chartOpts(title, d.unit, [
+        var u = new uPlot(chartOpts(title, 'A − B' + (d.unit ? ' (' + d.unit + ')' : ''), [
           { label: 'A − B', stroke: '#222', width: 1.5, value: function (u, v) { return fmt(v, 4); } },
           { label: '+band', stroke: 'rgba(44,160,44,0.7)', width: 1, value: function (u, v) { return fmt(v, 3); } },
           { label: '−band', stroke: 'rgba(44,160,44,0.7)', width: 1, value: function (u, v) { return fmt(v, 3); } }
-        ], 540, 150, { bands: [{ series: [2, 3], fill: 'rgba(44,160,44,0.15)' }] }), [d.t, d.diff, d.band, lo], holder);
+        ], 540, CHART_HEIGHT, { bands: [{ series: [2, 3], fill: 'rgba(44,160,44,0.15)' }] }), [d.t, d.diff, d.band, lo], holder);
         charts.push(u);
         diffCharts.push(u);
         u.setScale('x', { min: charts[0].scales.x.min, max: charts[0].scales.x.max });
