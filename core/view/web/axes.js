@@ -10,8 +10,9 @@
 //   / 3.5. Consecutive candidates differ by at most a factor 2, so range / step lies in [3.5, 7):
 //   3 to 7 labelled ticks whatever the plot's height, each step at most 1.1 / 3.5 = 0.32 of the
 //   data's range;
-// - each label is the tick's value to 12 significant digits (no 0.30000000000000004), in exponent
-//   form when the plain one is longer than 7 characters (0.000025 as 2.5e-5).
+// - each label is the tick's value to 12 significant digits (no 0.30000000000000004); all of an
+//   axis' labels in exponent form when one plain label is longer than 7 characters (0.000025 as
+//   2.5e-5, and then 0.0001 as 1e-4 beside it).
 // The chart's holder (the uPlot root's parent) states what was drawn, for the tests and for a user's
 // devtools: data-y-label, data-y-min, data-y-max and data-y-ticks (a JSON array of the labels uPlot
 // drew, read from the axis after each draw).
@@ -38,10 +39,10 @@
     for (var k = Math.ceil(min / step - 1e-9); k * step <= max + step * 1e-9; k++) out.push(Number((k * step).toPrecision(12)));
     return out;
   }
-  function label(v) {
-    if (v === null || v === undefined) return null;
-    var s = String(v);
-    return s.length > 7 ? v.toExponential() : s;
+  function labels(vals) {
+    var plain = vals.map(function (v) { return v === null || v === undefined ? null : String(v); });
+    var long = plain.some(function (s) { return s !== null && s.length > 7; });
+    return long ? vals.map(function (v, i) { return plain[i] === null || v === 0 ? plain[i] : v.toExponential(); }) : plain;
   }
   function expose(u) {
     var holder = u.root.parentNode, axis = u.axes[1], scale = u.scales[axis.scale || 'y'];
@@ -56,7 +57,7 @@
     // that states the drawn axis on the chart's holder (add it to the chart's hooks.draw).
     yScale: function () { return { range: range }; },
     yAxis: function (title) {
-      return { label: title, size: 64, splits: splits, values: function (u, vals) { return vals.map(label); } };
+      return { label: title, size: 64, splits: splits, values: function (u, vals) { return labels(vals); } };
     },
     expose: expose
   };

@@ -437,7 +437,7 @@
           else if (raw !== '' && isFinite(Number(raw))) td.setAttribute('class', 'num');
           tr.appendChild(td);
         });
-        var td = el('td');
+        var td = el('td', { 'class': 'run' });
         if (pages[i]) td.appendChild(el('a', { href: pages[i], 'class': 'run-link', 'data-run-id': r[C.id] }, 'open'));
         else td.textContent = 'not kept';
         tr.appendChild(td);
