@@ -3,7 +3,9 @@
 // (sign of the integrand as in (26)/(46), not (41)/(43); docs/model.md §3.1, §8.5), distributed to
 // the four joints [RA, RH, LH, LA] through the Jacobian of eq. (33)–(36) so that Jᵀτ = τ_φ
 // (eq. (37)), either by the paper-literal generalised inverse of eq. (38) with p = 0 or by the
-// load-weighted hip solution "HIPW" of docs/model.md §3.2 (the default).
+// load-weighted hip solution "HIPW" of docs/model.md §3.2 (the default), or by "gravity_loaded"
+// (docs/model.md §3.4): the closed-chain holding torques that carry each leg's own weight and
+// the share of the total weight P_d gives its foot, plus HIPW of the rest of τ_φ.
 //
 // φ and φ' come from the State (eq. (25), computed by the estimator), P is state.cop_m and P_d
 // the reference channel "cop". The chain geometry (ℓ_B, L, x_f) is read from the robot model.
@@ -52,9 +54,9 @@ constexpr const char* kSchema = R"json({
            "description": "K_p of eq. (26), stiffness about phi_d (phi at phase entry), N m/rad"},
     "kf": {"type": "number", "minimum": 0, "maximum": 1000000, "default": 100,
            "description": "K_f of eq. (26), gain on tau_f = integral of (P_d - P) dt, N m per (m s)"},
-    "distribution": {"type": "string", "enum": ["hip_weighted", "pseudo_inverse"], "maxLength": 32,
+    "distribution": {"type": "string", "enum": ["hip_weighted", "pseudo_inverse", "gravity_loaded"], "maxLength": 32,
                      "default": "hip_weighted",
-                     "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (docs/model.md 3.2); pseudo_inverse = eq. (38) with p = 0"},
+                     "description": "solution of J^T tau = tau_phi (eq. (37)): hip_weighted = ankle torques 0, hips weighted by the expected foot loads (docs/model.md 3.2); pseudo_inverse = eq. (38) with p = 0; gravity_loaded = ankle torques 0, hips hold each leg against its own weight and its foot's share (by P_d) of the total weight, plus hip_weighted for the rest of tau_phi (docs/model.md 3.4)"},
     "w_min": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.02,
               "description": "lower clip of the hip_weighted foot-load weights w_R, w_L (docs/model.md 3.2), dimensionless"},
     "null_space_blend_s": {"type": "number", "minimum": 0, "maximum": 60, "default": 0,
@@ -62,7 +64,7 @@ constexpr const char* kSchema = R"json({
   }
 })json";
 
-enum class Distribution { hip_weighted, pseudo_inverse };
+enum class Distribution { hip_weighted, pseudo_inverse, gravity_loaded };
 
 struct Params {
   ws::Gains gains;
@@ -83,7 +85,8 @@ Params parse(const nlohmann::json& j) {
   const auto& v = zmpctl::params::required(j, "distribution");
   if (v == "hip_weighted") p.distribution = Distribution::hip_weighted;
   else if (v == "pseudo_inverse") p.distribution = Distribution::pseudo_inverse;
-  else bad("/distribution", "unknown distribution", "\"hip_weighted\" or \"pseudo_inverse\"", v);
+  else if (v == "gravity_loaded") p.distribution = Distribution::gravity_loaded;
+  else bad("/distribution", "unknown distribution", "\"hip_weighted\", \"pseudo_inverse\" or \"gravity_loaded\"", v);
   return p;
 }
 
@@ -172,10 +175,19 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     const double p_d = cop_ref_m_;
     const ws::Vec4 jac = ws::jacobian(geometry_, gather(state.theta_rad));  // eq. (33)–(36)
     const double tau_phi = -g.kd * state.phi_dot_radps + g.kp * (phi_d_ - state.phi_rad) + g.kf * tau_f_;  // eq. (26)
-    const ws::Vec4 tau_dist =
-        params_.distribution == Distribution::hip_weighted
-            ? ws::hip_weighted(jac, tau_phi, ws::hip_weights(geometry_.half_stance_m, p_d, params_.w_min))
-            : ws::pseudo_inverse(jac, tau_phi);  // eq. (38), p = 0
+    const ws::HipWeights w = ws::hip_weights(geometry_.half_stance_m, p_d, params_.w_min);
+    ws::Vec4 tau_dist{};
+    switch (params_.distribution) {
+      case Distribution::hip_weighted:
+        tau_dist = ws::hip_weighted(jac, tau_phi, w);
+        break;
+      case Distribution::pseudo_inverse:
+        tau_dist = ws::pseudo_inverse(jac, tau_phi);
+        break;  // eq. (38), p = 0
+      case Distribution::gravity_loaded:
+        tau_dist = ws::gravity_loaded(jac, tau_phi, w, holding_torques(state.theta_rad, p_d));  // eq. (S5)
+        break;
+    }
     ws::Vec4 tau = tau_dist;
     // Bumpless null-space transfer: b = τ_prev − τ_dist(τ_φ,prev) satisfies Jᵀb = 0 at entry.
     if (params_.null_space_blend_s > 0.0) {
@@ -235,6 +247,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
     };
     foot_link_[0] = other(0, link[0]);
     foot_link_[1] = other(3, link[2]);
+    leg_link_ = {link[0], link[2]};
     if (anchor(model, 0).x >= anchor(model, 3).x)
       throw ConfigError(ConfigIssue{
           ctx.file(), at, "the first joint must be the right ankle",
@@ -320,6 +333,38 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
                         : "angle_sign of \"" + culprit + "\" looks inverted (docs/model.md 2.2 hinge table)"});
   }
 
+  /// τ_s of docs/model.md §3.4 (eq. (S1)–(S4)) at the angles @p theta: both feet flat, the
+  /// ground reactions R_R = −w_R W, R_L = −w_L W with W the total external load (every link's
+  /// weight and the external force) and w the load split of P_d (unclipped below: w ∈ [0, 1],
+  /// w_R + w_L = 1 while |P_d| ≤ x_f), zero ankle torques. Positions from the open chain rooted
+  /// at the right foot, whose flat pose is the ground frame (gravity_ is given in it).
+  /// Each leg is taken as one link; a link hanging off a leg would be carried through the body.
+  ws::Vec4 holding_torques(const std::array<double, zmpctl::kMaxJoints>& theta, double p_d) const noexcept {
+    const RobotModel& m = model();
+    zmpctl::LinkPoses poses{};
+    zmpctl::forward_kinematics(m, foot_link_[0], zmpctl::Pose2{},
+                               std::span<const double>(theta.data(), m.joints().size()), poses);
+    Vec2 total{};  // W
+    for (const auto& link : m.links()) total = total + link.mass_kg * gravity_;
+    if (external_link_ != RobotModel::npos) total = total + external_force_;
+    const ws::HipWeights share = ws::hip_weights(geometry_.half_stance_m, p_d, 0.0);  // eq. (S1)
+    auto on_link = [&](std::size_t i) {
+      Vec2 f = m.links()[i].mass_kg * gravity_;
+      if (i == external_link_) f = f + external_force_;
+      return f;
+    };
+    auto planar = [](Vec2 v) { return ws::Planar{v.x, v.y}; };
+    auto leg = [&](std::size_t side, double w) {
+      const std::size_t l = leg_link_[side];
+      const auto& ankle = m.joints()[joint_[side == 0 ? 0 : 3]];
+      const auto& hip = m.joints()[joint_[side == 0 ? 1 : 2]];
+      const Vec2 foot_on_leg = on_link(foot_link_[side]) - w * total;  // eq. (S2)
+      return ws::LegLoad{planar(poses[l].apply(ankle.anchor_m)), planar(poses[l].apply(hip.anchor_m)),
+                         planar(poses[l].apply(m.links()[l].com_m)), planar(foot_on_leg), planar(on_link(l))};
+    };
+    return ws::holding_torques(leg(0, share.right), leg(1, share.left));
+  }
+
   /// Potential energy of gravity and the constant external force at the angles @p theta, with
   /// the right foot as base (its pose does not matter for differences). No allocation.
   double potential(const std::array<double, zmpctl::kMaxJoints>& theta) const noexcept {
@@ -362,6 +407,7 @@ class CopWeightShiftLaw final : public zmpctl::ControlLaw {
   ws::Geometry geometry_{};
   std::array<std::size_t, 4> joint_{};      // model joint indices of [RA, RH, LH, LA]
   std::array<std::size_t, 2> foot_link_{};  // right, left foot links
+  std::array<std::size_t, 2> leg_link_{};   // right, left leg links
   double phi_d_ = 0.0;                      // φ_d, latched at start
   double tau_f_ = 0.0;                      // τ_f of eq. (26), m·s
   double cop_ref_m_ = 0.0;                  // last P_d

@@ -341,7 +341,7 @@ TEST_CASE("cop_weight_shift: bumpless start keeps tau_phi continuous") {
   const double tau_phi_prev = ws::generalised_force(jac, prev);
   const std::array<zmpctl::RefSample, 1> ref{{{0.04, 0.008}}};
 
-  for (const char* dist : {"hip_weighted", "pseudo_inverse"}) {
+  for (const char* dist : {"hip_weighted", "pseudo_inverse", "gravity_loaded"}) {
     INFO(std::string(dist));
     auto law = make_law({{"distribution", dist}});
     law->configure(zmpctl::SetupContext{model, env, dt, "test", "/law"}, j);
@@ -429,7 +429,7 @@ TEST_CASE("cop_weight_shift: update() allocates nothing") {
   const auto model = robot("biped5_xf10");
   const zmpctl::Environment env;
   const auto j = chain_joints(model);
-  for (const char* dist : {"hip_weighted", "pseudo_inverse"}) {
+  for (const char* dist : {"hip_weighted", "pseudo_inverse", "gravity_loaded"}) {
     auto law = make_law({{"distribution", dist}});
     law->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, j);
     zmpctl::State s = state_at(j, chain_from_phi(0.10, 0.1), Vec4{}, 0.01);
@@ -623,7 +623,7 @@ TEST_CASE("cop_weight_shift: the mirrored joint list [LA, LH, RH, RA] drives the
   zmpctl::JointTorques previous;
   for (std::size_t k = 0; k < 4; ++k) previous.tau_nm[j[k]] = 0.1 * static_cast<double>(k + 1);
   const std::array<zmpctl::RefSample, 1> ref{{{-0.05, -0.01}}};
-  for (const char* dist : {"hip_weighted", "pseudo_inverse"}) {
+  for (const char* dist : {"hip_weighted", "pseudo_inverse", "gravity_loaded"}) {
     INFO(std::string(dist));
     auto a = make_law({{"distribution", dist}});
     auto b = make_law({{"distribution", dist}});
@@ -676,4 +676,216 @@ TEST_CASE(
   REQUIRE(law->update(s, ref, out) == zmpctl::Status::ok);
   CHECK(out4(out, j)[0] * jac[0] + out4(out, j)[1] * jac[1] + out4(out, j)[2] * jac[2] + out4(out, j)[3] * jac[3] ==
         doctest::Approx(jac[0] * 0.3).epsilon(1e-9));
+}
+
+// =============================================================================================
+// Closed-chain statics of the 5-link chain standing still, written here from the free-body
+// diagrams of the three moving links (docs/model.md §2.1, §2.2 sign conventions), independent of
+// the plugin's forward kinematics and of weight_shift_math.hpp's statics: the test's own
+// geometry (chain_from_phi), masses of docs/model.md §2.1 (legs 1.25 kg with the CoM at mid-leg,
+// body 2.5 kg at mid-hips, feet 0.02 kg at the ankles).
+namespace {
+
+struct Statics {
+  P2 ground_r, ground_l;              ///< ground reaction on each foot, N
+  double body_moment_nm;              ///< residual of the left leg's moment balance (0 when τ can hold the chain)
+  double cop_foot_r_m, cop_foot_l_m;  ///< each foot's own CoP, x in m
+};
+
+struct Chain {
+  P2 ra, rh, lh, la, cr, cl, cb;
+};
+
+Chain chain_points(double xf, const Vec4& th) {
+  Chain c;
+  c.ra = {-xf, 0.0};
+  c.la = {xf, 0.0};
+  c.rh = {-xf + kL * std::sin(th[0]), kL * std::cos(th[0])};
+  c.lh = {xf - kL * std::sin(th[3]), kL * std::cos(th[3])};
+  c.cr = {0.5 * (c.ra.x + c.rh.x), 0.5 * (c.ra.y + c.rh.y)};
+  c.cl = {0.5 * (c.la.x + c.lh.x), 0.5 * (c.la.y + c.lh.y)};
+  c.cb = {0.5 * (c.rh.x + c.lh.x), 0.5 * (c.rh.y + c.lh.y)};
+  return c;
+}
+
+constexpr double kMLeg = 1.25, kMBody = 2.5, kMFoot = 0.02;
+
+P2 scale(double s, P2 a) { return {s * a.x, s * a.y}; }
+
+/// Potential energy −Σ m g_vec·r at sway φ (feet do not move).
+double potential_at(double xf, double phi, P2 g) {
+  const Chain c = chain_points(xf, chain_from_phi(xf, phi));
+  return -(kMLeg * (dot2(g, c.cr) + dot2(g, c.cl)) + kMBody * dot2(g, c.cb));
+}
+
+/// τ_φ that holds the chain at φ: dV/dφ (virtual work, eq. (37)), 4th-order central difference.
+double holding_force(double xf, double phi, P2 g) {
+  const double h = 1e-3;
+  return (8.0 * (potential_at(xf, phi + h, g) - potential_at(xf, phi - h, g)) -
+          (potential_at(xf, phi + 2 * h, g) - potential_at(xf, phi - 2 * h, g))) /
+         (12.0 * h);
+}
+
+/// Static CoP x_G − y_G tan α of the whole robot, feet included (docs/model.md §2.5).
+double static_cop(double xf, double phi, double alpha) {
+  const Chain c = chain_points(xf, chain_from_phi(xf, phi));
+  const double m_all = 2 * kMLeg + kMBody + 2 * kMFoot;
+  const double xg = (kMLeg * (c.cr.x + c.cl.x) + kMBody * c.cb.x + kMFoot * (c.ra.x + c.la.x)) / m_all;
+  const double yg = (kMLeg * (c.cr.y + c.cl.y) + kMBody * c.cb.y) / m_all;
+  return xg - yg * std::tan(alpha);
+}
+
+/// The pin forces that the joint torques τ imply, unknowns x = (H_R, H_L), the forces of the body
+/// on the legs: the right leg's moment balance about RA, the body's force and moment balances
+/// (4 equations, by Gaussian elimination); the left leg's moment balance about LA is then the
+/// residual, zero exactly when Jᵀτ is the holding force (the chain has one DoF).
+/// CCW torques from the joints (docs/model.md §2.2): right leg −τ_RA − τ_RH, body τ_RH − τ_LH,
+/// left leg τ_LA + τ_LH, right foot +τ_RA, left foot −τ_LA.
+Statics solve_statics(double xf, const Vec4& th, const Vec4& tau, P2 g) {
+  const Chain c = chain_points(xf, th);
+  const P2 wl = scale(kMLeg, g), wb = scale(kMBody, g), wf = scale(kMFoot, g);
+  const P2 dr = sub(c.rh, c.ra), dl = sub(c.lh, c.la), e = sub(c.lh, c.rh);
+  // cross(d, H) = −d.y H.x + d.x H.y.
+  double a[4][5] = {
+      // right leg about RA: dr × H_R + (C_R − RA) × m g − τ_RA − τ_RH = 0
+      {-dr.y, dr.x, 0.0, 0.0, -cross2(sub(c.cr, c.ra), wl) + tau[0] + tau[1]},
+      // body forces −H_R − H_L + M g = 0
+      {1.0, 0.0, 1.0, 0.0, wb.x},
+      {0.0, 1.0, 0.0, 1.0, wb.y},
+      // body about RH: (LH − RH) × (−H_L) + (C_B − RH) × M g + τ_RH − τ_LH = 0
+      {0.0, 0.0, e.y, -e.x, -cross2(sub(c.cb, c.rh), wb) - tau[1] + tau[2]},
+  };
+  for (int col = 0; col < 4; ++col) {
+    int piv = col;
+    for (int r = col + 1; r < 4; ++r)
+      if (std::abs(a[r][col]) > std::abs(a[piv][col])) piv = r;
+    for (int k = 0; k < 5; ++k) std::swap(a[col][k], a[piv][k]);
+    for (int r = 0; r < 4; ++r) {
+      if (r == col) continue;
+      const double f = a[r][col] / a[col][col];
+      for (int k = 0; k < 5; ++k) a[r][k] -= f * a[col][k];
+    }
+  }
+  const P2 hr{a[0][4] / a[0][0], a[1][4] / a[1][1]};
+  const P2 hl{a[2][4] / a[2][2], a[3][4] / a[3][3]};
+  Statics s;
+  // left leg about LA: dl × H_L + (C_L − LA) × m g + τ_LA + τ_LH = 0
+  s.body_moment_nm = cross2(dl, hl) + cross2(sub(c.cl, c.la), wl) + tau[3] + tau[2];
+  // Foot on leg F = −H − m g; the foot: ground R − F + m_f g = 0 and moment ground + (±τ_A) = 0.
+  const P2 fr = scale(-1.0, P2{hr.x + wl.x, hr.y + wl.y});
+  const P2 fl = scale(-1.0, P2{hl.x + wl.x, hl.y + wl.y});
+  s.ground_r = sub(fr, wf);
+  s.ground_l = sub(fl, wf);
+  // Ground moment about the ankle (contact at height 0): d N = −τ_RA (right), +τ_LA (left).
+  s.cop_foot_r_m = c.ra.x - tau[0] / s.ground_r.y;
+  s.cop_foot_l_m = c.la.x + tau[3] / s.ground_l.y;
+  return s;
+}
+
+/// The law's output when it holds τ_φ = τ_hold (K_d = K_p = 0, K_f = 1, τ_φ from the previous
+/// torques at start) at posture θ with CoP reference P_d.
+Vec4 law_output(const zmpctl::RobotModel& model, const zmpctl::Environment& env, const char* dist, const Vec4& th,
+                double tau_hold, double p_d) {
+  const auto j = chain_joints(model);
+  auto law = make_law({{"distribution", dist}, {"kd", 0.0}, {"kp", 0.0}, {"kf", 1.0}});
+  law->configure(zmpctl::SetupContext{model, env, 1e-3, "test", "/law"}, j);
+  const zmpctl::State s = state_at(j, th, Vec4{}, p_d);
+  zmpctl::JointTorques previous, out;
+  previous.tau_nm[j[0]] = tau_hold / ws::jacobian(ws::Geometry{}, th)[0];  // Jᵀτ_prev = τ_hold
+  previous.driven[j[0]] = true;  // applied (also when 0): the start takes τ_φ from it
+  law->start(s, previous);
+  const std::array<zmpctl::RefSample, 1> ref{{{p_d, 0.0}}};
+  REQUIRE(law->update(s, ref, out) == zmpctl::Status::ok);
+  return out4(out, j);
+}
+
+}  // namespace
+
+TEST_CASE("cop_weight_shift: gravity_loaded and HIPW vs the closed-chain statics of the standing robot") {
+  struct Case {
+    const char* robot;
+    double xf;
+    double alpha;
+  };
+  for (const Case rc :
+       {Case{"biped5_xf07", 0.07, 0.0}, Case{"biped5_xf10", 0.10, 0.0}, Case{"biped5_xf10", 0.10, 0.2}}) {
+    const auto model = robot(rc.robot);
+    zmpctl::Environment env;
+    env.slope_rad = rc.alpha;
+    const P2 g{-9.81 * std::sin(rc.alpha), -9.81 * std::cos(rc.alpha)};
+    const double m_all = 2 * kMLeg + kMBody + 2 * kMFoot;
+    const P2 w_total = scale(m_all, g);
+    for (const double phi : {rc.alpha - 0.25, rc.alpha - 0.1, rc.alpha, rc.alpha + 0.12, rc.alpha + 0.3}) {
+      const std::string name = rc.robot;
+      CAPTURE(name);
+      CAPTURE(rc.alpha);
+      CAPTURE(phi);
+      const Vec4 th = chain_from_phi(rc.xf, phi);
+      const double tau_hold = holding_force(rc.xf, phi, g);
+      const Vec4 jac = ws::jacobian(ws::Geometry{0.07, 0.2, rc.xf}, th);
+      const double p_static = static_cop(rc.xf, phi, rc.alpha);
+      // P_d equal to the static CoP (the law's steady state, P = P_d), and two others.
+      for (const double p_d : {p_static, p_static + 0.03, p_static - 0.05}) {
+        CAPTURE(p_d);
+        const bool at_rest = p_d == p_static;
+        // Expected foot loads of P_d (the robot's feet carry W, split about the ankles at ±x_f).
+        const double w_l = std::clamp((rc.xf + p_d) / (2 * rc.xf), 0.0, 1.0), w_r = 1.0 - w_l;
+        const double w_l_static = (rc.xf + p_static) / (2 * rc.xf);
+        for (const char* dist : {"gravity_loaded", "hip_weighted"}) {
+          CAPTURE(dist);
+          const Vec4 tau = law_output(model, env, dist, th, tau_hold, p_d);
+          // Jᵀτ = τ_φ (eq. (37)), ankle torques 0 in both.
+          CHECK(ws::dot(jac, tau) == doctest::Approx(tau_hold).epsilon(1e-12).scale(1.0));
+          CHECK(tau[0] == 0.0);
+          CHECK(tau[3] == 0.0);
+          const Statics s = solve_statics(rc.xf, th, tau, g);
+          // τ holds the chain: the last moment balance closes (so the reactions are the statics').
+          CHECK(std::abs(s.body_moment_nm) < 1e-9);
+          // Whole-robot balance: the reactions carry W.
+          CHECK(s.ground_r.x + s.ground_l.x == doctest::Approx(-w_total.x).epsilon(1e-9).scale(1.0));
+          CHECK(s.ground_r.y + s.ground_l.y == doctest::Approx(-w_total.y).epsilon(1e-9));
+          // Zero ankle torque: each foot's CoP at its ankle, so the vertical split is the one the
+          // static CoP sets (P_d can only set it where it equals the static CoP, docs/model.md §3.4).
+          CHECK(s.cop_foot_r_m == doctest::Approx(-rc.xf).epsilon(1e-12));
+          CHECK(s.ground_l.y == doctest::Approx(-w_l_static * w_total.y).epsilon(1e-9));
+          if (std::string(dist) == "gravity_loaded" && at_rest) {
+            // The statically consistent reactions: each foot carries the share P_d gives it, and
+            // along the total load (same friction ratio on both feet: no squeeze on flat ground).
+            CHECK(s.ground_l.y == doctest::Approx(-w_l * w_total.y).epsilon(1e-9));
+            CHECK(s.ground_r.y == doctest::Approx(-w_r * w_total.y).epsilon(1e-9));
+            CHECK(std::abs(s.ground_r.x + w_r * w_total.x) < 1e-9 * std::abs(w_total.y));
+            CHECK(std::abs(s.ground_l.x + w_l * w_total.x) < 1e-9 * std::abs(w_total.y));
+          }
+          if (std::string(dist) == "hip_weighted" && at_rest)
+            MESSAGE(name << " alpha " << rc.alpha << " phi " << phi << ": HIPW tau " << tau[1] << ", " << tau[2]
+                         << " N m, ground R " << s.ground_r.x << ", " << s.ground_r.y << "  L " << s.ground_l.x << ", "
+                         << s.ground_l.y << " N (squeeze beyond the load share " << s.ground_l.x + w_l * w_total.x
+                         << " N)");
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("cop_weight_shift: gravity_loaded hip torques by hand on the upright parallelogram") {
+  // biped5_xf07 (parallelogram), flat, at φ = 0.1: both legs tilted by φ toward +x, so for each
+  // leg A − H = −L(sin φ, cos φ), C − H = (A − H)/2, and the foot pushes on the leg with
+  // F_a = −w W + m_f g = (0, (w m_all − m_f) g) (eq. (S2)). By hand, eq. (S3):
+  //   M = −L sin φ (w m_all − m_f) g + ½ L sin φ m g,   τ_RH = M_R, τ_LH = −M_L (eq. (S4)).
+  // Given τ_φ = Jᵀτ_s the HIPW rest vanishes and the law must return τ_s itself.
+  const auto model = robot("biped5_xf07");
+  const zmpctl::Environment env;
+  const double g = 9.81, m_all = 2 * kMLeg + kMBody + 2 * kMFoot;
+  for (const double p_d : {0.0, 0.035, 0.07}) {
+    const double phi = 0.1, w_r = (0.07 - p_d) / 0.14, w_l = 1.0 - w_r;
+    const Vec4 th = parallelogram(phi);
+    // τ_φ = Jᵀτ_s: τ = τ_s exactly (the HIPW rest is zero).
+    const double m_r = -kL * std::sin(phi) * (w_r * m_all - kMFoot) * g + 0.5 * kL * std::sin(phi) * kMLeg * g;
+    const double m_l = -kL * std::sin(phi) * (w_l * m_all - kMFoot) * g + 0.5 * kL * std::sin(phi) * kMLeg * g;
+    const double tau_rh = m_r, tau_lh = -m_l;
+    const Vec4 tau = law_output(model, env, "gravity_loaded", th, tau_rh - tau_lh, p_d);  // J = [1, 1, −1, −1]
+    CAPTURE(p_d);
+    CHECK(tau[1] == doctest::Approx(tau_rh).epsilon(1e-12));
+    CHECK(tau[2] == doctest::Approx(tau_lh).epsilon(1e-12));
+  }
 }

@@ -80,4 +80,44 @@ inline Vec4 hip_weighted(const Vec4& jac, double tau_phi, HipWeights w) noexcept
   return {0.0, w.right * jac[kRH] * tau_phi / d, w.left * jac[kLH] * tau_phi / d, 0.0};
 }
 
+/// A point or force in the ground frame (x along the ground toward the left foot, y its normal), m or N.
+struct Planar {
+  double x = 0.0, y = 0.0;
+};
+inline double cross(Planar a, Planar b) noexcept { return a.x * b.y - a.y * b.x; }
+
+/// One leg in the current posture, for the statics of "gravity_loaded" (docs/model.md §3.4):
+/// its ankle, hip and centre of mass, the force its foot applies to it at the ankle, and the
+/// external force on the leg itself (its weight m g, plus any other constant load).
+struct LegLoad {
+  Planar ankle_m, hip_m, com_m;
+  Planar ankle_force_n;  ///< force of the foot on the leg: F_a,i = R_i + m_f,i g (eq. (S2))
+  Planar leg_force_n;    ///< m_i g (+ an external force on this link)
+};
+
+/// Moment about the hip of the loads @p l puts on its leg, N·m (CCW positive):
+/// M_i = (A_i − H_i) × F_a,i + (C_i − H_i) × F_g,i  (eq. (S3)). With zero ankle torque the
+/// hip joint must apply −M_i to the leg.
+inline double moment_about_hip(const LegLoad& l) noexcept {
+  const Planar a{l.ankle_m.x - l.hip_m.x, l.ankle_m.y - l.hip_m.y};
+  const Planar c{l.com_m.x - l.hip_m.x, l.com_m.y - l.hip_m.y};
+  return cross(a, l.ankle_force_n) + cross(c, l.leg_force_n);
+}
+
+/// Closed-chain holding torques τ_s of docs/model.md §3.4 (eq. (S4)): zero ankle torques, and
+/// the hip torques that hold each leg against the force of its foot and its own weight. As CCW
+/// torques on the bodies (§2.2) the right leg receives −τ_RA − τ_RH and the left leg
+/// τ_LA + τ_LH, so τ_RH = M_R and τ_LH = −M_L.
+inline Vec4 holding_torques(const LegLoad& right, const LegLoad& left) noexcept {
+  return {0.0, moment_about_hip(right), -moment_about_hip(left), 0.0};
+}
+
+/// "gravity_loaded": τ = τ_s + HIPW(τ_φ − Jᵀτ_s) (eq. (S5)). The HIPW part has zero ankle
+/// torques too, so the ankles stay at 0, and Jᵀτ = Jᵀτ_s + (τ_φ − Jᵀτ_s) = τ_φ (eq. (37)).
+/// At rest with P = P_d, Jᵀτ_s is the holding force dV/dφ and τ = τ_s exactly.
+inline Vec4 gravity_loaded(const Vec4& jac, double tau_phi, HipWeights w, const Vec4& holding) noexcept {
+  const Vec4 rest = hip_weighted(jac, tau_phi - dot(jac, holding), w);
+  return {holding[0] + rest[0], holding[1] + rest[1], holding[2] + rest[2], holding[3] + rest[3]};
+}
+
 }  // namespace zmpctl::weight_shift
