@@ -9,7 +9,7 @@ endif()
 # types), so the files that include them are a C++17 object library; they see only the
 # C++17-clean zmpctl headers (model, environment, types) and reach the backend through
 # simbody_engine.hpp.
-add_library(zmpctl_simbody_engine OBJECT simbody_engine.cpp robot_forces.cpp planar_weld.cpp)
+add_library(zmpctl_simbody_engine OBJECT simbody_engine.cpp robot_forces.cpp planar_weld.cpp simbody_drives.cpp)
 set_target_properties(zmpctl_simbody_engine PROPERTIES CXX_STANDARD 17 CXX_VISIBILITY_PRESET hidden
                                                        VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 target_include_directories(zmpctl_simbody_engine PRIVATE ${PROJECT_SOURCE_DIR}/core/include ${PROJECT_BINARY_DIR}/include

@@ -17,12 +17,33 @@
 
 namespace zmpctl::simbody {
 
+namespace {
+
+void check_drives(const RobotModel& model) {
+  // A compliant transmission makes the rotor a degree of freedom of its own: without inertia its
+  // equation of motion is singular (Simbody cannot invert the mass matrix). Refuse it here.
+  for (std::size_t j = 0; j < model.joints().size(); ++j) {
+    const Joint& joint = model.joints()[j];
+    if (joint.has_actuator && joint.actuator.compliant() && !(joint.actuator.rotor_inertia_kgm2 > 0.0))
+      throw ConfigError(ConfigIssue{"", "/joints/" + std::to_string(j) + "/actuator/rotor_inertia_kgm2",
+                                    "joint \"" + joint.name +
+                                        "\": a compliant transmission (stiffness_nm_per_rad > 0) needs a rotor "
+                                        "inertia: the rotor is a degree of freedom of its own (simbody)",
+                                    "a number > 0", std::to_string(joint.actuator.rotor_inertia_kgm2),
+                                    "give the motor's rotor inertia, or make the transmission rigid "
+                                    "(stiffness_nm_per_rad 0)"});
+  }
+}
+
+}  // namespace
+
 SimbodyBackend::SimbodyBackend(const nlohmann::json& params) : params_(parse_params(params)) {}
 
 SimbodyBackend::~SimbodyBackend() = default;
 
 void SimbodyBackend::load(const RobotModel& model, const Environment& environment) {
   external_link_ = sim::check_environment(model, environment);
+  check_drives(model);
   ready_ = false;
   engine_.reset();
   model_.emplace(model);

@@ -9,6 +9,7 @@
 
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
+#include "simbody_drives.hpp"
 #include "zmpctl/sim/lockstep.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
@@ -31,6 +32,8 @@ struct Engine::Impl {
   SimTK::SimbodyMatterSubsystem matter{system};
   SimTK::GeneralForceSubsystem forces{system};
   RobotForceData data;
+  bool has_drives = false;  // any joint has an actuator block (simbody_drives.hpp)
+  DriveData drives;
   std::array<SimTK::MobilizedBodyIndex, kMaxLinks> body{};
   std::array<SimTK::ConstraintIndex, kMaxFeet> weld{};
   std::array<PlanarWeldImpl*, kMaxFeet> weld_impl{};  // owned by the constraints
@@ -74,6 +77,11 @@ Engine::Engine(const RobotModel& model, const Environment& environment, const Si
       e.body[i] = pin.getMobilizedBodyIndex();
     }
   }
+
+  // Drives (actuator blocks): rotors, gears, friction, transmissions. Nothing is added for a
+  // robot without them, so its system is exactly the one of before.
+  e.has_drives = m.has_actuators();
+  if (e.has_drives) build_drives(e.matter, e.forces, m, e.body, params.joint_friction_speed_radps, e.drives);
 
   RobotForceData& d = e.data;
   d.n_joints = m.joints().size();
@@ -140,6 +148,10 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
     for (int k = 0; k < 3; ++k) root.setOneU(s, k, root_u[static_cast<std::size_t>(k)]);
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j) e.mobod(m.joints()[j].child).setOneU(s, 0, u[j]);
+  if (e.has_drives) {
+    place_rotors(e.matter, e.drives, s);
+    e.drives.rotor_torque_nm.fill(0.0);
+  }
   e.system.realize(s, Stage::Position);
   // The tree reproduces the given poses if the model and the angles are consistent.
   for (std::size_t i = 0; i < links.size(); ++i) {
@@ -227,7 +239,17 @@ void Engine::place(const std::array<Pose2, kMaxLinks>& poses, const std::array<d
   after_step();
 }
 
-void Engine::set_hinge_torques(const std::array<double, kMaxJoints>& u) noexcept { impl_->data.hinge_torque_nm = u; }
+void Engine::set_hinge_torques(const std::array<double, kMaxJoints>& u) noexcept {
+  Impl& e = *impl_;
+  e.data.hinge_torque_nm = u;
+  if (!e.has_drives) return;
+  // A compliant drive's torque acts on its rotor (reacting on the parent), not on the link.
+  for (std::size_t j = 0; j < e.drives.n_joints; ++j) {
+    if (!e.drives.joint[j].compliant) continue;
+    e.drives.rotor_torque_nm[j] = u[j];
+    e.data.hinge_torque_nm[j] = 0.0;
+  }
+}
 
 void Engine::set_weld(std::size_t foot, bool on) {
   using namespace SimTK;
@@ -362,10 +384,14 @@ Health Engine::check() const {
 double Engine::time_s() const { return impl_->state().getTime(); }
 
 double Engine::q(std::size_t joint) const {
+  if (impl_->has_drives && impl_->drives.joint[joint].present)
+    return encoder_q(impl_->matter, impl_->drives, joint, impl_->state());
   return impl_->mobod(model_.joints()[joint].child).getOneQ(impl_->state(), 0);
 }
 
 double Engine::u(std::size_t joint) const {
+  if (impl_->has_drives && impl_->drives.joint[joint].present)
+    return encoder_u(impl_->matter, impl_->drives, joint, impl_->state());
   return impl_->mobod(model_.joints()[joint].child).getOneU(impl_->state(), 0);
 }
 

@@ -37,6 +37,10 @@ const char* const kParamsSchema = R"json({
       "type": "number", "exclusiveMinimum": 0, "maximum": 0.001, "default": 1e-09,
       "description": "tolerance on the weld constraint errors before Simbody projects (Integrator::setConstraintTolerance)"
     },
+    "joint_friction_speed_radps": {
+      "type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.001,
+      "description": "drives (actuator blocks): rotor speed at the joint side in rad/s below which Coulomb friction and stiction are a linear ramp of slope stiction/speed; a joint loaded below its stiction creeps at this speed times load/stiction"
+    },
     "contact": {
       "type": "object",
       "additionalProperties": false,
@@ -147,6 +151,7 @@ SimbodyParams parse_params(const nlohmann::json& params) {
                                   "set error_control to true or pick a fixed-step method"});
   p.accuracy = positive(params, "accuracy", p.accuracy, "");
   p.constraint_tolerance = positive(params, "constraint_tolerance", p.constraint_tolerance, "");
+  p.joint_friction_speed_radps = positive(params, "joint_friction_speed_radps", p.joint_friction_speed_radps, "");
   if (const auto it = params.find("contact"); it != params.end() && !it->is_null()) {
     if (!it->is_object()) params::bad("/contact", "bad value", "an object", *it);
     p.contact_stiffness_n_per_m = positive(*it, "stiffness_n_per_m", p.contact_stiffness_n_per_m, "/contact");

@@ -43,6 +43,10 @@ struct SimbodyParams {
   double contact_sphere_radius_m = 0.002;
   double friction_stiffness_n_per_m = 1e6;  ///< tangential stick spring
   double friction_damping_ns_per_m = 2e3;   ///< tangential stick damper
+  /// Drives (actuator blocks): below this rotor speed (joint side) Coulomb friction and stiction
+  /// are a linear ramp of slope τ_s/ω_ε, so a joint loaded below τ_s creeps at ω_ε·τ/τ_s
+  /// (simbody_drives.hpp). Smaller: less creep, stiffer equations (smaller error-controlled steps).
+  double joint_friction_speed_radps = 1e-3;
 };
 
 /// Parse @p params (already schema-checked by the host); throws std::invalid_argument for
@@ -53,6 +57,6 @@ SimbodyParams parse_params(const nlohmann::json& params);
 extern const char* const kParamsSchema;
 /// The backend's capabilities, for its descriptor and its describe() alike.
 inline constexpr const char* kCapabilities =
-    R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates"])";
+    R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "engine_allocates", "actuators"])";
 
 }  // namespace zmpctl::simbody
