@@ -29,6 +29,7 @@ double transmission_torque_nm(const DriveJoint& d, double x_rad, double xdot_rad
 // Rigid gear.
 
 namespace {
+constexpr double kRotorMassKg = 1e-9;
 const ConstrainedMobilizerIndex kRotor(0), kLink(1);
 const MobilizerQIndex kQ0(0);
 }  // namespace
@@ -76,7 +77,8 @@ void DriveForcesImpl::calcForce(const State& state, Vector_<SpatialVec>&, Vector
     const MobilizedBody& link = matter_.getMobilizedBody(dj.link);
     if (!dj.compliant) {
       // Rigid: the rotor turns with the link, friction acts on the joint coordinate.
-      const double f = coulomb_friction_nm(link.getOneU(state, 0), dj.coulomb_nm, dj.stiction_nm, d.friction_speed_radps);
+      const double f =
+          coulomb_friction_nm(link.getOneU(state, 0), dj.coulomb_nm, dj.stiction_nm, d.friction_speed_radps);
       if (f != 0.0) link.applyOneMobilityForce(state, MobilizerUIndex(0), f, mobilityForces);
       continue;
     }
@@ -84,8 +86,7 @@ void DriveForcesImpl::calcForce(const State& state, Vector_<SpatialVec>&, Vector
     const MobilizedBody& rotor = matter_.getMobilizedBody(dj.rotor);
     const double n = dj.gear_ratio;
     const double th_r = rotor.getOneQ(state, 0) / n, w_r = rotor.getOneU(state, 0) / n;
-    const double tau_t =
-        transmission_torque_nm(dj, th_r - link.getOneQ(state, 0), w_r - link.getOneU(state, 0));
+    const double tau_t = transmission_torque_nm(dj, th_r - link.getOneQ(state, 0), w_r - link.getOneU(state, 0));
     const double friction = coulomb_friction_nm(w_r, dj.coulomb_nm, dj.stiction_nm, d.friction_speed_radps);
     rotor.applyOneMobilityForce(state, MobilizerUIndex(0), (d.rotor_torque_nm[j] + friction - tau_t) / n,
                                 mobilityForces);
@@ -135,10 +136,12 @@ void build_drives(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
     MobilizedBody& parent = matter.updMobilizedBody(links[joint.parent]);
     const MobilizedBody& link = matter.getMobilizedBody(dj.link);
     if (dj.has_rotor) {
-      // The rotor's frame sits at the anchor; massless (the motor's mass is in the parent link's
-      // mass), J_r about its axis (the other two moments equal: any valid inertia does in the plane).
+      // The rotor's frame sits at the anchor, J_r about its axis (the other two moments equal: any
+      // valid inertia does in the plane). The motor's mass is in the parent link's already; SimTK
+      // refuses inertia without mass, so the rotor gets kRotorMassKg at the axis (it moves with
+      // the parent: 1e-9 kg more on the parent, no new degree of freedom).
       const double jr = a.rotor_inertia_kgm2;
-      const Body::Rigid body(MassProperties(0.0, Vec3(0.0), Inertia(jr, jr, jr)));
+      const Body::Rigid body(MassProperties(kRotorMassKg, Vec3(0.0), Inertia(jr, jr, jr)));
       MobilizedBody::Pin rotor(parent, Transform(Vec3(joint.anchor_m.x, joint.anchor_m.y, 0.0)), body, Transform());
       dj.rotor = rotor.getMobilizedBodyIndex();
       if (!dj.compliant) Constraint::Custom gear(new GearCouplerImpl(matter, rotor, link, a.gear_ratio));
@@ -148,8 +151,7 @@ void build_drives(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
       if (dj.compliant)
         Force::MobilityLinearDamper(forces, matter.getMobilizedBody(dj.rotor), MobilizerUIndex(0),
                                     a.viscous_nms_per_rad / (a.gear_ratio * a.gear_ratio));
-      else
-        Force::MobilityLinearDamper(forces, link, MobilizerUIndex(0), a.viscous_nms_per_rad);
+      else Force::MobilityLinearDamper(forces, link, MobilizerUIndex(0), a.viscous_nms_per_rad);
     }
   }
   Force::Custom(forces, new DriveForcesImpl(matter, data));

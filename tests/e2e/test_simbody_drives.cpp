@@ -23,7 +23,6 @@ constexpr double kG = 9.81;
 constexpr double kMass = 5.0, kDist = 0.3, kInertiaCom = 5.0 * 0.36 / 12.0;
 
 RobotModel pendulum(nlohmann::json actuator) {
-  actuator["motor_class"] = "custom";
   nlohmann::json doc = nlohmann::json::parse(R"({
     "name": "simbody_drive_pendulum",
     "links": [
