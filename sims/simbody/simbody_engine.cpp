@@ -10,7 +10,7 @@
 #include "planar_weld.hpp"
 #include "robot_forces.hpp"
 #include "simbody_drives.hpp"
-#include "zmpctl/sim/lockstep.hpp"
+#include "zmpctl/sim/runaway_limits.hpp"
 #include "zmpctl/sim/weld_split.hpp"
 
 namespace zmpctl::simbody {
