@@ -66,6 +66,41 @@ void GearCouplerImpl::addInPositionConstraintForces(const State& state, const Ar
 }
 
 // ---------------------------------------------------------------------------------------------
+// Geared rotor mobilizer: the rotor's coordinate is its angle in joint units, θ_r; it turns
+// N·θ_r relative to the parent. Exact motor kinematics with rates on the link's scale (a Pin in
+// motor units has rates N times the link's, and the error control then took steps 2.3 times
+// smaller on the armature pendulum).
+
+GearedRotorImpl::GearedRotorImpl(SimbodyMatterSubsystem& matter, double gear_ratio)
+    : Implementation(matter, 1, 1, 0), n_(gear_ratio) {}
+
+Transform GearedRotorImpl::calcMobilizerTransformFromQ(const State&, int, const Real* q) const {
+  return Transform(Rotation(n_ * q[0], ZAxis), Vec3(0.0));
+}
+
+SpatialVec GearedRotorImpl::multiplyByHMatrix(const State&, int, const Real* u) const {
+  return SpatialVec(Vec3(0.0, 0.0, n_ * u[0]), Vec3(0.0));
+}
+
+void GearedRotorImpl::multiplyByHTranspose(const State&, const SpatialVec& F, int, Real* f) const {
+  f[0] = n_ * F[0][2];
+}
+
+SpatialVec GearedRotorImpl::multiplyByHDotMatrix(const State&, int, const Real*) const {
+  return SpatialVec(Vec3(0.0), Vec3(0.0));  // H is constant in F
+}
+
+void GearedRotorImpl::multiplyByHDotTranspose(const State&, const SpatialVec&, int, Real* f) const { f[0] = 0.0; }
+
+void GearedRotorImpl::setQToFitTransform(const State&, const Transform& X_FM, int, Real* q) const {
+  q[0] = std::atan2(X_FM.R().x()[1], X_FM.R().x()[0]) / n_;
+}
+
+void GearedRotorImpl::setUToFitVelocity(const State&, const SpatialVec& V_FM, int, Real* u) const {
+  u[0] = V_FM[0][2] / n_;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Forces.
 
 void DriveForcesImpl::calcForce(const State& state, Vector_<SpatialVec>&, Vector_<Vec3>&,
@@ -82,14 +117,13 @@ void DriveForcesImpl::calcForce(const State& state, Vector_<SpatialVec>&, Vector
       if (f != 0.0) link.applyOneMobilityForce(state, MobilizerUIndex(0), f, mobilityForces);
       continue;
     }
-    // Two-mass model: joint-side torques act on the rotor through the gear, /N at the motor.
+    // Two-mass model: the rotor's coordinate is θ_r in joint units, so joint-side torques are its
+    // generalised forces (the gear's 1/N at the motor is in its mobilizer, GearedRotorImpl).
     const MobilizedBody& rotor = matter_.getMobilizedBody(dj.rotor);
-    const double n = dj.gear_ratio;
-    const double th_r = rotor.getOneQ(state, 0) / n, w_r = rotor.getOneU(state, 0) / n;
+    const double th_r = rotor.getOneQ(state, 0), w_r = rotor.getOneU(state, 0);
     const double tau_t = transmission_torque_nm(dj, th_r - link.getOneQ(state, 0), w_r - link.getOneU(state, 0));
     const double friction = coulomb_friction_nm(w_r, dj.coulomb_nm, dj.stiction_nm, d.friction_speed_radps);
-    rotor.applyOneMobilityForce(state, MobilizerUIndex(0), (d.rotor_torque_nm[j] + friction - tau_t) / n,
-                                mobilityForces);
+    rotor.applyOneMobilityForce(state, MobilizerUIndex(0), d.rotor_torque_nm[j] + friction - tau_t, mobilityForces);
     link.applyOneMobilityForce(state, MobilizerUIndex(0), tau_t, mobilityForces);
   }
 }
@@ -100,8 +134,8 @@ Real DriveForcesImpl::calcPotentialEnergy(const State& state) const {
   for (std::size_t j = 0; j < d.n_joints; ++j) {
     const DriveJoint& dj = d.joint[j];
     if (!dj.present || !dj.compliant) continue;
-    const double x = matter_.getMobilizedBody(dj.rotor).getOneQ(state, 0) / dj.gear_ratio -
-                     matter_.getMobilizedBody(dj.link).getOneQ(state, 0);
+    const double x =
+        matter_.getMobilizedBody(dj.rotor).getOneQ(state, 0) - matter_.getMobilizedBody(dj.link).getOneQ(state, 0);
     const double e = std::fabs(x) > dj.half_backlash_rad ? std::fabs(x) - dj.half_backlash_rad : 0.0;
     energy += 0.5 * dj.stiffness_nm_per_rad * e * e;
   }
@@ -142,15 +176,17 @@ void build_drives(SimbodyMatterSubsystem& matter, GeneralForceSubsystem& forces,
       // the parent: 1e-9 kg more on the parent, no new degree of freedom).
       const double jr = a.rotor_inertia_kgm2;
       const Body::Rigid body(MassProperties(kRotorMassKg, Vec3(0.0), Inertia(jr, jr, jr)));
-      MobilizedBody::Pin rotor(parent, Transform(Vec3(joint.anchor_m.x, joint.anchor_m.y, 0.0)), body, Transform());
+      MobilizedBody::Custom rotor(parent, new GearedRotorImpl(matter, a.gear_ratio),
+                                  Transform(Vec3(joint.anchor_m.x, joint.anchor_m.y, 0.0)), body, Transform());
       dj.rotor = rotor.getMobilizedBodyIndex();
-      if (!dj.compliant) Constraint::Custom gear(new GearCouplerImpl(matter, rotor, link, a.gear_ratio));
+      // θ_r − q = 0: the rotor's coordinate is already in joint units (the gear is its mobilizer).
+      if (!dj.compliant) Constraint::Custom gear(new GearCouplerImpl(matter, rotor, link, 1.0));
     }
-    // Viscous friction b·θ̇_r at the joint side: on the rotor's Pin b/N² (motor units, u_m = N·θ̇_r).
+    // Viscous friction b·θ̇_r at the joint side: on the rotor's coordinate (joint units) when compliant.
     if (a.viscous_nms_per_rad > 0.0) {
       if (dj.compliant)
         Force::MobilityLinearDamper(forces, matter.getMobilizedBody(dj.rotor), MobilizerUIndex(0),
-                                    a.viscous_nms_per_rad / (a.gear_ratio * a.gear_ratio));
+                                    a.viscous_nms_per_rad);
       else Force::MobilityLinearDamper(forces, link, MobilizerUIndex(0), a.viscous_nms_per_rad);
     }
   }
@@ -163,20 +199,20 @@ void place_rotors(const SimbodyMatterSubsystem& matter, const DriveData& data, S
     if (!dj.has_rotor) continue;
     const MobilizedBody& link = matter.getMobilizedBody(dj.link);
     const MobilizedBody& rotor = matter.getMobilizedBody(dj.rotor);
-    rotor.setOneQ(state, 0, dj.gear_ratio * link.getOneQ(state, 0));
-    rotor.setOneU(state, 0, dj.gear_ratio * link.getOneU(state, 0));
+    rotor.setOneQ(state, 0, link.getOneQ(state, 0));
+    rotor.setOneU(state, 0, link.getOneU(state, 0));
   }
 }
 
 double encoder_q(const SimbodyMatterSubsystem& matter, const DriveData& data, std::size_t j, const State& state) {
   const DriveJoint& dj = data.joint[j];
-  if (dj.compliant) return matter.getMobilizedBody(dj.rotor).getOneQ(state, 0) / dj.gear_ratio;
+  if (dj.compliant) return matter.getMobilizedBody(dj.rotor).getOneQ(state, 0);
   return matter.getMobilizedBody(dj.link).getOneQ(state, 0);
 }
 
 double encoder_u(const SimbodyMatterSubsystem& matter, const DriveData& data, std::size_t j, const State& state) {
   const DriveJoint& dj = data.joint[j];
-  if (dj.compliant) return matter.getMobilizedBody(dj.rotor).getOneU(state, 0) / dj.gear_ratio;
+  if (dj.compliant) return matter.getMobilizedBody(dj.rotor).getOneU(state, 0);
   return matter.getMobilizedBody(dj.link).getOneU(state, 0);
 }
 

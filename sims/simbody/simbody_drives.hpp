@@ -7,9 +7,9 @@
 //
 // Coordinates: every quantity below is in engine hinge coordinates (q = child − parent, the
 // mobility force u = angle_sign·τ); friction and the symmetric dead zone are odd functions, so
-// angle_sign does not enter them. The rotor's Pin coordinate q_m is in motor units (q_m = N·θ_r
-// with θ_r the rotor's angle in joint units) and its body carries J_r itself: the kinetic energy is
-// ½·J_r·(ω_parent + q̇_m)², which is ½·N²·J_r·θ̇_r² on a fixed parent (the armature) plus the
+// angle_sign does not enter them. The rotor's coordinate θ_r is its angle in joint units; its
+// mobilizer (GearedRotorImpl) turns the rotor body, which carries J_r itself, by N·θ_r: the kinetic
+// energy ½·J_r·(ω_parent + N·θ̇_r)² is ½·N²·J_r·θ̇_r² on a fixed parent (the armature) plus the
 // rotor's share of the parent's rotation, O(1/N) of the armature.
 #include <Simbody.h>
 
@@ -32,7 +32,7 @@ struct DriveJoint {
   double damping_nms_per_rad = 0.0;
   double half_backlash_rad = 0.0;
   SimTK::MobilizedBodyIndex link{};   ///< the joint's child link (its Pin)
-  SimTK::MobilizedBodyIndex rotor{};  ///< the rotor's Pin on the parent (when has_rotor)
+  SimTK::MobilizedBodyIndex rotor{};  ///< the rotor on the parent (when has_rotor)
 };
 
 /// The data the drive force element reads; owned by the engine.
@@ -57,8 +57,9 @@ double coulomb_friction_nm(double w, double coulomb_nm, double stiction_nm, doub
 /// 2·half_backlash, 0 inside (model.hpp item 7).
 double transmission_torque_nm(const DriveJoint& d, double x_rad, double xdot_radps) noexcept;
 
-/// A rigid gear: the holonomic equation q_rotor − N·q_link = 0 between two Pin mobilizers (the
-/// constraint forces λ on the rotor and −N·λ on the link are those of an ideal gear: no power).
+/// A rigid gear: the holonomic equation q_rotor − N·q_link = 0 between two mobilizers (the
+/// constraint forces λ on the rotor and −N·λ on the link do no work). The drives use N = 1: the
+/// ratio is in the rotor's mobilizer.
 /// Cheaper than a CoordinateCoupler (no Function evaluation with temporary Vectors).
 class GearCouplerImpl final : public SimTK::Constraint::Custom::Implementation {
  public:
@@ -86,6 +87,25 @@ class GearCouplerImpl final : public SimTK::Constraint::Custom::Implementation {
   double n_;
 };
 
+/// The rotor's mobilizer on the parent: one coordinate θ_r (the rotor's angle in joint units), the
+/// rotor turning N·θ_r about z relative to the parent (H = N·ẑ). Its generalised force is a
+/// joint-side torque (τ·θ̇_r = (τ/N)·(N·θ̇_r): the motor-side torque is τ/N).
+class GearedRotorImpl final : public SimTK::MobilizedBody::Custom::Implementation {
+ public:
+  GearedRotorImpl(SimTK::SimbodyMatterSubsystem& matter, double gear_ratio);
+  Implementation* clone() const override { return new GearedRotorImpl(*this); }
+  SimTK::Transform calcMobilizerTransformFromQ(const SimTK::State&, int nq, const SimTK::Real* q) const override;
+  SimTK::SpatialVec multiplyByHMatrix(const SimTK::State&, int nu, const SimTK::Real* u) const override;
+  void multiplyByHTranspose(const SimTK::State&, const SimTK::SpatialVec& F, int nu, SimTK::Real* f) const override;
+  SimTK::SpatialVec multiplyByHDotMatrix(const SimTK::State&, int nu, const SimTK::Real* u) const override;
+  void multiplyByHDotTranspose(const SimTK::State&, const SimTK::SpatialVec& F, int nu, SimTK::Real* f) const override;
+  void setQToFitTransform(const SimTK::State&, const SimTK::Transform& X_FM, int nq, SimTK::Real* q) const override;
+  void setUToFitVelocity(const SimTK::State&, const SimTK::SpatialVec& V_FM, int nu, SimTK::Real* u) const override;
+
+ private:
+  double n_;
+};
+
 /// Friction (Coulomb/stiction) on the rotor side, the compliant transmission and the drive torque
 /// of compliant joints; viscous friction is a Force::MobilityLinearDamper per joint (build_drives).
 class DriveForcesImpl final : public SimTK::Force::Custom::Implementation {
@@ -101,16 +121,16 @@ class DriveForcesImpl final : public SimTK::Force::Custom::Implementation {
   const DriveData& data_;
 };
 
-/// Add the drives of @p model to the system: for each joint with an actuator, a rotor body (Pin on
-/// the parent at the anchor, inertia J_r, no mass: the link masses already hold the motors), the
-/// rigid gear or nothing (compliant), a MobilityLinearDamper of b (on the link's Pin when rigid,
-/// b/N² on the rotor's when compliant), and one DriveForcesImpl for all of them. @p links: the
+/// Add the drives of @p model to the system: for each joint with an actuator, a rotor body
+/// (GearedRotorImpl on the parent at the anchor, inertia J_r, 1e-9 kg: the link masses already hold
+/// the motors), the rigid gear or nothing (compliant), a MobilityLinearDamper of b (on the link's
+/// Pin when rigid, on the rotor's coordinate when compliant), and one DriveForcesImpl for all. @p links: the
 /// link bodies. Fills @p data, which must outlive the system.
 void build_drives(SimTK::SimbodyMatterSubsystem& matter, SimTK::GeneralForceSubsystem& forces, const RobotModel& model,
                   const std::array<SimTK::MobilizedBodyIndex, kMaxLinks>& links, double friction_speed_radps,
                   DriveData& data);
 
-/// Put each rotor where its link is (q_m = N·q_l, u_m = N·u_l: rigid gear satisfied, compliant
+/// Put each rotor where its link is (θ_r = q, θ̇_r = q̇: rigid gear satisfied, compliant
 /// transmission undeflected). @p state realized to at least Instance.
 void place_rotors(const SimTK::SimbodyMatterSubsystem& matter, const DriveData& data, SimTK::State& state);
 
