@@ -3,6 +3,7 @@
 zmpctl_add_plugin(ode KIND backend
   SOURCES
     ode_backend.cpp
+    ode_drives.cpp
     ode_params.cpp
     ode_runtime.cpp
     ode_plugin.cpp

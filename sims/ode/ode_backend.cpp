@@ -41,6 +41,7 @@ OdeBackend::~OdeBackend() { destroy_world(); }
 void OdeBackend::load(const RobotModel& model, const Environment& environment) {
   ensure_ode_thread_data();
   external_link_ = sim::check_environment(model, environment);
+  OdeDrives::check(model, params_.physics_step_s);
   model_.emplace(model);
   environment_ = environment;
 
@@ -128,6 +129,9 @@ void OdeBackend::build_world() {
     welds_[f] = w;
     welded_[f] = false;
   }
+
+  // The drives' rotor bodies, gears and friction motors (nothing without actuator blocks).
+  drives_.build(world_, m, bodies_, hinges_);
 }
 
 void OdeBackend::destroy_world() noexcept {
@@ -149,6 +153,7 @@ void OdeBackend::destroy_world() noexcept {
   hinges_.fill(nullptr);
   welds_.fill(nullptr);
   welded_.fill(false);
+  drives_.clear();
 }
 
 void OdeBackend::reset(const InitialState& initial) {
@@ -212,6 +217,14 @@ void OdeBackend::place(const InitialState& initial) {
       throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " + std::to_string(gap) +
                                " m apart (inconsistent forward kinematics)");
   }
+  if (drives_.active()) {
+    std::array<double, kMaxJoints> q{}, q_dot{};
+    for (std::size_t j = 0; j < m.joints().size(); ++j) {
+      q[j] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+      q_dot[j] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
+    }
+    drives_.place(m, poses, rates, q, q_dot);
+  }
   for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment_.contact == ContactMode::welded);
 }
 
@@ -265,12 +278,14 @@ void OdeBackend::step_once(double h) {
     in_contact_[c] = true;
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j)
-    if (hinge_torque_nm_[j] != 0.0) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
+    if (hinge_torque_nm_[j] != 0.0 && !drives_.drives(j)) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
+  if (drives_.active()) drives_.apply(hinge_torque_nm_);
   if (external_link_ != RobotModel::npos)
     dBodyAddForce(bodies_[external_link_], environment_.external_force_n.x, environment_.external_force_n.y, 0.0);
 
   if (dWorldStep(world_, h) == 0) throw EngineError("ODE dWorldStep failed (out of step memory)");
   project_planar();
+  if (drives_.active()) drives_.after_step(h);
   update_cell_forces();
 }
 
@@ -332,6 +347,7 @@ Status OdeBackend::check_state() const {
   }
   for (std::size_t c = 0; c < model_->load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c])) return Status::not_finite;
+  if (drives_.active() && !drives_.finite()) return Status::not_finite;
   return s;
 }
 
@@ -377,8 +393,11 @@ Status OdeBackend::advance(double dt_s) noexcept {
 Status OdeBackend::read(SensorFrame& frame) noexcept {
   if (!ready_) return Status::not_configured;
   return fill_sim_frame(
-      *model_, fault_, t_s_, ++sequence_, [this](std::size_t j) { return dJointGetHingeAngle(hinges_[j]); },
-      [this](std::size_t j) { return dJointGetHingeAngleRate(hinges_[j]); }, cell_force_n_, frame);
+      *model_, fault_, t_s_, ++sequence_,
+      // The encoder sits on the motor: an actuated joint reports its rotor (= the link when rigid).
+      [this](std::size_t j) { return drives_.drives(j) ? drives_.angle(j) : dJointGetHingeAngle(hinges_[j]); },
+      [this](std::size_t j) { return drives_.drives(j) ? drives_.rate(j) : dJointGetHingeAngleRate(hinges_[j]); },
+      cell_force_n_, frame);
 }
 
 Status OdeBackend::write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {

@@ -8,6 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <optional>
 
+#include "ode_drives.hpp"
 #include "ode_params.hpp"
 #include "zmpctl/backend.hpp"
 
@@ -66,6 +67,7 @@ class OdeBackend final : public Backend {
   std::array<double, kMaxCells> cell_force_n_{};
   std::array<double, kMaxJoints> hinge_torque_nm_{};  // u = angle_sign·τ, held between writes
   std::array<Vec2, kMaxLinks> initial_com_m_{};       // CoMs as placed by the last reset
+  OdeDrives drives_;                                  // the actuated joints' mechanics
 
   double t_s_ = 0.0;
   std::uint64_t sequence_ = 0;

@@ -24,6 +24,7 @@ OdeParams parse_params(const nlohmann::json& params);
 /// Draft-07 JSON Schema of the parameters (additionalProperties false at every level).
 extern const char* const kParamsSchema;
 /// The backend's capabilities, for its descriptor and its describe() alike.
-inline constexpr const char* kCapabilities = R"(["unilateral", "welded", "ground_truth", "external_force", "slope"])";
+inline constexpr const char* kCapabilities =
+    R"(["unilateral", "welded", "ground_truth", "external_force", "slope", "actuators"])";
 
 }  // namespace zmpctl::ode
