@@ -36,9 +36,7 @@ double dead_zone(double x, double b) noexcept {
 
 double breakaway_nm(const Actuator& a) noexcept { return std::max(a.stiction_nm, a.coulomb_nm); }
 
-std::string pointer(std::size_t j, const char* key) {
-  return "/joints/" + std::to_string(j) + "/actuator/" + key;
-}
+std::string pointer(std::size_t j, const char* key) { return "/joints/" + std::to_string(j) + "/actuator/" + key; }
 
 }  // namespace
 
@@ -64,8 +62,8 @@ void OdeDrives::check(const RobotModel& model, double h) {
     const double i_link = model.links()[joints[j].child].inertia_kgm2;
     if (a.compliant()) {
       const double mu = i_rotor * i_link / (i_rotor + i_link);
-      const double margin =
-          h * h * a.stiffness_nm_per_rad / mu + 2.0 * h * (a.damping_nms_per_rad / mu + a.viscous_nms_per_rad / i_rotor);
+      const double margin = h * h * a.stiffness_nm_per_rad / mu +
+                            2.0 * h * (a.damping_nms_per_rad / mu + a.viscous_nms_per_rad / i_rotor);
       if (!(margin <= kSpringStabilityLimit))
         issues.push_back({"", pointer(j, "stiffness_nm_per_rad"),
                           "backend \"ode\" applies the transmission spring explicitly and would not be stable at its "

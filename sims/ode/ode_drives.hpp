@@ -77,8 +77,8 @@ class OdeDrives {
   std::array<dJointID, kMaxJoints> gears_{};         // rigid: link–rotor gear (dJointCreateTransmission)
   std::array<Vec2, kMaxJoints> rotor_ref_m_{};       // rotor position in the reference pose
   std::array<std::size_t, kMaxJoints> parent_{};
-  std::array<double, kMaxJoints> rotor_phi_rad_{};   // compliant: unwrapped rotor hinge angle
-  std::array<double, kMaxJoints> rotor_wrapped_{};   // ODE's (−π, π] value at the last step
+  std::array<double, kMaxJoints> rotor_phi_rad_{};  // compliant: unwrapped rotor hinge angle
+  std::array<double, kMaxJoints> rotor_wrapped_{};  // ODE's (−π, π] value at the last step
   std::array<double, kMaxJoints> tau_t_nm_{};
   std::size_t joint_count_ = 0;
 };
