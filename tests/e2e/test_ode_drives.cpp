@@ -19,6 +19,8 @@ using namespace zmpctl;
 namespace {
 
 constexpr double kG = 9.81;
+/// ODE's rotor gear M (sims/ode/ode_drives.hpp kRotorGear; ODE headers stay in sims/ode).
+constexpr double kRotorGearForTest = 100.0;
 constexpr double kMass = 5.0, kDist = 0.3, kInertiaCom = 5.0 * 0.6 * 0.6 / 12.0;  // 0.6 m, 5 kg rod
 
 /// A rod hanging from a welded foot (as in the conformance pendulum), with @p actuator at the pivot.
@@ -43,7 +45,9 @@ RobotModel pendulum(nlohmann::json actuator) {
   return RobotModel::from_json(doc, "test_ode_drives.cpp");
 }
 
-PluginPtr<Backend> make_ode() { return test::registry().create<Backend>("ode", nlohmann::json::object(), "test", "/backends/ode"); }
+PluginPtr<Backend> make_ode() {
+  return test::registry().create<Backend>("ode", nlohmann::json::object(), "test", "/backends/ode");
+}
 
 struct Pendulum {
   PluginPtr<Backend> backend = make_ode();
@@ -160,4 +164,57 @@ TEST_CASE("ode drives: a control tick allocates nothing with the paper's robot (
   const test::AllocationCounter counter;
   for (int i = 0; i < 1000; ++i) REQUIRE(runner.tick());
   CHECK(counter.count() == 0);
+}
+
+TEST_CASE("ode drives: on a free-floating parent the rotor couples with the parent's rotation by 1/M only") {
+  // Two bodies with their CoMs on the hinge, floating (no gravity, 1 m up): translation
+  // decouples and the internal torque tau gives, with armature A on the joint coordinate,
+  //   qdd = tau (I1 + I2) / (I1 I2 + A (I1 + I2))                       (exact armature)
+  // and with ODE's rotor body (inertia A/M^2 geared at -M to the joint, on the parent)
+  //   M = [[I1 + I2 + A/M^2, I2 - A/M], [I2 - A/M, I2 + A]],  qdd = tau (M00) / det(M).
+  const double i1 = 0.01, i2 = 0.01, n = 100.0, j_r = 3e-6, tau = 0.1;
+  const double a = n * n * j_r;  // 0.03 kg m^2
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "name": "ode_drive_free_pair",
+    "links": [
+      {"name": "foot", "mass_kg": 1.0, "inertia_kgm2": 0.01, "com_m": [0.0, 0.0]},
+      {"name": "arm", "mass_kg": 1.0, "inertia_kgm2": 0.01, "com_m": [0.0, 0.0]}
+    ],
+    "joints": [{"name": "pivot", "parent": "foot", "child": "arm", "anchor_m": [0.0, 0.0]}],
+    "load_cells": [
+      {"name": "toe", "link": "foot", "position_m": [0.1, 0.0]},
+      {"name": "heel", "link": "foot", "position_m": [-0.1, 0.0]}
+    ],
+    "feet": [{"name": "foot", "link": "foot", "inner_cell": "toe", "outer_cell": "heel"}]
+  })");
+  doc["joints"][0]["actuator"] = {{"gear_ratio", n}, {"rotor_inertia_kgm2", j_r}};
+  const RobotModel model = RobotModel::from_json(doc, "test_ode_drives.cpp");
+  auto backend = make_ode();
+  Environment env;
+  env.gravity_mps2 = 0.0;
+  backend->load(model, env);
+  backend->activate();
+  const double h = backend->physics_step_s();
+  InitialState init;
+  init.base_pose.position = {0.0, 1.0};
+  backend->reset(init);
+  ActuatorCommand command{};
+  command.mode = ActuatorMode::torque;
+  command.tau_nm[0] = tau;
+  const ContactRequest contacts{};
+  SensorFrame frame{};
+  const long steps = 100;  // 10 ms: q = qdd t^2 / 2 (semi-implicit Euler: qdd h^2 k (k + 1) / 2)
+  for (long k = 0; k < steps; ++k) {
+    REQUIRE(backend->write(command, contacts) == Status::ok);
+    REQUIRE(backend->advance(h) == Status::ok);
+  }
+  REQUIRE(backend->read(frame) == Status::ok);
+  const double kk = static_cast<double>(steps);
+  const double measured = frame.theta_rad[0] / (h * h * kk * (kk + 1.0) / 2.0);
+  const double armature = tau * (i1 + i2) / (i1 * i2 + a * (i1 + i2));
+  const double m00 = i1 + i2 + a / (kRotorGearForTest * kRotorGearForTest), m01 = i2 - a / kRotorGearForTest;
+  const double geared = tau * m00 / (m00 * (i2 + a) - m01 * m01);
+  MESSAGE("ode: qdd " << measured << " rad/s^2; exact armature " << armature << ", rotor geared at M " << geared);
+  CHECK(measured == doctest::Approx(geared).epsilon(1e-6));
+  CHECK(std::fabs(measured - armature) / armature < 2.0 / kRotorGearForTest);  // the stated O(1/M)
 }
