@@ -400,8 +400,11 @@ Status OdeBackend::do_write(const ActuatorCommand& command, const ContactRequest
 bool OdeBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
   try {
     const auto& joints = model().joints();
+    // The speed-torque line limits the motor: an actuated joint's rate is its rotor's (= the
+    // link's when rigid), as the encoder reads it.
     for (std::size_t j = 0; j < joints.size(); ++j)
-      rate_radps[j] = joints[j].angle_sign * dJointGetHingeAngleRate(hinges_[j]);
+      rate_radps[j] =
+          joints[j].angle_sign * (drives_.drives(j) ? drives_.rate(j) : dJointGetHingeAngleRate(hinges_[j]));
   } catch (...) {
     return false;
   }
