@@ -43,6 +43,7 @@ OdeBackend::~OdeBackend() { destroy_world(); }
 void OdeBackend::do_load() {
   ensure_ode_thread_data();
   external_link_ = sim::check_environment(model(), environment());
+  OdeDrives::check(model(), params_.physics_step_s);
   set_physics_step_s(params_.physics_step_s);
 
   // Spring-damper contact (k, c) as ODE's soft constraint for step h: ERP = hk/(hk + c),
@@ -128,6 +129,9 @@ void OdeBackend::build_world() {
     welds_[f] = w;
     welded_[f] = false;
   }
+
+  // The drives' rotor bodies, gears and friction motors (nothing without actuator blocks).
+  drives_.build(world_, m, bodies_, hinges_);
 }
 
 void OdeBackend::destroy_world() noexcept {
@@ -149,6 +153,7 @@ void OdeBackend::destroy_world() noexcept {
   hinges_.fill(nullptr);
   welds_.fill(nullptr);
   welded_.fill(false);
+  drives_.clear();
 }
 
 void OdeBackend::do_reset(const InitialState& initial) {
@@ -200,6 +205,14 @@ void OdeBackend::place(const InitialState& initial) {
     if (!(gap < 1e-9))
       throw std::runtime_error("ode: reset(): joint \"" + m.joints()[j].name + "\" placed " + std::to_string(gap) +
                                " m apart (inconsistent forward kinematics)");
+  }
+  if (drives_.active()) {
+    std::array<double, kMaxJoints> q{}, q_dot{};
+    for (std::size_t j = 0; j < m.joints().size(); ++j) {
+      q[j] = m.joints()[j].q_from_theta(initial.theta_rad[j]);
+      q_dot[j] = m.joints()[j].angle_sign * initial.theta_dot_radps[j];
+    }
+    drives_.place(m, poses, rates, q, q_dot);
   }
   for (std::size_t f = 0; f < m.feet().size(); ++f) set_weld(f, environment().contact == ContactMode::welded);
 }
@@ -254,12 +267,14 @@ void OdeBackend::step_once(double h) {
     in_contact_[c] = true;
   }
   for (std::size_t j = 0; j < m.joints().size(); ++j)
-    if (hinge_torque_nm_[j] != 0.0) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
+    if (hinge_torque_nm_[j] != 0.0 && !drives_.drives(j)) dJointAddHingeTorque(hinges_[j], hinge_torque_nm_[j]);
+  if (drives_.active()) drives_.apply(hinge_torque_nm_);
   if (external_link_ != RobotModel::npos)
     dBodyAddForce(bodies_[external_link_], environment().external_force_n.x, environment().external_force_n.y, 0.0);
 
   if (dWorldStep(world_, h) == 0) throw EngineError("ODE dWorldStep failed (out of step memory)");
   project_planar();
+  if (drives_.active()) drives_.after_step(h);
   update_cell_forces();
 }
 
@@ -321,6 +336,7 @@ Status OdeBackend::check_state() const {
   }
   for (std::size_t c = 0; c < model().load_cells().size(); ++c)
     if (!std::isfinite(cell_force_n_[c])) return Status::not_finite;
+  if (drives_.active() && !drives_.finite()) return Status::not_finite;
   return s;
 }
 
@@ -358,8 +374,11 @@ Status OdeBackend::do_step(double h_s) noexcept {
 
 Status OdeBackend::do_read(SensorFrame& frame) noexcept {
   return fill_sim_frame(
-      model(), t_s_, ++sequence_, [this](std::size_t j) { return dJointGetHingeAngle(hinges_[j]); },
-      [this](std::size_t j) { return dJointGetHingeAngleRate(hinges_[j]); }, cell_force_n_, frame);
+      model(), t_s_, ++sequence_,
+      // The encoder sits on the motor: an actuated joint reports its rotor (= the link when rigid).
+      [this](std::size_t j) { return drives_.drives(j) ? drives_.angle(j) : dJointGetHingeAngle(hinges_[j]); },
+      [this](std::size_t j) { return drives_.drives(j) ? drives_.rate(j) : dJointGetHingeAngleRate(hinges_[j]); },
+      cell_force_n_, frame);
 }
 
 Status OdeBackend::do_write(const ActuatorCommand& command, const ContactRequest& contacts) noexcept {
@@ -381,8 +400,11 @@ Status OdeBackend::do_write(const ActuatorCommand& command, const ContactRequest
 bool OdeBackend::do_joint_rates(std::array<double, kMaxJoints>& rate_radps) const noexcept {
   try {
     const auto& joints = model().joints();
+    // The speed-torque line limits the motor: an actuated joint's rate is its rotor's (= the
+    // link's when rigid), as the encoder reads it.
     for (std::size_t j = 0; j < joints.size(); ++j)
-      rate_radps[j] = joints[j].angle_sign * dJointGetHingeAngleRate(hinges_[j]);
+      rate_radps[j] =
+          joints[j].angle_sign * (drives_.drives(j) ? drives_.rate(j) : dJointGetHingeAngleRate(hinges_[j]));
   } catch (...) {
     return false;
   }
