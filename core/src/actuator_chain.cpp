@@ -18,7 +18,7 @@ std::string number_text(double v) {
 }
 }  // namespace
 
-ActuatorChain::ActuatorChain(const RobotModel& model, double physics_step_s, const std::string& robot_file) {
+ActuatorChain::ActuatorChain(const RobotModel& model, double physics_step_s) {
   const auto& joints = model.joints();
   const std::size_t n = std::min(joints.size(), kMaxJoints);
   std::array<Actuator, kMaxJoints> acts{};
@@ -27,16 +27,17 @@ ActuatorChain::ActuatorChain(const RobotModel& model, double physics_step_s, con
     acts[j] = joints[j].actuator;
     has[j] = joints[j].has_actuator;
   }
-  build(std::span<const Actuator>(acts.data(), n), std::span<const bool>(has.data(), n), physics_step_s, robot_file);
+  build(std::span<const Actuator>(acts.data(), n), std::span<const bool>(has.data(), n), physics_step_s,
+        model.source_file(), model.pointer_prefix());
 }
 
 ActuatorChain::ActuatorChain(std::span<const Actuator> actuators, std::span<const bool> has_actuator,
-                             double physics_step_s, const std::string& robot_file) {
-  build(actuators, has_actuator, physics_step_s, robot_file);
+                             double physics_step_s, const std::string& robot_file, const std::string& pointer_prefix) {
+  build(actuators, has_actuator, physics_step_s, robot_file, pointer_prefix);
 }
 
 void ActuatorChain::build(std::span<const Actuator> actuators, std::span<const bool> has_actuator,
-                          double physics_step_s, const std::string& robot_file) {
+                          double physics_step_s, const std::string& robot_file, const std::string& pointer_prefix) {
   const double h = physics_step_s;
   IssueList issues;
   if (!(h > 0.0) || !std::isfinite(h))
@@ -49,7 +50,7 @@ void ActuatorChain::build(std::span<const Actuator> actuators, std::span<const b
     active_ = true;
     const Actuator& a = actuators[j];
     act_[j] = a;
-    const std::string at = "/joints/" + std::to_string(j) + "/actuator/";
+    const std::string at = pointer_prefix + "/joints/" + std::to_string(j) + "/actuator/";
     // Item 2: the delay line holds whole physics steps; a delay between two steps would need an
     // interpolation the engines cannot apply (the torque is constant over a step).
     const double steps = a.delay_s / h;

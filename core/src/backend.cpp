@@ -52,7 +52,7 @@ void Backend::load(const RobotModel& model, const Environment& environment) {
   chain_.reset();
   if (h > 0.0 && model_->has_actuators()) {
     try {
-      chain_ = std::make_unique<ActuatorChain>(*model_, h, "the robot file of \"" + model_->name() + "\"");
+      chain_ = std::make_unique<ActuatorChain>(*model_, h);
     } catch (...) {
       model_.reset();
       throw;

@@ -64,6 +64,8 @@ RobotModel RobotModel::from_json(const nlohmann::json& doc, const std::string& f
   IssueList issues;
   RobotModel m;
   JsonReader root(doc, file, prefix, issues);
+  m.source_file_ = file;
+  m.pointer_prefix_ = prefix;
   m.name_ = root.string("name", std::nullopt);
   root.allow("description");
 

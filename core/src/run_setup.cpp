@@ -73,29 +73,6 @@ std::size_t physics_substeps(double control_period_s, double physics_step_s) noe
   return static_cast<std::size_t>(std::round(ratio));
 }
 
-void check_actuator_delays(const Scenario& sc, double physics_step_s, IssueList& issues) {
-  const auto& joints = sc.robot.joints();
-  for (std::size_t j = 0; j < joints.size(); ++j) {
-    if (!joints[j].has_actuator) continue;
-    // The host's delay line holds whole physics steps (model.hpp item 2): the delay must be one.
-    const double d = joints[j].actuator.delay_s;
-    const double steps = d / physics_step_s;
-    const double whole = std::round(steps);
-    if (std::abs(steps - whole) <= 1e-9 * std::max(whole, 1.0)) continue;
-    auto secs = [](double x) {
-      char buf[40];
-      std::snprintf(buf, sizeof buf, "%.9g s", x);
-      return std::string(buf);
-    };
-    const double below = std::floor(steps) * physics_step_s, above = std::ceil(steps) * physics_step_s;
-    issues.add({sc.robot_file.empty() ? sc.file : sc.robot_file,
-                sc.robot_pointer + "/joints/" + std::to_string(j) + "/actuator/delay_s",
-                "actuator delay is not an integer multiple of the physics step",
-                "a multiple of " + secs(physics_step_s) + " (backend \"" + sc.backend.plugin + "\")", secs(d),
-                "use " + secs(below) + " or " + secs(above) + ", or change " + sc.backend.pointer + "/physics_step_s"});
-  }
-}
-
 InitialState initial_posture(const Scenario& scenario, IssueList& issues) {
   const RobotModel& model = scenario.robot;
   InitialState initial{};
@@ -141,7 +118,6 @@ void build_backend(const Scenario& sc, const PluginRegistry& registry, RunPlugin
                   "change run.control_period_s or " + sc.backend.pointer + "/physics_step_s"});
       run.substeps = 1;
     }
-    check_actuator_delays(sc, dt, issues);
     detail::check_run_budget(sc, dt, run.substeps, issues);
   } catch (const ConfigError& e) {
     issues.add_all(e.issues());

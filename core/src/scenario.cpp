@@ -693,8 +693,6 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
       if (i.pointer.rfind(ptr, 0) == 0 && i.file == file) i.message += " (value from --set " + a + ")";
   }
   s.robot_loaded = robot_ok;
-  s.robot_file = robot_file;
-  s.robot_pointer = robot_prefix;
   if (options.collect) options.collect->add_all(issues.issues());
   else issues.throw_if_any();
 

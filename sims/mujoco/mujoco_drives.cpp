@@ -19,8 +19,6 @@ std::string fmt(double v) {
   return buf;
 }
 
-std::string pointer(std::size_t j, const char* key) { return "/joints/" + std::to_string(j) + "/actuator/" + key; }
-
 /// The dead zone of total width 2 @p half (model.hpp item 7): x - half above it, x + half below, 0 inside.
 double dead_zone(double x, double half) noexcept { return x > half ? x - half : x < -half ? x + half : 0.0; }
 
@@ -64,12 +62,13 @@ void MujocoDrives::bind(const mjModel_* m, const RobotModel& model, const Mujoco
     if (!a.compliant()) continue;
     if (!(a.reflected_inertia_kgm2() > 0.0))
       throw ConfigError(ConfigIssue{
-          "", pointer(j, "rotor_inertia_kgm2"), "a compliant transmission needs a rotor with inertia (mujoco)",
+          model.source_file(), model.actuator_pointer(j, "rotor_inertia_kgm2"),
+          "a compliant transmission needs a rotor with inertia (mujoco)",
           "rotor_inertia_kgm2 > 0 with stiffness_nm_per_rad > 0", fmt(a.rotor_inertia_kgm2),
           "give the rotor's inertia, or stiffness_nm_per_rad 0 (rigid): a massless rotor on a spring has no dynamics"});
     if (params.integrator == IntegratorKind::rk4)
       throw ConfigError(ConfigIssue{
-          "", pointer(j, "stiffness_nm_per_rad"),
+          model.source_file(), model.actuator_pointer(j, "stiffness_nm_per_rad"),
           "the mujoco backend cannot integrate a compliant transmission with rk4",
           "backends.mujoco.integrator euler or implicit", "rk4",
           "the transmission torque is computed once per physics step and held (qfrc_applied): symplectic under "
@@ -91,7 +90,8 @@ void MujocoDrives::bind(const mjModel_* m, const RobotModel& model, const Mujoco
     if (!(margin <= 1.0)) {
       const double k_max = (1.0 - 2.0 * h * c_[j] * lambda) / (h * h * lambda);
       throw ConfigError(
-          ConfigIssue{"", pointer(j, "stiffness_nm_per_rad"), "transmission too stiff for the mujoco physics step",
+          ConfigIssue{model.source_file(), model.actuator_pointer(j, "stiffness_nm_per_rad"),
+                      "transmission too stiff for the mujoco physics step",
                       "h^2 k L + 2 h c L <= 1 (L = 1/(N^2 J_r) + the link's inverse inertia = " + fmt(lambda) +
                           " 1/(kg m^2), h = " + fmt(h) + " s): k <= " + fmt(k_max > 0.0 ? k_max : 0.0) + " N m/rad",
                       "k = " + fmt(k_[j]) + " N m/rad, c = " + fmt(c_[j]) + " N m s/rad (" + fmt(margin) + ")",

@@ -36,8 +36,6 @@ double dead_zone(double x, double b) noexcept {
 
 double breakaway_nm(const Actuator& a) noexcept { return std::max(a.stiction_nm, a.coulomb_nm); }
 
-std::string pointer(std::size_t j, const char* key) { return "/joints/" + std::to_string(j) + "/actuator/" + key; }
-
 }  // namespace
 
 void OdeDrives::check(const RobotModel& model, double h) {
@@ -48,7 +46,7 @@ void OdeDrives::check(const RobotModel& model, double h) {
     const Actuator& a = joints[j].actuator;
     const double i_rotor = a.reflected_inertia_kgm2();
     if (a.compliant() && !(i_rotor > 0.0)) {
-      issues.push_back({"", pointer(j, "rotor_inertia_kgm2"),
+      issues.push_back({model.source_file(), model.actuator_pointer(j, "rotor_inertia_kgm2"),
                         "backend \"ode\" realises a compliant transmission with a rotor body of its own, which needs "
                         "a rotor inertia",
                         "rotor_inertia_kgm2 > 0 with stiffness_nm_per_rad > 0", std::to_string(a.rotor_inertia_kgm2),
@@ -65,7 +63,7 @@ void OdeDrives::check(const RobotModel& model, double h) {
       const double margin = h * h * a.stiffness_nm_per_rad / mu +
                             2.0 * h * (a.damping_nms_per_rad / mu + a.viscous_nms_per_rad / i_rotor);
       if (!(margin <= kSpringStabilityLimit))
-        issues.push_back({"", pointer(j, "stiffness_nm_per_rad"),
+        issues.push_back({model.source_file(), model.actuator_pointer(j, "stiffness_nm_per_rad"),
                           "backend \"ode\" applies the transmission spring explicitly and would not be stable at its "
                           "physics step",
                           "(h*omega)^2 + 2 h (c/mu + b/I_r) <= " + std::to_string(kSpringStabilityLimit) +
@@ -76,7 +74,7 @@ void OdeDrives::check(const RobotModel& model, double h) {
     } else {
       const double margin = 2.0 * h * a.viscous_nms_per_rad / (i_link + i_rotor);
       if (!(margin <= kSpringStabilityLimit))
-        issues.push_back({"", pointer(j, "viscous_nms_per_rad"),
+        issues.push_back({model.source_file(), model.actuator_pointer(j, "viscous_nms_per_rad"),
                           "backend \"ode\" applies viscous friction explicitly and would not be stable at its "
                           "physics step",
                           "2 h b / I <= " + std::to_string(kSpringStabilityLimit), std::to_string(margin),

@@ -25,7 +25,7 @@ void check_drives(const RobotModel& model) {
   for (std::size_t j = 0; j < model.joints().size(); ++j) {
     const Joint& joint = model.joints()[j];
     if (joint.has_actuator && joint.actuator.compliant() && !(joint.actuator.rotor_inertia_kgm2 > 0.0))
-      throw ConfigError(ConfigIssue{"", "/joints/" + std::to_string(j) + "/actuator/rotor_inertia_kgm2",
+      throw ConfigError(ConfigIssue{model.source_file(), model.actuator_pointer(j, "rotor_inertia_kgm2"),
                                     "joint \"" + joint.name +
                                         "\": a compliant transmission (stiffness_nm_per_rad > 0) needs a rotor "
                                         "inertia: the rotor is a degree of freedom of its own (simbody)",

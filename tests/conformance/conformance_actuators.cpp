@@ -10,6 +10,8 @@
 #include "conformance_support.hpp"
 
 namespace zc = zmpctl::conformance;
+// Every doctest::Approx below has .scale(0): doctest compares |a − b| < ε·(scale + max(|a|, |b|))
+// with scale 1 by default, an absolute ±ε for values far below 1 (the 8.7 mrad of the backlash case).
 using namespace zmpctl;
 
 namespace {
@@ -145,7 +147,7 @@ TEST_CASE("conformance: actuator viscous friction: amplitude decays as exp(-b t 
     }
     const double slope = (k * stl - st * sl) / (k * stt - st * st);
     MESSAGE(name << ": decay rate " << -slope << " 1/s, closed form " << sigma << " 1/s");
-    CHECK(-slope == doctest::Approx(sigma).epsilon(0.03));
+    CHECK(-slope == doctest::Approx(sigma).epsilon(0.03).scale(0.0));
   }
 }
 
@@ -266,9 +268,9 @@ TEST_CASE("conformance: actuator backlash: the rotor turns through the free play
       engaged.push_back(rel);
     }
     MESSAGE(name << ": engaged at " << engaged[0] << " and " << engaged[1] << " rad; backlash " << backlash << " rad");
-    CHECK(engaged[0] == doctest::Approx(backlash / 2.0).epsilon(0.02));
-    CHECK(engaged[1] == doctest::Approx(-backlash / 2.0).epsilon(0.02));
-    CHECK(engaged[0] - engaged[1] == doctest::Approx(backlash).epsilon(0.02));
+    CHECK(engaged[0] == doctest::Approx(backlash / 2.0).epsilon(0.02).scale(0.0));
+    CHECK(engaged[1] == doctest::Approx(-backlash / 2.0).epsilon(0.02).scale(0.0));
+    CHECK(engaged[0] - engaged[1] == doctest::Approx(backlash).epsilon(0.02).scale(0.0));
   }
 }
 
@@ -294,8 +296,8 @@ TEST_CASE("conformance: actuator torque lag: a torque step delivers tau0 (1 - ex
     MESSAGE(name << ": theta(5T) " << th.back() << " rad, closed form " << theta(5.0 * lag) << "; acceleration at T "
                  << accel * i / tau0 << " of tau0/I");
     // 2 %: a drive torque held over each physics step is off the continuous lag by h/(2T) = 1 %.
-    CHECK(th.back() == doctest::Approx(theta(5.0 * lag)).epsilon(0.02));
-    CHECK(accel * i / tau0 == doctest::Approx(1.0 - std::exp(-1.0)).epsilon(0.02));
+    CHECK(th.back() == doctest::Approx(theta(5.0 * lag)).epsilon(0.02).scale(0.0));
+    CHECK(accel * i / tau0 == doctest::Approx(1.0 - std::exp(-1.0)).epsilon(0.02).scale(0.0));
   }
 }
 
@@ -322,6 +324,6 @@ TEST_CASE("conformance: actuator delay, peak limit and efficiency: nothing for d
     const auto m = static_cast<std::size_t>(d + 2);
     const double accel = (th[m + 1] - 2.0 * th[m] + th[m - 1]) / (rig.h * rig.h);
     MESSAGE(name << ": acceleration " << accel << " rad/s^2, closed form " << eta * peak / kLight.pivot_inertia());
-    CHECK(accel == doctest::Approx(eta * peak / kLight.pivot_inertia()).epsilon(0.01));
+    CHECK(accel == doctest::Approx(eta * peak / kLight.pivot_inertia()).epsilon(0.01).scale(0.0));
   }
 }

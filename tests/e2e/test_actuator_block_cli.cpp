@@ -64,8 +64,9 @@ TEST_CASE("actuator block: validate refuses a delay that is no multiple of the p
   const Outcome o = cli({"validate", zmpctl::test::scenario_path("weight_shift.json"), "--set", "robot=" + robot});
   INFO(o.text);
   CHECK(o.code == 2);
-  CHECK(has(o, robot + ": /joints/3/actuator/delay_s: actuator delay is not an integer multiple of the physics step"));
-  CHECK(has(o, "use 0.0002 s or 0.0003 s"));
+  CHECK(has(o, robot + ": /joints/3/actuator/delay_s: the transport delay must be a whole number of physics steps "
+                       "(0.0001 s)"));
+  CHECK(has(o, "use 0.0002 or 0.0003"));
   // The same robot on a 0.05 ms physics step: 5 steps, accepted.
   const Outcome fine = cli({"validate", zmpctl::test::scenario_path("weight_shift.json"), "--set", "robot=" + robot,
                             "--set", "backends.ode.physics_step_s=0.00005", "--set", "run.control_period_s=0.0001"});

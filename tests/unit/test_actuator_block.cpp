@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "test_support.hpp"
+#include "zmpctl/host/actuator_chain.hpp"
 #include "zmpctl/error.hpp"
 #include "zmpctl/host/run_setup.hpp"
 #include "zmpctl/host/scenario.hpp"
@@ -343,40 +344,35 @@ TEST_CASE("motor class geared_dc_10_20w: a value just inside its range passes, j
 }
 
 TEST_CASE("actuator delay: a multiple of the physics step, else an issue at the robot joint's pointer") {
-  Scenario sc;
-  sc.file = "scenario.json";
-  sc.robot_file = "robots/r.json";
-  sc.robot_pointer = "";
-  sc.backend.plugin = "ode";
-  sc.backend.pointer = "/backends/ode";
+  // The host's chain (host/actuator_chain.hpp), built when a backend loads the model, checks it.
+  auto issues_for = [](const RobotModel& m, double h) {
+    try {
+      ActuatorChain chain(m, h);
+    } catch (const ConfigError& e) {
+      return e.issues();
+    }
+    return std::vector<ConfigIssue>{};
+  };
   json block = {{"delay_s", 5e-4}};
-  sc.robot = RobotModel::from_json(with_actuator(block), "robots/r.json");
-  IssueList ok;
-  check_actuator_delays(sc, 1e-4, ok);  // 5 steps
-  check_actuator_delays(sc, 5e-5, ok);  // 10 steps
-  CHECK(ok.empty());
+  RobotModel m = RobotModel::from_json(with_actuator(block), "robots/r.json");
+  CHECK(issues_for(m, 1e-4).empty());  // 5 steps
+  CHECK(issues_for(m, 5e-5).empty());  // 10 steps
   block["delay_s"] = 2.5e-4;
-  sc.robot = RobotModel::from_json(with_actuator(block), "robots/r.json");
-  IssueList bad;
-  check_actuator_delays(sc, 1e-4, bad);
-  REQUIRE(bad.issues().size() == 1);
-  const ConfigIssue& i = bad.issues()[0];
-  CHECK(i.file == "robots/r.json");
-  CHECK(i.pointer == "/joints/0/actuator/delay_s");
-  CHECK(i.expected == "a multiple of 0.0001 s (backend \"ode\")");
-  CHECK(i.hint.find("use 0.0002 s or 0.0003 s") == 0);
+  m = RobotModel::from_json(with_actuator(block), "robots/r.json");
+  const auto bad = issues_for(m, 1e-4);
+  REQUIRE(bad.size() == 1);
+  CHECK(bad[0].file == "robots/r.json");
+  CHECK(bad[0].pointer == "/joints/0/actuator/delay_s");
+  CHECK(bad[0].expected == "a non-negative multiple of 0.0001 s");
+  CHECK(bad[0].hint.find("use 0.0002 or 0.0003") == 0);
   // An inline robot: the scenario's file and the /robot prefix.
-  sc.robot_file = "scenario.json";
-  sc.robot_pointer = "/robot";
-  IssueList inline_bad;
-  check_actuator_delays(sc, 1e-4, inline_bad);
-  REQUIRE(inline_bad.issues().size() == 1);
-  CHECK(inline_bad.issues()[0].pointer == "/robot/joints/0/actuator/delay_s");
-  // A joint without a block is never checked (delay 0 is a multiple of every step anyway).
-  sc.robot = RobotModel::from_file(test::source_path("configs/robots/biped5_xf10.json").string());
-  IssueList none;
-  check_actuator_delays(sc, 1e-4, none);
-  CHECK(none.empty());
+  m = RobotModel::from_json(with_actuator(block), "scenario.json", "/robot");
+  const auto inline_bad = issues_for(m, 1e-4);
+  REQUIRE(inline_bad.size() == 1);
+  CHECK(inline_bad[0].file == "scenario.json");
+  CHECK(inline_bad[0].pointer == "/robot/joints/0/actuator/delay_s");
+  // A robot without blocks is never checked.
+  CHECK(issues_for(RobotModel::from_file(test::source_path("configs/robots/biped5_xf10.json").string()), 1e-4).empty());
 }
 
 TEST_CASE("biped5_paper: the paper's robot (Sec. V-A) inside every range of its motor class") {

@@ -129,6 +129,15 @@ class RobotModel {
   static RobotModel from_file(const std::string& path);
 
   const std::string& name() const noexcept { return name_; }
+  /// The file the description was read from and the JSON pointer of the robot inside it ("" for
+  /// a robot file, "/robot" for a scenario's inline robot): every ConfigError about the model
+  /// (a backend's refusal, the actuator chain's) names the place the user must edit.
+  const std::string& source_file() const noexcept { return source_file_; }
+  const std::string& pointer_prefix() const noexcept { return pointer_prefix_; }
+  /// The JSON pointer of key @p key of joint @p joint's actuator block, e.g. "/joints/3/actuator/delay_s".
+  std::string actuator_pointer(std::size_t joint, const std::string& key) const {
+    return pointer_prefix_ + "/joints/" + std::to_string(joint) + "/actuator/" + key;
+  }
   const std::vector<Link>& links() const noexcept { return links_; }
   const std::vector<Joint>& joints() const noexcept { return joints_; }
   const std::vector<LoadCell>& load_cells() const noexcept { return cells_; }
@@ -160,6 +169,8 @@ class RobotModel {
 
  private:
   std::string name_;
+  std::string source_file_;
+  std::string pointer_prefix_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<LoadCell> cells_;

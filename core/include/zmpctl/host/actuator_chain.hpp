@@ -19,13 +19,15 @@ class ActuatorChain {
  public:
   ActuatorChain() = default;
   /// The chain of @p model's joints at the engine's step @p physics_step_s. Throws ConfigError
-  /// naming @p robot_file and /joints/<i>/actuator/<key> if a delay_s is not a whole number of
-  /// physics steps, or dac_bits is set without a finite peak_torque_nm (no D/A range).
-  ActuatorChain(const RobotModel& model, double physics_step_s, const std::string& robot_file = "<robot>");
+  /// naming the model's file and <prefix>/joints/<i>/actuator/<key> (RobotModel::source_file,
+  /// actuator_pointer) if a delay_s is not a whole number of physics steps, or dac_bits is set
+  /// without a finite peak_torque_nm (no D/A range).
+  ActuatorChain(const RobotModel& model, double physics_step_s);
   /// The same from the per-joint drives directly (@p has_actuator[j] false: an ideal source);
-  /// the two spans have one entry per joint (at most kMaxJoints).
+  /// the two spans have one entry per joint (at most kMaxJoints); errors name @p robot_file and
+  /// @p pointer_prefix + /joints/<i>/actuator/<key>.
   ActuatorChain(std::span<const Actuator> actuators, std::span<const bool> has_actuator, double physics_step_s,
-                const std::string& robot_file = "<robot>");
+                const std::string& robot_file = "<robot>", const std::string& pointer_prefix = "");
 
   /// Whether any joint has an actuator (otherwise step() is a copy and need not be called).
   bool active() const noexcept { return active_; }
@@ -48,7 +50,7 @@ class ActuatorChain {
 
  private:
   void build(std::span<const Actuator> actuators, std::span<const bool> has_actuator, double physics_step_s,
-             const std::string& robot_file);
+             const std::string& robot_file, const std::string& pointer_prefix);
 
   bool active_ = false;
   std::array<bool, kMaxJoints> has_{};

@@ -69,11 +69,6 @@ void check_honoured(const Scenario& scenario, const BackendInfo& info, IssueList
 /// control period is an integer multiple (≥ 1) of a physics step > 0, otherwise 0.
 std::size_t physics_substeps(double control_period_s, double physics_step_s) noexcept;
 
-/// Every actuator's delay_s must be a whole number of physics steps (the host's delay line, model.hpp
-/// item 2): an issue at the robot joint's /joints/<i>/actuator/delay_s otherwise, with the nearest
-/// valid values. Checked for backends with a physics step (not the robot: its delay is the real one).
-void check_actuator_delays(const Scenario& scenario, double physics_step_s, IssueList& issues);
-
 /// The joint angles and base link a run starts from: as written, or solved from the
 /// environment ("balanced"). An unsolvable posture is an issue.
 InitialState initial_posture(const Scenario& scenario, IssueList& issues);

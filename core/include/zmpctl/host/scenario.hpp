@@ -136,11 +136,6 @@ struct Scenario {
   SensorSpec sensors;                     ///< "sensors": the simulated backends' sensor model (default off)
   std::string description;
   bool robot_loaded = false;  ///< false only when loaded with LoadOptions::collect and the robot had errors
-  /// Where the robot's values are written, for messages about them found later (the actuator delays
-  /// against the physics step): its file (the scenario's own for an inline robot) and the JSON
-  /// pointer of the robot object in it ("" for a robot file, "/robot" inline).
-  std::string robot_file;
-  std::string robot_pointer;
 
   const PhaseSpec* phase(const std::string& name) const;
 };
