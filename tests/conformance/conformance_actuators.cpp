@@ -31,27 +31,8 @@ constexpr Bob kHeavy{5.0, 0.3, 5.0 * 0.6 * 0.6 / 12.0};
 /// The pendulum robot with @p actuator as the pivot's "actuator" block (no "motor_class": values
 /// outside the catalogued motor classes, checked only for physical consistency).
 RobotModel pendulum(const Bob& bob, nlohmann::json actuator) {
-  if (actuator.is_null()) actuator = nlohmann::json::object();
-  nlohmann::json doc = nlohmann::json::parse(R"({
-    "name": "actuated_pendulum",
-    "links": [
-      {"name": "foot", "mass_kg": 0.05, "inertia_kgm2": 1.6667e-4, "com_m": [0.0, 0.0]},
-      {"name": "bob", "mass_kg": 1.0, "inertia_kgm2": 0.1, "com_m": [0.0, -0.2]}
-    ],
-    "joints": [
-      {"name": "pivot", "parent": "foot", "child": "bob", "anchor_m": [0.0, 0.0], "angle_sign": -1}
-    ],
-    "load_cells": [
-      {"name": "toe", "link": "foot", "position_m": [0.1, 0.0]},
-      {"name": "heel", "link": "foot", "position_m": [-0.1, 0.0]}
-    ],
-    "feet": [{"name": "foot", "link": "foot", "inner_cell": "toe", "outer_cell": "heel"}]
-  })");
-  doc["links"][1]["mass_kg"] = bob.mass_kg;
-  doc["links"][1]["inertia_kgm2"] = bob.inertia_com_kgm2;
-  doc["links"][1]["com_m"] = {0.0, -bob.dist_m};
-  doc["joints"][0]["actuator"] = std::move(actuator);
-  return RobotModel::from_json(doc, "conformance_actuators.cpp");
+  return test::actuated_pendulum(bob.mass_kg, bob.dist_m, bob.inertia_com_kgm2, std::move(actuator),
+                                 "conformance_actuators.cpp");
 }
 
 Environment env_with_gravity(double g) {

@@ -25,24 +25,7 @@ constexpr double kMass = 5.0, kDist = 0.3, kInertiaCom = 5.0 * 0.6 * 0.6 / 12.0;
 
 /// A rod hanging from a welded foot (as in the conformance pendulum), with @p actuator at the pivot.
 RobotModel pendulum(nlohmann::json actuator) {
-  // No motor_class: the values are checked for physical validity only (no plausibility ranges).
-  nlohmann::json doc = nlohmann::json::parse(R"({
-    "name": "ode_drive_pendulum",
-    "links": [
-      {"name": "foot", "mass_kg": 0.05, "inertia_kgm2": 1.6667e-4, "com_m": [0.0, 0.0]},
-      {"name": "bob", "mass_kg": 5.0, "inertia_kgm2": 0.15, "com_m": [0.0, -0.3]}
-    ],
-    "joints": [
-      {"name": "pivot", "parent": "foot", "child": "bob", "anchor_m": [0.0, 0.0], "angle_sign": -1}
-    ],
-    "load_cells": [
-      {"name": "toe", "link": "foot", "position_m": [0.1, 0.0]},
-      {"name": "heel", "link": "foot", "position_m": [-0.1, 0.0]}
-    ],
-    "feet": [{"name": "foot", "link": "foot", "inner_cell": "toe", "outer_cell": "heel"}]
-  })");
-  doc["joints"][0]["actuator"] = std::move(actuator);
-  return RobotModel::from_json(doc, "test_ode_drives.cpp");
+  return test::actuated_pendulum(kMass, kDist, kInertiaCom, std::move(actuator), "test_ode_drives.cpp");
 }
 
 PluginPtr<Backend> make_ode() {

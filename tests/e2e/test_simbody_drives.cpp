@@ -23,23 +23,7 @@ constexpr double kG = 9.81;
 constexpr double kMass = 5.0, kDist = 0.3, kInertiaCom = 5.0 * 0.36 / 12.0;
 
 RobotModel pendulum(nlohmann::json actuator) {
-  nlohmann::json doc = nlohmann::json::parse(R"({
-    "name": "simbody_drive_pendulum",
-    "links": [
-      {"name": "foot", "mass_kg": 0.05, "inertia_kgm2": 1.6667e-4, "com_m": [0.0, 0.0]},
-      {"name": "bob", "mass_kg": 5.0, "inertia_kgm2": 0.15, "com_m": [0.0, -0.3]}
-    ],
-    "joints": [
-      {"name": "pivot", "parent": "foot", "child": "bob", "anchor_m": [0.0, 0.0], "angle_sign": -1}
-    ],
-    "load_cells": [
-      {"name": "toe", "link": "foot", "position_m": [0.1, 0.0]},
-      {"name": "heel", "link": "foot", "position_m": [-0.1, 0.0]}
-    ],
-    "feet": [{"name": "foot", "link": "foot", "inner_cell": "toe", "outer_cell": "heel"}]
-  })");
-  doc["joints"][0]["actuator"] = std::move(actuator);
-  return RobotModel::from_json(doc, "test_simbody_drives.cpp");
+  return test::actuated_pendulum(kMass, kDist, kInertiaCom, std::move(actuator), "test_simbody_drives.cpp");
 }
 
 struct Run {

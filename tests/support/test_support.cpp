@@ -18,6 +18,30 @@ extern char** environ;
 
 namespace zmpctl::test {
 
+RobotModel actuated_pendulum(double mass_kg, double dist_m, double inertia_com_kgm2, nlohmann::json actuator,
+                             const std::string& source) {
+  nlohmann::json doc = nlohmann::json::parse(R"({
+    "name": "actuated_pendulum",
+    "links": [
+      {"name": "foot", "mass_kg": 0.05, "inertia_kgm2": 1.6667e-4, "com_m": [0.0, 0.0]},
+      {"name": "bob", "mass_kg": 1.0, "inertia_kgm2": 0.1, "com_m": [0.0, -0.2]}
+    ],
+    "joints": [
+      {"name": "pivot", "parent": "foot", "child": "bob", "anchor_m": [0.0, 0.0], "angle_sign": -1}
+    ],
+    "load_cells": [
+      {"name": "toe", "link": "foot", "position_m": [0.1, 0.0]},
+      {"name": "heel", "link": "foot", "position_m": [-0.1, 0.0]}
+    ],
+    "feet": [{"name": "foot", "link": "foot", "inner_cell": "toe", "outer_cell": "heel"}]
+  })");
+  doc["links"][1]["mass_kg"] = mass_kg;
+  doc["links"][1]["inertia_kgm2"] = inertia_com_kgm2;
+  doc["links"][1]["com_m"] = {0.0, -dist_m};
+  doc["joints"][0]["actuator"] = actuator.is_null() ? nlohmann::json::object() : std::move(actuator);
+  return RobotModel::from_json(doc, source);
+}
+
 void skip_case(const std::string& why) {
   std::printf("zmpctl-skip: %s\n", why.c_str());
   std::fflush(stdout);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "zmpctl/host/plugin_loader.hpp"
+#include "zmpctl/model.hpp"
 
 namespace zmpctl::test {
 
@@ -57,6 +58,13 @@ int free_udp_port();
 /// Run @p argv (argv[0] a path) without a shell, so that hostile strings reach the program as
 /// they are; exit code (-1 if killed by a signal), stdout+stderr into @p output.
 int run_argv(const std::vector<std::string>& argv, std::string* output = nullptr);
+
+/// A rod ("bob", @p mass_kg, CoM @p dist_m below the pivot, @p inertia_com_kgm2 about its CoM)
+/// hanging from a foot (the conformance pendulum: weld the foot and lift it off the ground), with
+/// @p actuator as the pivot's "actuator" block (null: an empty block, every field at its default;
+/// no motor_class, so only physical consistency is checked). @p source names it in errors.
+RobotModel actuated_pendulum(double mass_kg, double dist_m, double inertia_com_kgm2, nlohmann::json actuator,
+                             const std::string& source);
 
 /// A shipped scenario: configs/scenarios/<name> in the source tree, as a string for a command line.
 std::string scenario_path(const std::string& name);
