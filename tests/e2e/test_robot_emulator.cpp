@@ -414,3 +414,50 @@ TEST_CASE("emulator: the real-time loop allocates nothing, holds the robot until
   CHECK(ok > 100);
   CHECK(bad > 0);
 }
+
+TEST_CASE("emulator: encoders count at the motor: a joint of gear ratio N reads in counts of 2 pi/(counts N)" *
+          doctest::test_suite("realtime")) {
+  // The paper's robot as built: every joint geared (its actuator blocks), the weight shift.
+  LoadOptions lo;
+  lo.set = {"robot=" + test::source_path("configs/robots/biped5_paper.json").string()};
+  const Scenario sc = load_scenario(test::source_path("configs/scenarios/weight_shift.json").string(), lo);
+  EmulatorOptions o;
+  o.listen = "127.0.0.1:0";
+  o.encoder_counts_per_rev = 2000;
+  Emulator emulator(sc, test::registry(), o);
+  wire::UdpSocket host(wire::parse_endpoint("127.0.0.1:0"));
+  const wire::Endpoint robot = wire::parse_endpoint("127.0.0.1:" + std::to_string(emulator.port()));
+  std::array<std::uint8_t, wire::kMaxDatagramBytes> buf{};
+  wire::CommandMessage c;
+  c.sequence = 1;
+  c.mode = wire::CommandMode::disabled;
+  c.joints = static_cast<std::uint8_t>(sc.robot.joints().size());
+  emulator.start();
+  const std::size_t n = wire::encode(c, buf);
+  REQUIRE(host.send(std::span<const std::uint8_t>(buf.data(), n), robot.address));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  emulator.stop();
+  std::size_t frames = 0, off_old_grid = 0;
+  sockaddr_in from{};
+  for (;;) {
+    const long got = host.receive(buf, from);
+    if (got <= 0) break;
+    wire::SensorMessage m;
+    if (wire::decode(std::span<const std::uint8_t>(buf.data(), static_cast<std::size_t>(got)), m) !=
+        wire::DecodeError::ok)
+      continue;
+    ++frames;
+    for (std::size_t j = 0; j < sc.robot.joints().size(); ++j) {
+      const Joint& joint = sc.robot.joints()[j];
+      REQUIRE(joint.has_actuator);
+      const double motor_count = 2.0 * M_PI / (2000.0 * joint.actuator.gear_ratio);
+      const double counts = m.angle_rad[j] / motor_count;
+      CHECK(std::fabs(counts - std::round(counts)) < 1e-6);  // on the motor's grid
+      const double joint_count = 2.0 * M_PI / 2000.0;        // the old joint-turn grid, N times coarser
+      const double c2 = m.angle_rad[j] / joint_count;
+      off_old_grid += std::fabs(c2 - std::round(c2)) > 1e-6 ? 1 : 0;
+    }
+  }
+  CHECK(frames > 20);
+  CHECK(off_old_grid > frames);  // readings finer than a joint-side count: the gear is counted
+}

@@ -95,7 +95,8 @@ Subcommand add_emulate(CLI::App& app) {
   cli->add_option("--die-after-s", emu->emulator.die_after_s, "the I/O computer dies at this robot time in s");
   cli->add_option("--seed", emu->emulator.seed, "seed of the fault draws (same seed: same frames hit)");
   cli->add_option("--encoder-counts", emu->emulator.encoder_counts_per_rev,
-                  "encoder counts per revolution (0: no quantisation)");
+                  "encoder counts per motor revolution, 2 pi/(counts N) at a joint of gear ratio N (0: the "
+                  "robot file's own, else no quantisation)");
   cli->add_option("--cell-noise-n", emu->emulator.cell_noise_n, "load-cell noise sigma in N");
   cli->add_option("--dead-cell", emu->emulator.dead_cells, "a load cell that reads raw 0 (repeatable)");
   cli->add_option("--command-timeout-ms", command_timeout_ms, "no valid command this long: zero torque");

@@ -90,7 +90,7 @@ struct Emulator::Impl {
   std::array<double, kMaxCells> scale{}, cell_zero{};
   std::array<bool, kMaxCells> dead{};
   double hold_kp = 0.0, hold_kd = 0.0;
-  double quantum_rad = 0.0;
+  std::array<double, kMaxJoints> quantum_rad{};  // the encoder's count at the joint, 0: exact
 
   // Loop state (fixed buffers).
   SensorFrame frame{};
@@ -225,7 +225,7 @@ struct Emulator::Impl {
     m.faults = st.sim_fault ? wire::kFaultPower : 0u;
     for (std::size_t j = 0; j < nj; ++j) {
       double raw = direction[j] * frame.theta_rad[j] + zero_rad[j];
-      if (quantum_rad > 0.0) raw = std::round(raw / quantum_rad) * quantum_rad;
+      if (quantum_rad[j] > 0.0) raw = std::round(raw / quantum_rad[j]) * quantum_rad[j];
       m.angle_rad[j] = raw;
       m.velocity_radps[j] = direction[j] * frame.theta_dot_radps[j];
     }
@@ -410,7 +410,17 @@ Emulator::Emulator(const Scenario& scenario, const PluginRegistry& registry, Emu
       m.cell_zero[k] = json_number(*it, "zero", 0.0);
     }
   for (const auto& c : m.options.dead_cells) m.dead[model.cell_index(c)] = true;
-  m.quantum_rad = m.options.encoder_counts_per_rev > 0 ? 2.0 * M_PI / m.options.encoder_counts_per_rev : 0.0;
+  // The encoders sit on the motors (model.hpp Actuator): --encoder-counts counts per motor
+  // revolution, a count is 2π/(counts·N) at a joint of gear ratio N (1 without a drive); without
+  // the option a robot as built reads with its drives' own encoder_counts_per_rev.
+  for (std::size_t j = 0; j < model.joints().size(); ++j) {
+    const Joint& joint = model.joints()[j];
+    const double n = joint.has_actuator ? joint.actuator.gear_ratio : 1.0;
+    const double counts = m.options.encoder_counts_per_rev > 0 ? static_cast<double>(m.options.encoder_counts_per_rev)
+                          : joint.has_actuator                 ? joint.actuator.encoder_counts_per_rev
+                                                               : 0.0;
+    m.quantum_rad[j] = counts > 0.0 ? 2.0 * M_PI / (counts * n) : 0.0;
+  }
 
   // Harness gains: forty times the gravity stiffness M g l of the whole robot, critically damped
   // on its inertia about the ground (l, I from the reference pose).

@@ -35,10 +35,11 @@ struct EmulatorOptions {
   double jitter_s = 0.0;                   ///< plus a uniform delay in [−jitter, +jitter] (frames may reorder)
   double die_after_s = -1.0;               ///< robot time at which the I/O computer dies (< 0: never)
   std::uint64_t seed = 1;
-  std::uint32_t encoder_counts_per_rev = 65536;  ///< angle quantisation (0: none)
-  double cell_noise_n = 0.01;                    ///< load-cell noise σ in N (a live cell is never constant)
-  std::vector<std::string> dead_cells;           ///< load cells that read raw 0 (a dead cell)
-  double command_timeout_s = 0.1;                ///< enabled, no valid command this long: zero torque
+  std::uint32_t encoder_counts_per_rev =
+      65536;  ///< per motor revolution (a count is 2π/(counts·N) at the joint); 0: the robot file's own, else none
+  double cell_noise_n = 0.01;           ///< load-cell noise σ in N (a live cell is never constant)
+  std::vector<std::string> dead_cells;  ///< load cells that read raw 0 (a dead cell)
+  double command_timeout_s = 0.1;       ///< enabled, no valid command this long: zero torque
   /// SCHED_FIFO priority of the loop's thread when permitted (an I/O computer is real-time);
   /// 0: normal scheduling. Not permitted: normal scheduling, EmulatorStats::realtime false.
   int realtime_priority = 70;
