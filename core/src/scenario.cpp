@@ -373,12 +373,22 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
       if (!it.value().is_object())
         b->error(it.key(), "wrong type", "an object of backend parameters", detail::describe_json(it.value()));
     }
+    const std::string near = did_you_mean(s.backend_name, backend_names);
     if (doc["backends"].contains(s.backend_name) && doc["backends"][s.backend_name].is_object()) {
       s.backend.plugin = s.backend_name;
       s.backend.params = doc["backends"][s.backend_name];
       s.backend.pointer = "/backends/" + detail::pointer_token(s.backend_name);
+    } else if (!doc["backends"].contains(s.backend_name) && near.empty() && !s.backend_name.empty()) {
+      // A backend the file has no block for (e.g. one a user wrote, picked with --backend): its
+      // parameters' defaults, an empty block. A name close to one of the file's blocks is taken
+      // for a typo of it instead (below).
+      s.backend.plugin = s.backend_name;
+      s.backend.params = nlohmann::json::object();
+      s.backend.pointer = "/backends/" + detail::pointer_token(s.backend_name);
     } else {
-      const std::string near = did_you_mean(s.backend_name, backend_names);
+      // Named, so that what follows (the plugin lookup) speaks of this backend, not of "".
+      s.backend.plugin = s.backend_name;
+      s.backend.pointer = "/backends/" + detail::pointer_token(s.backend_name);
       std::string list;
       for (const auto& n : backend_names) list += (list.empty() ? "" : ", ") + n;
       issues.add({file, "/backends/" + detail::pointer_token(s.backend_name),
@@ -699,6 +709,9 @@ Scenario load_scenario_json(nlohmann::json doc, const std::string& file, const L
   s.resolved = as_written;
   s.resolved["robot"] = robot_doc;
   s.resolved["backend"] = s.backend_name;
+  if (s.resolved.contains("backends") && s.resolved["backends"].is_object() &&
+      !s.resolved["backends"].contains(s.backend_name) && !s.backend.plugin.empty())
+    s.resolved["backends"][s.backend_name] = s.backend.params;  // the defaulted empty block, written out
   return s;
 }
 

@@ -187,3 +187,32 @@ TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory
   CHECK(zmpctl::test::run_command(zmpctl_bin() + " plot " + (figs / "empty").string(), &output) == 2);
   CHECK(output.find("no log.csv") != std::string::npos);
 }
+
+TEST_CASE(
+    "--backend NAME on a scenario without a block for it runs with the backend's defaults; a near name is a typo") {
+  const auto dir = zmpctl::test::temp_dir("backend-default-block");
+  // balance.json without its mujoco block (as a scenario written before a backend existed).
+  nlohmann::json sc = zmpctl::test::read_json(zmpctl::test::source_path("configs/scenarios/balance.json"));
+  REQUIRE(sc["backends"].contains("mujoco"));
+  sc["backends"].erase("mujoco");
+  sc["robot"] = zmpctl::test::source_path("configs/robots/single_link_l010.json").string();
+  zmpctl::test::write_text(dir / "no_mujoco.json", sc.dump(2));
+  std::string output;
+  const int rc =
+      zmpctl::test::run_command(zmpctl_bin() + " run " + (dir / "no_mujoco.json").string() +
+                                    " --backend mujoco --set run.duration_s=0.05 --out " + (dir / "out").string(),
+                                &output);
+  INFO(output);
+  CHECK(rc == 0);
+  // The resolved config writes the defaulted block out: running it again is the same run.
+  const nlohmann::json resolved = zmpctl::test::read_json(dir / "out" / "config.resolved.json");
+  CHECK(resolved["backend"] == "mujoco");
+  CHECK(resolved["backends"]["mujoco"].is_object());
+  // A name one edit away from a block the file has is a typo: exit 2 with a did-you-mean, and no
+  // error about a backend named "".
+  CHECK(zmpctl::test::run_command(zmpctl_bin() + " validate " + scenario_path("balance.json") + " --backend odee",
+                                  &output) == 2);
+  CHECK(output.find("/backends/odee: no parameter block for --backend odee") != std::string::npos);
+  CHECK(output.find("did you mean \"ode\"?") != std::string::npos);
+  CHECK(output.find("plugin \"\"") == std::string::npos);
+}
