@@ -3,9 +3,34 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "zmpctl/backend.hpp"
 #include "zmpctl/host/plugin_loader.hpp"
 
 namespace zmpctl::app {
+
+namespace {
+
+/// The environment keys a backend honours (its describe(), from an instance made with its default
+/// parameters; the instance is never loaded, so nothing outside the process is touched). Empty for
+/// other kinds, or if the backend cannot be made with its defaults.
+std::vector<std::string> honoured_keys(const PluginRegistry& registry, const PluginInfo& p) {
+  if (p.kind != "backend") return {};
+  try {
+    return registry.create<Backend>(p.name, nlohmann::json::object(), "zmpctl plugins", "/backends/" + p.name)
+        ->describe()
+        .honoured;
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string s;
+  for (const auto& i : items) s += (s.empty() ? "" : ", ") + i;
+  return s;
+}
+
+}  // namespace
 
 int cmd_plugins(bool json, const std::string& schemas_dir) {
   const PluginRegistry registry;
@@ -38,6 +63,7 @@ int cmd_plugins(bool json, const std::string& schemas_dir) {
                      {"summary", p.summary},
                      {"path", p.path.string()},
                      {"capabilities", p.capabilities},
+                     {"honoured", honoured_keys(registry, p)},
                      {"params_schema", p.params_schema}});
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
@@ -47,6 +73,9 @@ int cmd_plugins(bool json, const std::string& schemas_dir) {
     for (const auto& p : registry.plugins()) {
       std::cout << p.kind << "  " << p.name << "  " << p.version << "  — " << p.summary << "\n    " << p.path.string()
                 << '\n';
+      if (!p.capabilities.empty()) std::cout << "    capabilities: " << joined(p.capabilities) << '\n';
+      const std::vector<std::string> honoured = honoured_keys(registry, p);
+      if (!honoured.empty()) std::cout << "    honours environment: " << joined(honoured) << '\n';
       if (p.params_schema.contains("properties"))
         for (auto it = p.params_schema["properties"].begin(); it != p.params_schema["properties"].end(); ++it) {
           std::cout << "    " << it.key();

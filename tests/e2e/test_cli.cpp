@@ -145,6 +145,23 @@ TEST_CASE("zmpctl plugins lists the installed plugins with kind, version and par
                         "interpolator  minimum_jerk", "interpolator  raised_cosine"})
     CHECK_MESSAGE(output.find(p) != std::string::npos, p);
   CHECK(output.find("kp") != std::string::npos);
+  // A backend's capabilities and the environment keys it honours, as README and error hints say.
+  const auto ode = output.find("backend  ode");
+  REQUIRE(ode != std::string::npos);
+  const std::string block = output.substr(ode, output.find("\n", output.find("honours environment:", ode)) - ode);
+  CHECK(block.find("capabilities: ") != std::string::npos);
+  CHECK(block.find("actuators") != std::string::npos);
+  CHECK(block.find("honours environment: slope_rad, gravity_mps2") != std::string::npos);
+  REQUIRE(zmpctl::test::run_command(zmpctl_bin() + " plugins --json", &output) == 0);
+  const nlohmann::json list = nlohmann::json::parse(output.substr(0, output.rfind(']') + 1));
+  bool found = false;
+  for (const auto& p : list)
+    if (p["name"] == "ode") {
+      found = true;
+      CHECK(p["honoured"].size() >= 6);
+      CHECK(p["capabilities"].size() >= 3);
+    }
+  CHECK(found);
 }
 
 TEST_CASE("zmpctl plot draws the CoP, CoM and phi figures from runs; a directory without a log is bad input") {
