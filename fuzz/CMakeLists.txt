@@ -37,7 +37,8 @@ endif()
 set(ZMPCTL_CONFIG_SOURCES
   ${ZMPCTL_ROOT}/core/src/scenario.cpp ${ZMPCTL_ROOT}/core/src/model.cpp ${ZMPCTL_ROOT}/core/src/json_reader.cpp
   ${ZMPCTL_ROOT}/core/src/json_text.cpp ${ZMPCTL_ROOT}/core/src/phase_templates.cpp ${ZMPCTL_ROOT}/core/src/error.cpp
-  ${ZMPCTL_ROOT}/core/src/signal.cpp ${ZMPCTL_ROOT}/core/src/cop_position.cpp)
+  ${ZMPCTL_ROOT}/core/src/signal.cpp ${ZMPCTL_ROOT}/core/src/cop_position.cpp
+  ${ZMPCTL_ROOT}/core/src/actuator_block.cpp ${ZMPCTL_ROOT}/core/src/actuator_classes.cpp)
 add_executable(fuzz_config fuzz_config.cpp ${ZMPCTL_CONFIG_SOURCES})
 target_include_directories(fuzz_config PRIVATE ${ZMPCTL_ROOT}/core/include ${ZMPCTL_ROOT}/core/src)
 target_link_libraries(fuzz_config PRIVATE nlohmann_json::nlohmann_json)

@@ -85,8 +85,9 @@ TEST_CASE("sensors block: a delay off the physics step names the key, the step a
   CHECK(i->hint == "the nearest valid values are 0.0001 s and 0.0002 s");
   CHECK(find(issues_of(balance_with({{"cell_delay_s", 0.00125}})), "/sensors/cell_delay_s"));
   // Both forms of a delay.
-  const ConfigIssue* both =
-      find(issues_of(balance_with({{"delay_ticks", 2}, {"cell_delay_s", 0.002}})), "/sensors/delay_ticks");
+  // The issues are kept alive while `both` points into them.
+  const std::vector<ConfigIssue> both_issues = issues_of(balance_with({{"delay_ticks", 2}, {"cell_delay_s", 0.002}}));
+  const ConfigIssue* both = find(both_issues, "/sensors/delay_ticks");
   REQUIRE(both);
   CHECK(both->hint.find("keep one") != std::string::npos);
 }
