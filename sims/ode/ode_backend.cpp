@@ -279,27 +279,7 @@ void OdeBackend::step_once(double h) {
 }
 
 void OdeBackend::project_planar() {
-  // Remove round-off drift out of the plane (ODE's Plane2D does not correct orientation).
-  // Only once the drift exceeds 1e-12: resetting the quaternion every step would cost ~10 %
-  // of the step (it re-normalises and rebuilds the rotation matrix).
-  constexpr double kDrift = 1e-12;
-  for (std::size_t i = 0; i < model().links().size(); ++i) {
-    dBodyID b = bodies_[i];
-    const dReal* p = dBodyGetPosition(b);
-    if (std::abs(p[2]) > kDrift) dBodySetPosition(b, p[0], p[1], 0.0);
-    const dReal* q = dBodyGetQuaternion(b);
-    if (std::abs(q[1]) > kDrift || std::abs(q[2]) > kDrift) {
-      const double n = std::hypot(q[0], q[3]);
-      if (n > 0.0) {
-        const dQuaternion qp = {q[0] / n, 0.0, 0.0, q[3] / n};
-        dBodySetQuaternion(b, qp);
-      }
-    }
-    const dReal* v = dBodyGetLinearVel(b);
-    if (std::abs(v[2]) > kDrift) dBodySetLinearVel(b, v[0], v[1], 0.0);
-    const dReal* w = dBodyGetAngularVel(b);
-    if (std::abs(w[0]) > kDrift || std::abs(w[1]) > kDrift) dBodySetAngularVel(b, 0.0, 0.0, w[2]);
-  }
+  for (std::size_t i = 0; i < model().links().size(); ++i) project_body_planar(bodies_[i]);
 }
 
 void OdeBackend::update_cell_forces() {

@@ -210,7 +210,6 @@ void OdeDrives::apply(const std::array<double, kMaxJoints>& u_nm) noexcept {
 }
 
 void OdeDrives::after_step(double h) noexcept {
-  constexpr double kDrift = 1e-12;
   for (std::size_t j = 0; j < joint_count_; ++j) {
     if (!rotors_[j]) continue;
     if (kind_[j] == Kind::compliant) {
@@ -221,22 +220,7 @@ void OdeDrives::after_step(double h) noexcept {
       rotor_phi_rad_[j] += predicted + wrap_pi(w - rotor_wrapped_[j] - predicted);
       rotor_wrapped_[j] = w;
     }
-    // Out-of-plane round-off, as the backend removes it from the links.
-    dBodyID b = rotors_[j];
-    const dReal* p = dBodyGetPosition(b);
-    if (std::abs(p[2]) > kDrift) dBodySetPosition(b, p[0], p[1], 0.0);
-    const dReal* q = dBodyGetQuaternion(b);
-    if (std::abs(q[1]) > kDrift || std::abs(q[2]) > kDrift) {
-      const double n = std::hypot(q[0], q[3]);
-      if (n > 0.0) {
-        const dQuaternion qp = {q[0] / n, 0.0, 0.0, q[3] / n};
-        dBodySetQuaternion(b, qp);
-      }
-    }
-    const dReal* v = dBodyGetLinearVel(b);
-    if (std::abs(v[2]) > kDrift) dBodySetLinearVel(b, v[0], v[1], 0.0);
-    const dReal* wv = dBodyGetAngularVel(b);
-    if (std::abs(wv[0]) > kDrift || std::abs(wv[1]) > kDrift) dBodySetAngularVel(b, 0.0, 0.0, wv[2]);
+    project_body_planar(rotors_[j]);  // out-of-plane round-off, as for the links
   }
 }
 

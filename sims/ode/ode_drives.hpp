@@ -6,11 +6,34 @@
 #include <ode/ode.h>
 
 #include <array>
+#include <cmath>
 
 #include "zmpctl/kinematics.hpp"
 #include "zmpctl/model.hpp"
 
 namespace zmpctl::ode {
+
+/// Remove a body's round-off drift out of the plane (ODE's Plane2D does not correct orientation,
+/// and a rotor hinged to its parent drifts the same way), for the links and the rotors alike. Only
+/// once the drift exceeds 1e-12: resetting the quaternion every step would cost ~10 % of the step
+/// (it re-normalises and rebuilds the rotation matrix). No allocation, no throw.
+inline void project_body_planar(dBodyID b) noexcept {
+  constexpr double kDrift = 1e-12;
+  const dReal* p = dBodyGetPosition(b);
+  if (std::abs(p[2]) > kDrift) dBodySetPosition(b, p[0], p[1], 0.0);
+  const dReal* q = dBodyGetQuaternion(b);
+  if (std::abs(q[1]) > kDrift || std::abs(q[2]) > kDrift) {
+    const double n = std::hypot(q[0], q[3]);
+    if (n > 0.0) {
+      const dQuaternion qp = {q[0] / n, 0.0, 0.0, q[3] / n};
+      dBodySetQuaternion(b, qp);
+    }
+  }
+  const dReal* v = dBodyGetLinearVel(b);
+  if (std::abs(v[2]) > kDrift) dBodySetLinearVel(b, v[0], v[1], 0.0);
+  const dReal* w = dBodyGetAngularVel(b);
+  if (std::abs(w[0]) > kDrift || std::abs(w[1]) > kDrift) dBodySetAngularVel(b, 0.0, 0.0, w[2]);
+}
 
 /// The rotor body turns at kRotorGear times the rotor coordinate θ_r (joint units) relative to
 /// the parent, with inertia N²·J_r / kRotorGear²: its kinetic energy is ½·N²·J_r·θ̇_r² (armature)
